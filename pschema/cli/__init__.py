@@ -1,0 +1,81 @@
+"""The ``pschema`` command line: one typer sub-app per command module."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import typer
+
+from pschema import __version__
+from pschema.errors import PschemaError
+
+app = typer.Typer(
+    name="pschema",
+    help=(
+        "Developmental-robotics experiment runner (PSchema, Sheldon's thesis).\n\n"
+        "Exit codes: 0 ok, 1 runtime failure, 2 invalid input, 3 partial result, "
+        "130 interrupted."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"pschema {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """pschema: run, compare and replay developmental curricula."""
+
+
+def _register() -> None:
+    """Attach the command modules (imported lazily so ``--help`` stays fast)."""
+    from importlib import import_module
+
+    for mod in ("inspect",):
+        try:
+            m = import_module(f"pschema.cli.{mod}")
+        except ModuleNotFoundError as exc:  # a command module not written yet
+            if exc.name != f"pschema.cli.{mod}":
+                raise
+            continue
+        m.register(app)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
+    _register()
+    try:
+        app(args=argv, standalone_mode=False)
+    except PschemaError as exc:
+        if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
+            raise
+        print(f"Error: {exc}", file=sys.stderr)
+        sys.exit(exc.exit_code)
+    except KeyboardInterrupt:
+        print("Error: interrupted", file=sys.stderr)
+        sys.exit(130)
+    except SystemExit:
+        raise
+    except Exception as exc:  # click usage errors arrive here in non-standalone mode
+        import click
+
+        if isinstance(exc, click.exceptions.Exit):
+            sys.exit(exc.exit_code)
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            sys.exit(2)
+        if isinstance(exc, click.exceptions.Abort):
+            print("Error: interrupted", file=sys.stderr)
+            sys.exit(130)
+        raise
