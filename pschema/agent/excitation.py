@@ -1,0 +1,258 @@
+"""Schema excitation (§3.4, Alg. 1; 2011 paper eq. 1) — the direct form and an indexed pass.
+
+For a candidate instance *I* of schema *S* in world state *W* (DESIGN.md §4)::
+
+    E(I) = ( Σ_{w∈W} Σ_{p∈post(I)} sim(w, p) / N(w)
+           + ω Σ_{w∈W} Σ_{p∈post(I)} Σ_{a~p} sim(w, a) · r(p, a) / N(w)
+           + ω Σ_{w∈W} Σ_{a~S} sim(w, a) · r(S, a) / N(w) )  /  (max(1, executions(S)) · d)
+
+``sim`` is :func:`similarity`; ``N(w)`` the attention count of *w* (§3.4.1, starts at 1);
+``r`` the co-occurrence ratio of an association; ``d`` the chain distance (1 when the
+pre-conditions hold now, the chain length when reachable, and E = 0 when unreachable).
+
+:func:`excite_direct` is a plain transcription of Alg. 1 (the benchmark's baseline and the
+source of per-observation breakdowns); :class:`SpecificIndex` computes the same numbers for all
+specific schemas at once with numpy, since the memory grows to ~20,000 schemas (Table 5.1).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from pschema.agent.observation import Observation
+
+if TYPE_CHECKING:
+    from pschema.agent.memory import SchemaMemory
+    from pschema.agent.schema import Instance, Schema
+
+
+def similarity(o1: Observation, o2: Observation) -> int:
+    """Shared elements of two observations: the type itself plus equal-valued properties.
+
+    Observations of different types share nothing (0). Counting the type lets a
+    property-less observation (the Adept's ``touch``) or a touch of a different thing (touching
+    the hand vs an object, Fig. 5.12) still excite — eq. 1 counts ``|Υ_i ∩ Ψ_j|``.
+    """
+    if o1.type != o2.type:
+        return 0
+    if len(o2.props) < len(o1.props):
+        o1, o2 = o2, o1
+    p2 = o2.properties
+    n = 1
+    for k, v in o1.props:
+        if k in p2 and p2[k] == v and type(p2[k]) is type(v):
+            n += 1
+    return n
+
+
+@dataclass
+class Breakdown:
+    """Contributions to one candidate's excitation, before division (Fig. 5.31)."""
+
+    by_world: dict[Observation, float] = field(default_factory=dict)
+    post: float = 0.0
+    obs_assoc: float = 0.0
+    schema_assoc: float = 0.0
+
+    @property
+    def raw(self) -> float:
+        return self.post + self.obs_assoc + self.schema_assoc
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One scored candidate: a schema instance, its excitation, raw sum and distance."""
+
+    schema_id: int
+    binding: tuple[tuple[str, object], ...]
+    excitation: float
+    raw: float
+    distance: int
+
+
+def excite_direct(
+    memory: SchemaMemory, inst: Instance, world: Iterable[Observation], distance: int = 1
+) -> tuple[float, Breakdown]:
+    """Alg. 1 for one instance, transcribed loop by loop (with the per-observation breakdown)."""
+    s = inst.schema
+    omega = memory.config.association_weight
+    bd = Breakdown()
+    word_totals = memory.schema_assoc_totals
+    schema_assoc = [
+        (a, n / word_totals[a]) for a, n in s.associations.items() if word_totals.get(a)
+    ]
+    post_assoc = [list(memory.obs_assoc.associated_with(p)) for p in inst.post]
+    for w in world:
+        nw = memory.attention_of(w)
+        c_post = c_oa = c_sa = 0.0
+        for p, assoc in zip(inst.post, post_assoc, strict=True):
+            c_post += similarity(w, p) / nw
+            for a, ratio in assoc:
+                c_oa += omega * similarity(w, a) * ratio / nw
+        for a, ratio in schema_assoc:
+            c_sa += omega * similarity(w, a) * ratio / nw
+        total = c_post + c_oa + c_sa
+        if total:
+            bd.by_world[w] = total
+        bd.post += c_post
+        bd.obs_assoc += c_oa
+        bd.schema_assoc += c_sa
+    if distance <= 0:
+        return 0.0, bd
+    return bd.raw / (max(1, s.executions) * distance), bd
+
+
+class _WorldWeights:
+    """Per-pass weights of the world state for the indexed computation of Σ_w sim(w, o)/N(w)."""
+
+    def __init__(self, memory: SchemaMemory, world: Sequence[Observation]) -> None:
+        self.type_w: dict[str, float] = {}
+        self.prop_w: dict[tuple[str, str, object], float] = {}
+        for w in world:
+            inv = 1.0 / memory.attention_of(w)
+            self.type_w[w.type] = self.type_w.get(w.type, 0.0) + inv
+            for k, v in w.props:
+                key = (w.type, k, (type(v), v))
+                self.prop_w[key] = self.prop_w.get(key, 0.0) + inv
+
+    def sim_sum(self, o: Observation) -> float:
+        """Σ_w sim(w, o) / N(w) over the world state."""
+        tw = self.type_w.get(o.type)
+        if tw is None:
+            return 0.0
+        pw = self.prop_w
+        total = tw
+        t = o.type
+        for k, v in o.props:
+            total += pw.get((t, k, (type(v), v)), 0.0)
+        return total
+
+
+class SpecificIndex:
+    """Sparse schema × observation incidence for an all-at-once excitation of specific schemas.
+
+    Rows are specific schemas; columns are distinct observations. ``post`` holds each
+    schema's predicted post-conditions, ``pre`` its pre-conditions and ``assoc`` its schema
+    associations with their co-occurrence ratios. The memory marks the index dirty whenever a
+    schema changes; rebuilding is linear in the number of entries.
+    """
+
+    def __init__(self) -> None:
+        self.dirty = True
+        self.obs_ids: dict[Observation, int] = {}
+        self.obs: list[Observation] = []
+        self.schema_ids = np.zeros(0, dtype=np.int64)
+        self.executions = np.zeros(0)
+        self.pre_len = np.zeros(0)
+        self.post_rows = self.post_cols = np.zeros(0, dtype=np.int64)
+        self.pre_rows = self.pre_cols = np.zeros(0, dtype=np.int64)
+        self.assoc_rows = self.assoc_cols = np.zeros(0, dtype=np.int64)
+        self.assoc_w = np.zeros(0)
+        self.action_names: list[str] = []
+
+    def _oid(self, o: Observation) -> int:
+        i = self.obs_ids.get(o)
+        if i is None:
+            i = self.obs_ids[o] = len(self.obs)
+            self.obs.append(o)
+        return i
+
+    def rebuild(self, memory: SchemaMemory) -> None:
+        ids, ex, pl, names = [], [], [], []
+        pr, pc, qr, qc, ar, ac, aw = [], [], [], [], [], [], []
+        totals = memory.schema_assoc_totals
+        row = 0
+        for s in memory.schemas:
+            if s.generalised:
+                continue
+            ids.append(s.id)
+            ex.append(max(1, s.executions))
+            pl.append(len(s.pre))
+            names.append(s.action_name)
+            for o in s.predicted():
+                pr.append(row)
+                pc.append(self._oid(o))
+            for o in s.pre:
+                qr.append(row)
+                qc.append(self._oid(o))
+            for a, n in s.associations.items():
+                t = totals.get(a)
+                if t:
+                    ar.append(row)
+                    ac.append(self._oid(a))
+                    aw.append(n / t)
+            row += 1
+        self.schema_ids = np.asarray(ids, dtype=np.int64)
+        self.executions = np.asarray(ex, dtype=np.float64)
+        self.pre_len = np.asarray(pl, dtype=np.float64)
+        self.action_names = names
+        self.post_rows, self.post_cols = np.asarray(pr, np.int64), np.asarray(pc, np.int64)
+        self.pre_rows, self.pre_cols = np.asarray(qr, np.int64), np.asarray(qc, np.int64)
+        self.assoc_rows, self.assoc_cols = np.asarray(ar, np.int64), np.asarray(ac, np.int64)
+        self.assoc_w = np.asarray(aw, dtype=np.float64)
+        self.dirty = False
+
+    def evaluate(
+        self, memory: SchemaMemory, world: Sequence[Observation]
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return (raw excitation, applicable mask, executions) per row."""
+        if self.dirty:
+            self.rebuild(memory)
+        n_rows = len(self.schema_ids)
+        if n_rows == 0:
+            z = np.zeros(0)
+            return z, z.astype(bool), z
+        ww = _WorldWeights(memory, world)
+        omega = memory.config.association_weight
+        world_types = ww.type_w
+        oa = memory.obs_assoc
+        has_oa = bool(oa.seen) and any(w in oa.seen for w in world)
+        v = np.zeros(len(self.obs))
+        for i, o in enumerate(self.obs):
+            if o.type in world_types:
+                v[i] = ww.sim_sum(o)
+            if has_oa:
+                extra = 0.0
+                for a, ratio in oa.associated_with(o):
+                    extra += ww.sim_sum(a) * ratio
+                v[i] += omega * extra
+        va = np.zeros(len(self.obs))
+        if len(self.assoc_cols):
+            for i in np.unique(self.assoc_cols):
+                va[i] = ww.sim_sum(self.obs[i])
+        raw = np.bincount(self.post_rows, weights=v[self.post_cols], minlength=n_rows)
+        if len(self.assoc_rows):
+            raw += omega * np.bincount(
+                self.assoc_rows, weights=self.assoc_w * va[self.assoc_cols], minlength=n_rows
+            )
+        present = np.zeros(len(self.obs))
+        world_set = set(world)
+        for o in world_set:
+            i = self.obs_ids.get(o)
+            if i is not None:
+                present[i] = 1.0
+        have = np.bincount(self.pre_rows, weights=present[self.pre_cols], minlength=n_rows)
+        applicable = have >= self.pre_len
+        return raw, applicable, self.executions
+
+
+DistanceFn = Callable[["SchemaMemory", frozenset[Observation], Sequence[int]], Mapping[int, int]]
+
+
+def no_chains(
+    memory: SchemaMemory, state: frozenset[Observation], schema_ids: Sequence[int]
+) -> Mapping[int, int]:
+    """The distance interface before the planner fills it in: nothing is reachable by chain."""
+    return {}
+
+
+def top_candidates(cands: list[Candidate], k: int) -> list[Candidate]:
+    return sorted(cands, key=lambda c: (-c.excitation, c.schema_id, c.binding))[:k]
+
+
+def instances_for(s: Schema, state: frozenset[Observation]) -> list[Instance]:
+    return s.instances(state)

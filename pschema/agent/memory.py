@@ -1,0 +1,404 @@
+"""The schema memory: storage, excitation of every candidate, and learning from outcomes.
+
+Implements §3.4 (excitation with attention counts), §3.5 (creation on unexpected outcomes,
+Fig. 3.9), §3.2.2 (per-observation outcome tracking), §3.2.4 (associations) and hands new
+schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``persist`` does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from pschema.agent.associate import ObservationAssociations
+from pschema.agent.excitation import (
+    Breakdown,
+    Candidate,
+    DistanceFn,
+    SpecificIndex,
+    excite_direct,
+    no_chains,
+)
+from pschema.agent.observation import (
+    Action,
+    AnyAction,
+    Observation,
+    Ontology,
+    Scalar,
+    TargetAction,
+    WorldState,
+    is_variable,
+)
+from pschema.agent.schema import Instance, Schema
+
+
+@dataclass(frozen=True)
+class MemoryConfig:
+    """Switches and constants of the mechanism (defaults mirror the thesis)."""
+
+    association_weight: float = 0.8  # ω, 2011 paper eq. 1
+    generalisation: bool = True
+    drop_preconditions: bool = False  # Alg. 9 (§6.2.1), an extension, off in the thesis
+    removal_threshold: int = 2  # Alg. 9's static threshold (§6.2.1)
+    conditional_parameters: bool = False  # §6.2.2, an extension, off in the thesis
+    working_memory: int | None = None  # §6.2.3: max attended stimuli (None = unlimited)
+
+    def to_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class SchemaEvent:
+    """What a learning step changed, for the log (``/agent/schemas``)."""
+
+    kind: str  # created | updated | generalised | association | counter_example
+    schema_id: int | None
+    detail: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class Excitation:
+    """The result of one excitation pass over every candidate instance."""
+
+    candidates: list[Candidate]
+    selected: Candidate | None
+
+    def top(self, k: int = 10) -> list[Candidate]:
+        return sorted(self.candidates, key=lambda c: (-c.excitation, c.schema_id, c.binding))[:k]
+
+    def of(self, schema_id: int) -> list[Candidate]:
+        return [c for c in self.candidates if c.schema_id == schema_id]
+
+
+class SchemaMemory:
+    """All schemas, attention counts, associations and the Υ/Ω counters of eq. 3.1–3.2."""
+
+    def __init__(self, ontology: Ontology | None = None, config: MemoryConfig | None = None):
+        self.ontology = ontology or Ontology()
+        self.config = config or MemoryConfig()
+        self.schemas: list[Schema] = []
+        self.attention: dict[Observation, int] = {}
+        self.obs_assoc = ObservationAssociations()
+        self.schema_assoc_totals: dict[Observation, int] = {}
+        self.upsilon = 0  # Υ: executions of generalised schemas
+        self.omega = 0  # Ω: their correct predictions
+        self.step = 0
+        self.useful_chains: list[tuple[int, ...]] = []
+        self._by_key: dict[tuple[frozenset[Observation], AnyAction], int] = {}
+        self._index = SpecificIndex()
+
+    # -- basic access ----------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.schemas)
+
+    def get(self, schema_id: int) -> Schema:
+        return self.schemas[schema_id]
+
+    def specific(self) -> list[Schema]:
+        return [s for s in self.schemas if not s.generalised]
+
+    def generalised(self) -> list[Schema]:
+        return [s for s in self.schemas if s.generalised]
+
+    def attention_of(self, obs: Observation) -> int:
+        """N(o): how often ``obs`` was given attention (§3.4.1); starts at 1."""
+        return self.attention.get(obs, 1)
+
+    def find(self, pre: Iterable[Observation], action: AnyAction) -> Schema | None:
+        """The specific schema with exactly these pre-conditions and action, if any."""
+        i = self._by_key.get((frozenset(pre), action))
+        return None if i is None else self.schemas[i]
+
+    def add(self, schema: Schema) -> Schema:
+        """Add a schema (its id must be the next free one)."""
+        assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
+        self.schemas.append(schema)
+        if not schema.generalised:
+            self._by_key.setdefault((frozenset(schema.pre), schema.action), schema.id)
+        self._index.dirty = True
+        return schema
+
+    def new_schema(
+        self,
+        pre: Iterable[Observation],
+        action: AnyAction,
+        post: Iterable[Observation],
+        *,
+        kind: str = "specific",
+        parent: int | None = None,
+        conditions: Mapping[str, tuple[str, Scalar]] | None = None,
+    ) -> Schema:
+        return self.add(
+            Schema(
+                len(self.schemas),
+                pre,
+                action,
+                post,
+                ontology=self.ontology,
+                kind=kind,
+                parent=parent,
+                created_step=self.step,
+                conditions=conditions,
+            )
+        )
+
+    def touched(self) -> None:
+        """Tell the excitation index that schema contents changed."""
+        self._index.dirty = True
+
+    # -- excitation (§3.4) -----------------------------------------------------------------
+    def excite(
+        self,
+        world: WorldState | Iterable[Observation],
+        *,
+        actions: Collection[str] | None = None,
+        distance: DistanceFn = no_chains,
+        exclude: Collection[int] = (),
+    ) -> Excitation:
+        """Score every candidate instance against ``world`` (Alg. 1) and select the top one.
+
+        Args:
+            world: the current world state (all observations, words and self included).
+            actions: primitive action names available in this stage (None = all); target
+                actions count as available.
+            distance: chain distances for schemas whose pre-conditions do not hold now;
+                missing ones are unreachable (excitation 0). The planner fills this in.
+            exclude: schema ids not to consider.
+        """
+        wlist = list(world.sorted() if isinstance(world, WorldState) else world)
+        cond = frozenset(
+            o for o in wlist if not self.ontology.is_self(o) and self.ontology.is_condition(o)
+        )
+        cands: list[Candidate] = []
+        raw, applicable, execs = self._index.evaluate(self, wlist)
+        ids = self._index.schema_ids
+        names = self._index.action_names
+        allowed = np.ones(len(ids), dtype=bool)
+        if actions is not None:
+            allowed = np.array([n == "target" or n in actions for n in names], dtype=bool)
+        if exclude:
+            allowed &= ~np.isin(ids, np.fromiter(exclude, dtype=np.int64))
+        suppressed = self._suppressed_generalised(cond)
+        # schemas whose pre-conditions do not hold now: ask the planner how far they are
+        waiting = [int(i) for i in ids[allowed & ~applicable]]
+        dist = distance(self, cond, waiting) if waiting else {}
+        for r in np.flatnonzero(allowed):
+            sid = int(ids[r])
+            if applicable[r]:
+                d = 1
+            else:
+                d = dist.get(sid, 0)
+            e = float(raw[r] / (execs[r] * d)) if d > 0 else 0.0
+            cands.append(Candidate(sid, (), e, float(raw[r]), d))
+        for s in self.schemas:
+            if not s.generalised or s.id in exclude:
+                continue
+            if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
+                continue
+            for inst in s.instances(cond):
+                if inst.pre in suppressed.get(s.id, ()):
+                    continue  # a specific counter-example covers this context
+                e, bd = excite_direct(self, inst, wlist, 1)
+                cands.append(Candidate(s.id, inst.binding, e, bd.raw, 1))
+        cands.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
+        selected = cands[0] if cands and cands[0].excitation > 0 else None
+        return Excitation(cands, selected)
+
+    def _suppressed_generalised(self, cond: frozenset[Observation]) -> dict[int, set[frozenset]]:
+        # Specific schemas are preferred over generalised ones when both apply (§3.5): a
+        # counter-example created from a generalised schema's failure shadows that schema's
+        # instance in the same context.
+        out: dict[int, set[frozenset]] = {}
+        for s in self.schemas:
+            if s.kind == "counter_example" and s.parent is not None:
+                pre = frozenset(s.pre)
+                if pre <= cond:
+                    out.setdefault(s.parent, set()).add(pre)
+        return out
+
+    def instance_of(self, cand: Candidate) -> Instance:
+        return self.schemas[cand.schema_id].instantiate(dict(cand.binding))
+
+    def breakdown(self, cand: Candidate, world: WorldState | Iterable[Observation]) -> Breakdown:
+        """Per-world-observation contributions to a candidate's excitation (Fig. 5.31)."""
+        wlist = list(world.sorted() if isinstance(world, WorldState) else world)
+        return excite_direct(self, self.instance_of(cand), wlist, cand.distance)[1]
+
+    # -- learning (§3.5) -------------------------------------------------------------------
+    def learn(
+        self,
+        before: WorldState,
+        after: WorldState,
+        executed: Instance | None,
+        primitive: Action,
+    ) -> list[SchemaEvent]:
+        """Learn from one time step: ``executed`` (None for a never-tried action) ran as
+        ``primitive`` and the world went from ``before`` to ``after``.
+
+        Returns the events (creations, updates, generalisations, associations) for the log.
+        """
+        from pschema.agent.generalise import generalise
+
+        self.step += 1
+        events: list[SchemaEvent] = []
+        onto = self.ontology
+        b_cond = before.conditions(onto)
+        b_all = frozenset(o for o in before.observations if onto.is_condition(o))
+        a_all = frozenset(o for o in after.observations if onto.is_condition(o))
+
+        if executed is None:
+            # First execution of a primitive: its schema is learnt from a blank one (§5.1).
+            changed = not (a_all <= b_all)
+            s = self.find(b_cond, primitive)
+            if s is None:
+                s = self.new_schema(b_cond, primitive, a_all if changed else ())
+                events.append(SchemaEvent("created", s.id, {"schema": s.to_json()}))
+                events += self._generalise_events(generalise(self, s))
+            else:
+                s.record(a_all)
+                events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
+            s.executions += 1
+            executed = s.instantiate({})
+            self._attend(executed, before, after)
+            events += self._associate(s, before, after)
+            self.touched()
+            return events
+
+        s = executed.schema
+        s.executions += 1
+        predicted = frozenset(executed.post)
+        unexpected = a_all - (b_all | predicted)
+        correct = not unexpected and predicted <= a_all
+        if s.generalised:
+            self.upsilon += 1
+            if correct:
+                self.omega += 1
+        if correct:
+            s.successes += 1
+        same_context = executed.pre == b_cond
+        if not unexpected:
+            if same_context:
+                s.record(self._lift(a_all, executed))
+        elif same_context and not s.generalised:
+            s.record(a_all)
+            events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
+        elif s.generalised and self._fits_concrete_slots(executed, unexpected):
+            # e.g. the pointing schema's arrival place (§5.3.2, §5.7): an alternative
+            # outcome of a slot the generalisation left concrete.
+            s.record(self._lift(a_all, executed))
+            events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
+        else:
+            existing = self.find(b_cond, primitive)
+            if existing is not None:
+                existing.record(a_all)
+                events.append(SchemaEvent("updated", existing.id, {"schema": existing.to_json()}))
+            else:
+                kind = "counter_example" if s.generalised else "specific"
+                new = self.new_schema(
+                    b_cond, primitive, a_all, kind=kind, parent=s.id if s.generalised else None
+                )
+                events.append(SchemaEvent("created", new.id, {"schema": new.to_json()}))
+                events += self._generalise_events(generalise(self, new))
+        self._attend(executed, before, after)
+        events += self._associate(s, before, after)
+        self.touched()
+        return events
+
+    def _generalise_events(self, made: Sequence[Schema]) -> list[SchemaEvent]:
+        return [SchemaEvent("generalised", g.id, {"schema": g.to_json()}) for g in made]
+
+    def _lift(self, outcome: Iterable[Observation], inst: Instance) -> list[Observation]:
+        """Re-express a concrete outcome in a generalised schema's variables."""
+        if not inst.binding:
+            return list(outcome)
+        s = inst.schema
+        templates = s.predicted()
+        b = inst.binding_dict()
+        out = []
+        for o in outcome:
+            key = self.ontology.identity_key(o)
+            lifted = o
+            for t in templates:
+                if self.ontology.identity_key(t.bind(b)) == key:
+                    vals = dict(o.props)
+                    for k, v in t.props:
+                        if is_variable(v) and k in vals and vals[k] == b.get(v):
+                            vals[k] = v
+                    lifted = Observation(o.type, vals)
+                    break
+            out.append(lifted)
+        return out
+
+    def _fits_concrete_slots(self, inst: Instance, unexpected: frozenset[Observation]) -> bool:
+        b = inst.binding_dict()
+        bound_keys = {self.ontology.identity_key(t.bind(b)): t for t in inst.schema.predicted()}
+        for o in unexpected:
+            t = bound_keys.get(self.ontology.identity_key(o))
+            if t is None or t.type != o.type:
+                return False
+            tb = t.bind(b)
+            for k, v in o.props:
+                tv = tb.properties.get(k)
+                if tv != v and is_variable(t.properties.get(k)):
+                    return False  # differs where the generalisation claimed a relation
+        return True
+
+    def _attend(self, inst: Instance, before: WorldState, after: WorldState) -> None:
+        # §3.4.1: attention when perceived *and* referenced by the executing schema.
+        referenced = set(inst.pre) | set(inst.post) | set(inst.schema.associations)
+        if isinstance(inst.action, TargetAction):
+            referenced |= set(inst.action.target)
+        for o in before.observations | after.observations:
+            if o in referenced:
+                self.attention[o] = self.attention_of(o) + 1
+
+    def _associate(self, s: Schema, before: WorldState, after: WorldState) -> list[SchemaEvent]:
+        onto = self.ontology
+        words = {o for o in before.observations | after.observations if onto.is_associative(o)}
+        if not words:
+            return []
+        events = []
+        for w in sorted(words, key=Observation.sort_key):
+            s.associations[w] = s.associations.get(w, 0) + 1
+            self.schema_assoc_totals[w] = self.schema_assoc_totals.get(w, 0) + 1
+            events.append(
+                SchemaEvent("association", s.id, {"with": w.to_json(), "count": s.associations[w]})
+            )
+        others = after.conditions(onto) | before.conditions(onto)
+        for pattern, word in self.obs_assoc.observe(words, others):
+            events.append(
+                SchemaEvent(
+                    "association", None,
+                    {"generalised": pattern.to_json(), "with": word.to_json()},
+                )
+            )
+        return events
+
+    def hear(self, world: WorldState) -> list[SchemaEvent]:
+        """Count word/observation co-occurrences without an action (Exp. 10 is hand-fed)."""
+        onto = self.ontology
+        words = {o for o in world.observations if onto.is_associative(o)}
+        made = self.obs_assoc.observe(words, world.conditions(onto))
+        return [
+            SchemaEvent("association", None, {"generalised": p.to_json(), "with": w.to_json()})
+            for p, w in made
+        ]
+
+    # -- thresholds (§3.6 eq. 3.1, 3.2) ----------------------------------------------------
+    def evidence_threshold(self) -> float:
+        if self.omega == 0:
+            return 1 + self.upsilon
+        return 1 + self.upsilon / self.omega
+
+    def satisfaction_threshold(self) -> float:
+        if self.upsilon == 0:
+            return 0.5
+        return 1 - self.omega / (2 * self.upsilon)
+
+    # -- summaries -------------------------------------------------------------------------
+    def counts(self) -> dict[str, int]:
+        gen = sum(1 for s in self.schemas if s.generalised)
+        return {"schemas": len(self.schemas) - gen, "generalised": gen}
