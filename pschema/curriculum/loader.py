@@ -152,7 +152,11 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
         dirs = [ablation_dir]
     else:
         here = curriculum.parent
-        dirs = [here / "ablations", here.parent / "ablations", REPO_ROOT / "curricula" / "ablations"]
+        dirs = [
+            here / "ablations",
+            here.parent / "ablations",
+            REPO_ROOT / "curricula" / "ablations",
+        ]
     seen: list[str] = []
     for d in dirs:
         for ext in (".yaml", ".yml"):

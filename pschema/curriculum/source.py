@@ -121,7 +121,9 @@ def _build(node: Any, name: str, path: Path_) -> Node:
                 raise fail(ksrc, path, f"a mapping key must be a word, not {knode.value!r}")
             if key in out.value:
                 first = out.key_src[key]
-                raise fail(ksrc, (*path, key), f"duplicate key {key!r} (first at line {first.line})")
+                raise fail(
+                    ksrc, (*path, key), f"duplicate key {key!r} (first at line {first.line})"
+                )
             out.key_src[key] = ksrc
             out.value[key] = _build(vnode, name, (*path, key))
         return out
@@ -162,7 +164,8 @@ def locate(root: Node, loc: tuple[Any, ...]) -> tuple[Node | None, Src, Path_]:
     skipped. Returns the node reached (``None`` if the last element is absent), the source
     to report (the key's for an absent key) and the data path followed.
     """
-    node, src, path = root, root.src, ()
+    node, src = root, root.src
+    path: Path_ = ()
     key_src: Src | None = None
     for i, elem in enumerate(loc):
         if node.is_map and elem in node.value:
@@ -182,9 +185,7 @@ def locate(root: Node, loc: tuple[Any, ...]) -> tuple[Node | None, Src, Path_]:
 def copy_tree(node: Node) -> Node:
     """A deep copy (merges never alias the trees they read)."""
     if node.is_map:
-        return Node(
-            {k: copy_tree(v) for k, v in node.value.items()}, node.src, dict(node.key_src)
-        )
+        return Node({k: copy_tree(v) for k, v in node.value.items()}, node.src, dict(node.key_src))
     if node.is_list:
         return Node([copy_tree(v) for v in node.value], node.src)
     return Node(node.value, node.src, raw=node.raw)

@@ -1,0 +1,3 @@
+# an ablation with a typo'd key
+agent:
+  generalisaton: false

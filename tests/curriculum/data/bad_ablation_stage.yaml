@@ -1,0 +1,3 @@
+stages:
+  "learning to tuch":
+    end: {max_steps: 5}

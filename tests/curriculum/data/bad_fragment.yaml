@@ -1,0 +1,4 @@
+name: broken fragment
+mode: play
+end:
+  max_steps: many

@@ -1,0 +1,6 @@
+id: bad_mode
+robot:
+  scene: icub
+stages:
+  - name: one
+    mode: plya

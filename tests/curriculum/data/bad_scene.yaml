@@ -1,0 +1,5 @@
+id: bad_scene
+robot:
+  scene: icubb
+stages:
+  - name: one

@@ -1,0 +1,5 @@
+id: bad_syntax
+robot:
+  scene: icub
+  objects: [blue, red
+stages: []

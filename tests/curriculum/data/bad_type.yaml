@@ -1,0 +1,6 @@
+id: bad_type
+seed: zero
+robot:
+  scene: icub
+stages:
+  - name: one

@@ -1,0 +1,7 @@
+id: bad_word
+robot:
+  scene: icub
+stages:
+  - name: one
+    constraints:
+      words: [yes, no]
