@@ -364,7 +364,7 @@ def _translate(exc: ValidationError, root: Node) -> CurriculumError:
                 src = node.key_src[key]
             path = (*path, key)
         else:
-            node, src, path = locate(root, loc)
+            node, src, path = locate(root, loc, missing=err["type"] == "missing")
         message = _message(err, node)
         order = (0 if src.file == root.src.file else 1, src.file, src.line, src.col, n)
         found.append((order, src, path, message))
@@ -382,6 +382,10 @@ def _message(err: Any, node: Node | None) -> str:
         return f"missing required key {err['loc'][-1]!r}"
     if kind == "yaml_bool" and node is not None and node.raw:
         return yaml_bool_message(node.raw)
+    if kind == "literal_error" and err.get("input") is not True:
+        return "expected true (leave the key out instead)"
+    if kind in ("model_type", "dict_type"):
+        return "expected a mapping"
     msg = str(err["msg"])
     if kind.startswith("value_error"):
         msg = msg.removeprefix("Value error, ")

@@ -157,12 +157,14 @@ def to_plain(node: Node) -> Any:
     return node.value
 
 
-def locate(root: Node, loc: tuple[Any, ...]) -> tuple[Node | None, Src, Path_]:
+def locate(
+    root: Node, loc: tuple[Any, ...], *, missing: bool = False
+) -> tuple[Node | None, Src, Path_]:
     """Follow a pydantic ``loc`` through the tree.
 
     Elements that are not keys of the data (union tags such as ``weighted-location``) are
-    skipped. Returns the node reached (``None`` if the last element is absent), the source
-    to report (the key's for an absent key) and the data path followed.
+    skipped. Returns the node reached (``None`` for a ``missing`` last element), the source
+    to report (for a missing key, the source of its mapping's key) and the data path followed.
     """
     node, src = root, root.src
     path: Path_ = ()
@@ -176,7 +178,7 @@ def locate(root: Node, loc: tuple[Any, ...]) -> tuple[Node | None, Src, Path_]:
             key_src = None
             node = node.value[elem]
             src, path = node.src, (*path, elem)
-        elif i == len(loc) - 1 and node.is_map and isinstance(elem, str):
+        elif missing and i == len(loc) - 1 and node.is_map and isinstance(elem, str):
             # An absent key (a missing required field): point at the mapping's own key.
             return None, key_src or src, (*path, elem)
     return node, src, path

@@ -328,3 +328,39 @@ def test_thesis_results_are_shipped() -> None:
     assert tables["table_5_4"]["rows"][-1]["stage"] == "stacking objects"
     assert tables["table_5_3"]["rows"][0]["schemas"] == 111
     assert (REPO / "pschema" / "data" / "thesis_results.yaml").is_file()
+
+
+RULE_BASE = "id: x\nrobot: {scene: icub, objects: [blue]}\nstages:\n  - name: a\n    caregiver:\n"
+
+
+@pytest.mark.parametrize(
+    ("rule", "expected"),
+    [
+        (
+            "      - when: {every: 2, step: 3}\n        do: {remove: {object: blue}}\n",
+            "c.yaml:6:15: stages.0.caregiver.0.when: a trigger needs exactly one key, got 2",
+        ),
+        (
+            "      - when: {every: 2}\n        do: {move: {object: blue, at: {weightd: {a: 1}}}}\n",
+            "c.yaml:7:40: stages.0.caregiver.0.do.move.at.weightd: unknown key 'weightd'; "
+            "did you mean 'weighted'?",
+        ),
+        (
+            "      - when: {every: 2}\n        do: {move: {object: blue, timing: durin}}\n",
+            "c.yaml:7:43: stages.0.caregiver.0.do.move.timing: unknown timing 'durin'; "
+            "did you mean 'during'?",
+        ),
+        (
+            "      - when: {robot_touches: red}\n        do: {remove: {object: blue}}\n",
+            "c.yaml:6:32: stages.0.caregiver.0.when.robot_touches: unknown object 'red'",
+        ),
+    ],
+)
+def test_rule_errors_point_at_the_offending_node(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, rule: str, expected: str
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("c.yaml").write_text(RULE_BASE + rule)
+    with pytest.raises(CurriculumError) as info:
+        load_curriculum(Path("c.yaml"))
+    assert str(info.value).startswith(expected)
