@@ -352,7 +352,7 @@ RULE_BASE = "id: x\nrobot: {scene: icub, objects: [blue]}\nstages:\n  - name: a\
         ),
         (
             "      - when: {robot_touches: red}\n        do: {remove: {object: blue}}\n",
-            "c.yaml:6:32: stages.0.caregiver.0.when.robot_touches: unknown object 'red'",
+            "c.yaml:6:31: stages.0.caregiver.0.when.robot_touches: unknown object 'red'",
         ),
     ],
 )
