@@ -103,7 +103,7 @@ def excite_direct(
         bd.schema_assoc += c_sa
     if distance <= 0:
         return 0.0, bd
-    return bd.raw / (max(1, s.executions) * distance), bd
+    return bd.raw / (max(1, s.executions_of(inst.binding)) * distance), bd
 
 
 class _WorldWeights:
@@ -240,13 +240,16 @@ class SpecificIndex:
         return raw, applicable, self.executions
 
 
-DistanceFn = Callable[["SchemaMemory", frozenset[Observation], Sequence[int]], Mapping[int, int]]
+#: (memory, current condition state) -> {(schema id, binding): chain distance >= 2}
+DistanceFn = Callable[
+    ["SchemaMemory", frozenset[Observation]], Mapping[tuple[int, tuple[tuple[str, object], ...]], int]
+]
 
 
 def no_chains(
-    memory: SchemaMemory, state: frozenset[Observation], schema_ids: Sequence[int]
-) -> Mapping[int, int]:
-    """The distance interface before the planner fills it in: nothing is reachable by chain."""
+    memory: SchemaMemory, state: frozenset[Observation]
+) -> Mapping[tuple[int, tuple[tuple[str, object], ...]], int]:
+    """The distance interface without a planner: nothing is reachable by chain (d = 0)."""
     return {}
 
 

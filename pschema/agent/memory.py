@@ -182,19 +182,16 @@ class SchemaMemory:
         if exclude:
             allowed &= ~np.isin(ids, np.fromiter(exclude, dtype=np.int64))
         suppressed = self._suppressed_generalised(cond)
-        # schemas whose pre-conditions do not hold now: ask the planner how far they are
-        waiting = [int(i) for i in ids[allowed & ~applicable]]
-        dist = distance(self, cond, waiting) if waiting else {}
+        # instances whose pre-conditions do not hold now: the planner says how far they are
+        dist = distance(self, frozenset(o for o in wlist if self.ontology.is_condition(o)))
         for r in np.flatnonzero(allowed):
             sid = int(ids[r])
-            if applicable[r]:
-                d = 1
-            else:
-                d = dist.get(sid, 0)
+            d = 1 if applicable[r] else dist.get((sid, ()), 0)
             e = float(raw[r] / (execs[r] * d)) if d > 0 else 0.0
             cands.append(Candidate(sid, (), e, float(raw[r]), d))
+        excluded = set(exclude)
         for s in self.schemas:
-            if not s.generalised or s.id in exclude:
+            if not s.generalised or s.id in excluded:
                 continue
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
@@ -203,6 +200,15 @@ class SchemaMemory:
                     continue  # a specific counter-example covers this context
                 e, bd = excite_direct(self, inst, wlist, 1)
                 cands.append(Candidate(s.id, inst.binding, e, bd.raw, 1))
+        for (sid, binding), d in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
+            s = self.schemas[sid]
+            if not s.generalised or sid in excluded:
+                continue
+            if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
+                continue
+            inst = s.instantiate(dict(binding))
+            e, bd = excite_direct(self, inst, wlist, d)
+            cands.append(Candidate(sid, binding, e, bd.raw, d))
         cands.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
         selected = cands[0] if cands and cands[0].excitation > 0 else None
         return Excitation(cands, selected)
@@ -260,7 +266,7 @@ class SchemaMemory:
             else:
                 s.record(a_all)
                 events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
-            s.executions += 1
+            s.count_execution()
             executed = s.instantiate({})
             self._attend(executed, before, after)
             events += self._associate(s, before, after)
@@ -268,7 +274,7 @@ class SchemaMemory:
             return events
 
         s = executed.schema
-        s.executions += 1
+        s.count_execution(executed.binding)
         predicted = frozenset(executed.post)
         unexpected = a_all - (b_all | predicted)
         correct = not unexpected and predicted <= a_all

@@ -92,6 +92,7 @@ class Schema:
         "parent",
         "created_step",
         "conditions",
+        "instance_executions",
         "_variables",
         "_ontology",
     )
@@ -122,6 +123,9 @@ class Schema:
         self.parent = parent  # generalised: the schema it was lifted from; counter: the failed one
         self.created_step = created_step
         self.conditions: dict[str, tuple[str, Scalar]] = dict(conditions or {})
+        # §3.6: an instantiated generalised schema is "treated as a normal schema", so its
+        # executions are also counted per binding; excitation divides by those.
+        self.instance_executions: dict[tuple[tuple[str, Scalar], ...], int] = {}
         post = list(post)
         if post:
             self.record(post)
@@ -192,7 +196,7 @@ class Schema:
         """
         before = self.predicted() if self.slots else ()
         self.trials += 1
-        for o in outcome:
+        for o in sorted(outcome, key=Observation.sort_key):
             key = self.slot_key(o)
             slot = self.slots.get(key)
             if slot is None:
@@ -221,6 +225,17 @@ class Schema:
         if self.conditions:
             out = [b for b in out if self._conditions_hold(b)]
         return out
+
+    def executions_of(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> int:
+        """Executions of this schema (a generalised one: of this instantiation)."""
+        if self._variables:
+            return self.instance_executions.get(binding, 0)
+        return self.executions
+
+    def count_execution(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> None:
+        self.executions += 1
+        if self._variables:
+            self.instance_executions[binding] = self.instance_executions.get(binding, 0) + 1
 
     def _conditions_hold(self, binding: Binding) -> bool:
         # §6.2.2 conditional parameters, e.g. {"$j": (">", 20)}
@@ -272,6 +287,9 @@ class Schema:
                 {"obs": o.to_json(), "count": n} for o, n in self.associations.items()
             ],
             "conditions": {k: [op, v] for k, (op, v) in sorted(self.conditions.items())},
+            "instance_executions": [
+                {"binding": dict(b), "count": n} for b, n in self.instance_executions.items()
+            ],
         }
 
     @classmethod
@@ -295,6 +313,9 @@ class Schema:
         s.successes = int(data.get("successes", 0))
         for entry in data.get("associations", []):
             s.associations[Observation.from_json(entry["obs"])] = int(entry["count"])
+        for entry in data.get("instance_executions", []):
+            key = tuple(sorted(entry["binding"].items()))
+            s.instance_executions[key] = int(entry["count"])
         s._variables = s._collect_variables()
         s._check_variables()
         return s

@@ -1,0 +1,280 @@
+"""Schema chaining and planning (§3.3): Dijkstra over predicted world states.
+
+A vertex is a predicted world state; an edge is an applicable schema instance, whose
+successor state replaces the observations of the same identity with the instance's predicted
+post-conditions (DESIGN.md §4). The cost of an edge is one step plus ``-log p`` of the
+*relevant* predicted observations only — those the goal asks for (§3.2.2) — so an unreliable
+side effect (the pointing schema's arrival place) does not make a plan look worse than it is.
+
+Search is bounded (depth and expansions) and restricted to schemas *relevant* to the goal,
+found by regression from the goal through post- to pre-conditions. Target actions are single
+edges while planning and are resolved by a sub-plan, with their parent schema excluded
+(Fig. 3.12), when executed. The same machinery gives excitation its chain distances (Alg. 1).
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from pschema.agent.matching import bind_all
+from pschema.agent.observation import Observation, is_variable
+
+if TYPE_CHECKING:
+    from pschema.agent.memory import SchemaMemory
+    from pschema.agent.schema import Instance, Schema
+
+State = frozenset[Observation]
+BindingKey = tuple[tuple[str, Any], ...]
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    """One step of a plan: the schema, its binding in the *predicted* state, the prediction."""
+
+    schema_id: int
+    binding: BindingKey
+    predicted_state: State
+
+    def to_json(self) -> dict[str, Any]:
+        return {"schema": self.schema_id, "binding": dict(self.binding)}
+
+
+@dataclass
+class Plan:
+    """A chain of schemas from a state to a goal, or the reason there is none."""
+
+    steps: list[PlanStep] = field(default_factory=list)
+    cost: float = 0.0
+    found: bool = True
+    reason: str = ""
+    expansions: int = 0
+    bound_hit: str | None = None
+
+    def __bool__(self) -> bool:
+        return self.found
+
+    @property
+    def schema_ids(self) -> tuple[int, ...]:
+        return tuple(s.schema_id for s in self.steps)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "found": self.found,
+            "reason": self.reason,
+            "cost": self.cost,
+            "expansions": self.expansions,
+            "bound_hit": self.bound_hit,
+            "steps": [s.to_json() for s in self.steps],
+        }
+
+
+def unify(a: Observation, b: Observation) -> bool:
+    """Could ``a`` and ``b`` describe the same observation (variables match anything)?"""
+    if a.type != b.type or len(a.props) != len(b.props):
+        return False
+    for (ka, va), (kb, vb) in zip(a.props, b.props, strict=True):
+        if ka != kb:
+            return False
+        if is_variable(va) or is_variable(vb):
+            continue
+        if va != vb:
+            return False
+    return True
+
+
+def apply_prediction(memory: SchemaMemory, state: State, post: Iterable[Observation]) -> State:
+    """The predicted successor: post-conditions replace observations of the same identity."""
+    onto = memory.ontology
+    post = list(post)
+    keys = {onto.identity_key(p) for p in post}
+    kept = [o for o in state if onto.identity_key(o) not in keys]
+    return frozenset(kept + post)
+
+
+class Planner:
+    """Bounded Dijkstra over predicted states (§3.3)."""
+
+    def __init__(
+        self,
+        memory: SchemaMemory,
+        *,
+        max_depth: int = 4,
+        max_expansions: int = 2000,
+        step_cost: float = 1.0,
+    ) -> None:
+        self.memory = memory
+        self.max_depth = max_depth
+        self.max_expansions = max_expansions
+        self.step_cost = step_cost
+
+    # -- relevance -------------------------------------------------------------------------
+    def relevant(self, goal: Sequence[Observation], exclude: Collection[int] = ()) -> list[Schema]:
+        """Schemas that can contribute to ``goal`` within ``max_depth`` steps (regression)."""
+        wanted: list[Observation] = list(goal)
+        chosen: dict[int, Schema] = {}
+        frontier = list(goal)
+        for _ in range(self.max_depth):
+            new_wanted: list[Observation] = []
+            for s in self.memory.schemas:
+                if s.id in chosen or s.id in exclude or not s.slots:
+                    continue
+                post = s.predicted()
+                if any(unify(p, w) for p in post for w in frontier):
+                    chosen[s.id] = s
+                    new_wanted.extend(s.pre)
+            if not new_wanted:
+                break
+            frontier = [w for w in new_wanted if w not in wanted]
+            wanted.extend(frontier)
+            if not frontier:
+                break
+        return sorted(chosen.values(), key=lambda s: s.id)
+
+    def _edges(
+        self, state: State, schemas: Sequence[Schema], suppressed: Mapping[int, set[State]]
+    ) -> list[Instance]:
+        out: list[Instance] = []
+        for s in schemas:
+            for inst in s.instances(state):
+                if s.generalised and inst.pre in suppressed.get(s.id, ()):
+                    continue
+                out.append(inst)
+        return out
+
+    # -- planning --------------------------------------------------------------------------
+    def plan(
+        self,
+        state: Iterable[Observation],
+        goal: Iterable[Observation],
+        *,
+        exclude: Collection[int] = (),
+    ) -> Plan:
+        """A cheapest chain from ``state`` to a state containing every ``goal`` observation."""
+        memory = self.memory
+        onto = memory.ontology
+        start: State = frozenset(o for o in state if onto.is_condition(o))
+        goal = [g for g in goal]
+        if not goal:
+            return Plan(found=False, reason="empty goal")
+        if all(self._holds(g, start) for g in goal):
+            return Plan(steps=[], cost=0.0, reason="goal already holds")
+        known = {o.type for s in memory.schemas for o in s.predicted()}
+        unknown = sorted({g.type for g in goal} - known)
+        if unknown:
+            return Plan(
+                found=False,
+                reason=f"no schema predicts observations of type {', '.join(unknown)}",
+            )
+        schemas = self.relevant(goal, exclude)
+        if not schemas:
+            return Plan(found=False, reason="no schema leads towards the goal")
+        suppressed = _suppressed(memory)
+        counter = itertools.count()
+        heap: list[tuple[float, int, int, State, list[PlanStep]]] = [
+            (0.0, next(counter), 0, start, [])
+        ]
+        best: dict[State, float] = {start: 0.0}
+        expansions = 0
+        bound_hit: str | None = None
+        while heap:
+            cost, _, depth, st, path = heapq.heappop(heap)
+            if cost > best.get(st, math.inf):
+                continue
+            if path and all(self._holds(g, st) for g in goal):
+                return Plan(steps=path, cost=cost, expansions=expansions)
+            if depth >= self.max_depth:
+                bound_hit = f"max_depth={self.max_depth}"
+                continue
+            if expansions >= self.max_expansions:
+                bound_hit = f"max_expansions={self.max_expansions}"
+                break
+            expansions += 1
+            for inst in self._edges(st, schemas, suppressed):
+                nxt = apply_prediction(memory, st, inst.post)
+                if nxt == st:
+                    continue
+                c = cost + self.step_cost + self._risk(inst, goal)
+                if c < best.get(nxt, math.inf):
+                    best[nxt] = c
+                    step = PlanStep(inst.schema.id, inst.binding, nxt)
+                    heapq.heappush(heap, (c, next(counter), depth + 1, nxt, path + [step]))
+        reason = "no chain of known schemas reaches the goal"
+        if bound_hit:
+            reason += f" within the search bounds ({bound_hit} reached)"
+        return Plan(found=False, reason=reason, expansions=expansions, bound_hit=bound_hit)
+
+    @staticmethod
+    def _holds(goal: Observation, state: State) -> bool:
+        if goal.generalised:
+            return any(bind_all([goal], state))
+        return goal in state
+
+    @staticmethod
+    def _risk(inst: Instance, goal: Sequence[Observation]) -> float:
+        # §3.2.2: only the predicted observations the goal needs weigh on the edge.
+        risk = 0.0
+        for p in inst.post:
+            if any(unify(p, g) for g in goal):
+                prob = inst.probability(p)
+                risk += -math.log(prob) if prob > 0 else 50.0
+        return risk
+
+    # -- chain distances for excitation (Alg. 1) -------------------------------------------
+    def distances(
+        self, state: Iterable[Observation], *, exclude: Collection[int] = ()
+    ) -> dict[tuple[int, BindingKey], int]:
+        """Chain distance of every instance reachable from ``state`` but not applicable now.
+
+        One bounded forward expansion per decision step (not one search per schema): the
+        distance of an instance first applicable in a state ``k`` steps away is ``k + 1``.
+        Only edges that add an observation some schema still needs are expanded.
+        """
+        memory = self.memory
+        onto = memory.ontology
+        start: State = frozenset(o for o in state if onto.is_condition(o))
+        suppressed = _suppressed(memory)
+        schemas = [s for s in memory.schemas if s.id not in exclude]
+        needed = [o for s in schemas for o in s.pre if not (not o.generalised and o in start)]
+        if not needed:
+            return {}
+        applicable_now = {i.key for i in self._edges(start, schemas, suppressed)}
+        out: dict[tuple[int, BindingKey], int] = {}
+        frontier = [start]
+        seen = {start}
+        expansions = 0
+        for depth in range(1, self.max_depth):
+            nxt_frontier = []
+            for st in frontier:
+                if expansions >= self.max_expansions:
+                    break
+                expansions += 1
+                for inst in self._edges(st, schemas, suppressed):
+                    adds = [p for p in inst.post if p not in st]
+                    if not adds or not any(unify(p, n) for p in adds for n in needed):
+                        continue
+                    nxt = apply_prediction(memory, st, inst.post)
+                    if nxt in seen:
+                        continue
+                    seen.add(nxt)
+                    nxt_frontier.append(nxt)
+                    for inst2 in self._edges(nxt, schemas, suppressed):
+                        k = inst2.key
+                        if k not in applicable_now and k not in out:
+                            out[k] = depth + 1
+            frontier = nxt_frontier
+            if not frontier:
+                break
+        return out
+
+
+def _suppressed(memory: SchemaMemory) -> dict[int, set[State]]:
+    out: dict[int, set[State]] = {}
+    for s in memory.schemas:
+        if s.kind == "counter_example" and s.parent is not None:
+            out.setdefault(s.parent, set()).add(frozenset(s.pre))
+    return out
