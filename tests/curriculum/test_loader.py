@@ -364,3 +364,16 @@ def test_rule_errors_point_at_the_offending_node(
     with pytest.raises(CurriculumError) as info:
         load_curriculum(Path("c.yaml"))
     assert str(info.value).startswith(expected)
+
+
+def test_the_documented_example_is_valid(tmp_path: Path) -> None:
+    doc = (REPO / "docs" / "CURRICULUM.md").read_text()
+    example = doc.split("## A small annotated example", 1)[1].split("```yaml\n", 1)[1]
+    (tmp_path / "stages").mkdir()
+    (tmp_path / "stages" / "initial_learning.yaml").write_text(
+        (REPO / "curricula" / "stages" / "initial_learning.yaml").read_text()
+    )
+    (tmp_path / "example.yaml").write_text(example.split("```", 1)[0])
+    cur = load_curriculum(tmp_path / "example.yaml", known_scenes=SCENES)
+    assert [s.name for s in cur.stages] == ["initial learning", "learning to touch"]
+    assert cur.stages[0].end.max_steps == 300
