@@ -42,7 +42,7 @@ def _register() -> None:
     """Attach the command modules (imported lazily so ``--help`` stays fast)."""
     from importlib import import_module
 
-    for mod in ("inspect",):
+    for mod in ("validate", "run", "replay", "compare", "inspect"):
         try:
             m = import_module(f"pschema.cli.{mod}")
         except ModuleNotFoundError as exc:  # a command module not written yet
@@ -67,15 +67,25 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except SystemExit:
         raise
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except typer.Abort:
+        print("Error: interrupted", file=sys.stderr)
+        sys.exit(130)
     except Exception as exc:  # click usage errors arrive here in non-standalone mode
-        import click
-
-        if isinstance(exc, click.exceptions.Exit):
-            sys.exit(exc.exit_code)
-        if isinstance(exc, click.ClickException):
-            exc.show()
+        if _is_click_exception(exc):
+            exc.show()  # type: ignore[attr-defined]
             sys.exit(2)
-        if isinstance(exc, click.exceptions.Abort):
-            print("Error: interrupted", file=sys.stderr)
-            sys.exit(130)
         raise
+
+
+def _is_click_exception(exc: BaseException) -> bool:
+    """typer may vendor click (``typer._click``) or use the real one."""
+    for modname in ("click.exceptions", "typer._click.exceptions"):
+        try:
+            mod = __import__(modname, fromlist=["ClickException"])
+        except ImportError:
+            continue
+        if isinstance(exc, mod.ClickException):
+            return True
+    return False
