@@ -101,7 +101,12 @@ class Agent:
         if _depth > self.max_depth:
             return Resolution([])
         plan = self.planner.plan(world, inst.action.target, exclude={inst.schema.id})
-        if not plan or not plan.steps:
+        if plan and not plan.steps:
+            # The target already holds (e.g. the hand is already there): still act, with the
+            # simplest schema that achieves it from here.
+            direct = self._direct(world, inst.action.target, exclude={inst.schema.id})
+            return Resolution([direct] if direct is not None else [], plan)
+        if not plan:
             return Resolution([], plan)
         steps: list[Instance] = []
         for st in plan.steps:
@@ -114,6 +119,23 @@ class Agent:
             else:
                 steps.append(sub)
         return Resolution(steps, plan)
+
+    def _direct(
+        self, world: WorldState, target: Sequence[Observation], exclude: Collection[int]
+    ) -> Instance | None:
+        state = frozenset(o for o in world.observations if self.memory.ontology.is_condition(o))
+        best: tuple[tuple[float, int, int], Instance] | None = None
+        for s in self.planner.relevant(target, exclude):
+            if isinstance(s.action, TargetAction):
+                continue
+            for i in s.instances(state):
+                if not set(target) <= set(i.post):
+                    continue
+                p = min((i.probability(t) for t in target), default=1.0)
+                key = (-p, len(s.pre), s.id)
+                if best is None or key < best[0]:
+                    best = (key, i)
+        return None if best is None else best[1]
 
     # -- goals (§3.3, §5.6–5.8) ------------------------------------------------------------
     def plan(self, world: WorldState | Iterable[Observation], goal: Iterable[Observation]) -> Plan:

@@ -30,15 +30,20 @@ if TYPE_CHECKING:
     from pschema.agent.schema import Instance, Schema
 
 
-def similarity(o1: Observation, o2: Observation) -> int:
+def similarity(
+    o1: Observation, o2: Observation, symbolic: frozenset[str] = frozenset({"word"})
+) -> int:
     """Shared elements of two observations: the type itself plus equal-valued properties.
 
     Observations of different types share nothing (0). Counting the type lets a
     property-less observation (the Adept's ``touch``) or a touch of a different thing (touching
-    the hand vs an object, Fig. 5.12) still excite — eq. 1 counts ``|Υ_i ∩ Ψ_j|``.
+    the hand vs an object, Fig. 5.12) still excite — eq. 1 counts ``|Υ_i ∩ Ψ_j|``. For
+    *symbolic* types (words) the type is not counted: two different words share nothing.
     """
     if o1.type != o2.type:
         return 0
+    if o1.type in symbolic:
+        return 1 if o1 == o2 else 0
     if len(o2.props) < len(o1.props):
         o1, o2 = o2, o1
     p2 = o2.properties
@@ -82,6 +87,7 @@ def excite_direct(
     omega = memory.config.association_weight
     bd = Breakdown()
     word_totals = memory.schema_assoc_totals
+    sym = memory.ontology.associative_types
     schema_assoc = [
         (a, n / word_totals[a]) for a, n in s.associations.items() if word_totals.get(a)
     ]
@@ -90,11 +96,11 @@ def excite_direct(
         nw = memory.attention_of(w)
         c_post = c_oa = c_sa = 0.0
         for p, assoc in zip(inst.post, post_assoc, strict=True):
-            c_post += similarity(w, p) / nw
+            c_post += similarity(w, p, sym) / nw
             for a, ratio in assoc:
-                c_oa += omega * similarity(w, a) * ratio / nw
+                c_oa += omega * similarity(w, a, sym) * ratio / nw
         for a, ratio in schema_assoc:
-            c_sa += omega * similarity(w, a) * ratio / nw
+            c_sa += omega * similarity(w, a, sym) * ratio / nw
         total = c_post + c_oa + c_sa
         if total:
             bd.by_world[w] = total
@@ -112,8 +118,13 @@ class _WorldWeights:
     def __init__(self, memory: SchemaMemory, world: Sequence[Observation]) -> None:
         self.type_w: dict[str, float] = {}
         self.prop_w: dict[tuple[str, str, object], float] = {}
+        self.sym_w: dict[Observation, float] = {}
+        self.symbolic = memory.ontology.associative_types
         for w in world:
             inv = 1.0 / memory.attention_of(w)
+            if w.type in self.symbolic:
+                self.sym_w[w] = self.sym_w.get(w, 0.0) + inv
+                continue
             self.type_w[w.type] = self.type_w.get(w.type, 0.0) + inv
             for k, v in w.props:
                 key = (w.type, k, (type(v), v))
@@ -121,6 +132,8 @@ class _WorldWeights:
 
     def sim_sum(self, o: Observation) -> float:
         """Σ_w sim(w, o) / N(w) over the world state."""
+        if o.type in self.symbolic:
+            return self.sym_w.get(o, 0.0)
         tw = self.type_w.get(o.type)
         if tw is None:
             return 0.0
@@ -213,7 +226,7 @@ class SpecificIndex:
         has_oa = bool(oa.seen) and any(w in oa.seen for w in world)
         v = np.zeros(len(self.obs))
         for i, o in enumerate(self.obs):
-            if o.type in world_types:
+            if o.type in world_types or o.type in ww.symbolic:
                 v[i] = ww.sim_sum(o)
             if has_oa:
                 extra = 0.0

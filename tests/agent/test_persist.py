@@ -1,0 +1,152 @@
+"""Persistence, determinism, binding properties and bad input (issue: schema memory)."""
+
+import json
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pschema.agent import Action, Observation, WorldState
+from pschema.agent.matching import bind_all
+from pschema.agent.memory import SchemaMemory
+from pschema.agent.persist import (
+    FORMAT,
+    load_memory,
+    memory_from_json,
+    memory_to_json,
+    save_memory,
+)
+from pschema.agent.schema import Schema
+from pschema.errors import MemoryFileError, ObservationError, PschemaError, SchemaError
+
+from .test_language import _teach_sentences, developed_icub
+from .toyworld import ToyAdept, new_agent, play_step
+
+
+def _developed():
+    agent, here, touch_g, grasp_g = developed_icub()
+    _teach_sentences(agent.memory, touch_g, grasp_g, here)
+    return agent.memory
+
+
+def test_save_load_round_trips_exactly(tmp_path: Path):
+    m = _developed()
+    p = tmp_path / "memory.json"
+    save_memory(m, p)
+    m2 = load_memory(p)
+    assert memory_to_json(m2) == memory_to_json(m)
+    # and the loaded memory behaves the same
+    w = WorldState(list(m.schemas[-1].pre))
+    a = [(c.schema_id, c.binding, c.excitation) for c in m.excite(w).candidates]
+    b = [(c.schema_id, c.binding, c.excitation) for c in m2.excite(w).candidates]
+    assert a == b
+
+
+def test_same_experience_gives_identical_memories():
+    def run() -> dict:
+        toy = ToyAdept(fields=[4, 9, 12, 30, 87], far={87}, fetch_to=[9])
+        agent = new_agent()
+        for _ in range(5):
+            play_step(agent, toy)
+        for oid, f in [(1, 4), (2, 12), (3, 87), (1, 30)]:
+            toy.objects = {oid: f}
+            for _ in range(3):
+                play_step(agent, toy)
+        return memory_to_json(agent.memory)
+
+    assert json.dumps(run(), sort_keys=True) == json.dumps(run(), sort_keys=True)
+
+
+def test_corrupt_memory_file_names_file_and_position(tmp_path: Path):
+    p = tmp_path / "bad.json"
+    p.write_text('{"format": "pschema.memory", "version": 1,\n "schemas": [')
+    with pytest.raises(MemoryFileError, match=r"bad\.json:2:\d+: invalid JSON"):
+        load_memory(p)
+
+
+def test_newer_memory_version_is_refused_with_upgrade_hint(tmp_path: Path):
+    p = tmp_path / "new.json"
+    p.write_text(json.dumps({"format": FORMAT, "version": 99}))
+    with pytest.raises(MemoryFileError, match="version 99 is newer.*upgrade pschema"):
+        load_memory(p)
+
+
+def test_malformed_memory_content_is_a_clear_error():
+    data = memory_to_json(_developed())
+    del data["schemas"][0]["pre"]
+    with pytest.raises(MemoryFileError, match="malformed memory"):
+        memory_from_json(data, "x.json")
+    with pytest.raises(MemoryFileError, match="not a pschema memory"):
+        memory_from_json([1, 2], "y.json")
+
+
+def test_unreadable_memory_file(tmp_path: Path):
+    with pytest.raises(MemoryFileError, match="cannot read memory file"):
+        load_memory(tmp_path / "missing.json")
+
+
+def test_non_scalar_property_is_refused():
+    with pytest.raises(ObservationError, match="property 'pos' must be a bool, int, float or str"):
+        Observation("visual", pos=[1, 2])
+    assert issubclass(ObservationError, PschemaError)
+
+
+def test_unbound_post_condition_variable_is_refused():
+    m = SchemaMemory()
+    with pytest.raises(SchemaError, match=r"uses variable\(s\) \$z that no pre-condition or target"):
+        Schema(0, [Observation("visual", id="$a")], Action.of("grasp"),
+               [Observation("holding", id="$z")], ontology=m.ontology)
+
+
+# -- property-based: matching and binding ---------------------------------------------------
+values = st.sampled_from([1, 2, 3, "red", "green"])
+obs_st = st.builds(
+    lambda t, a, b: Observation(t, id=a, x=b), st.sampled_from(["visual", "touch"]), values, values
+)
+
+
+@st.composite
+def pattern_and_state(draw):
+    state = draw(st.sets(obs_st, min_size=1, max_size=6))
+    k = draw(st.integers(1, min(3, len(state))))
+    chosen = draw(st.permutations(sorted(state, key=Observation.sort_key)))[:k]
+    pats = []
+    for o in chosen:
+        props = dict(o.props)
+        for name in list(props):
+            if draw(st.booleans()):
+                props[name] = draw(st.sampled_from(["$a", "$b", "$c"]))
+        pats.append(Observation(o.type, props))
+    return pats, frozenset(state)
+
+
+@settings(max_examples=200, deadline=None)
+@given(pattern_and_state())
+def test_every_binding_puts_the_preconditions_inside_the_state(ps):
+    pats, state = ps
+    for b in bind_all(pats, state):
+        assert {p.bind(b) for p in pats} <= state
+
+
+@settings(max_examples=100, deadline=None)
+@given(pattern_and_state())
+def test_binding_never_mutates_the_stored_schema(ps):
+    pats, state = ps
+    m = SchemaMemory()
+    s = Schema(0, pats, Action.of("grasp"), pats, ontology=m.ontology)
+    before = json.dumps(s.to_json(), sort_keys=True, default=str)
+    insts = s.instances(state)
+    for i in insts:
+        assert i.pre <= state
+    assert json.dumps(s.to_json(), sort_keys=True, default=str) == before
+
+
+def test_two_objects_give_two_instantiations_of_one_generalised_schema():
+    m = SchemaMemory()
+    pat = Observation("visual", colour="$c", id="$a", x="$x", y="$y")
+    s = Schema(0, [pat], Action.of("grasp"), [Observation("holding", id="$a")], ontology=m.ontology)
+    state = frozenset({Observation("visual", colour="red", id=1, x=1.0, y=2.0),
+                       Observation("visual", colour="green", id=3, x=4.0, y=5.0)})
+    insts = s.instances(state)
+    assert sorted(str(i.post[0]) for i in insts) == ["holding(id=1)", "holding(id=3)"]
