@@ -139,8 +139,10 @@ class Planner:
         self, state: State, schemas: Sequence[Schema], suppressed: Mapping[int, set[State]]
     ) -> list[Instance]:
         out: list[Instance] = []
+        is_self = self.memory.ontology.is_self
+        cond = frozenset(o for o in state if not is_self(o))  # self never binds pre-conditions
         for s in schemas:
-            for inst in s.instances(state):
+            for inst in s.instances(cond):
                 if s.generalised and inst.pre in suppressed.get(s.id, ()):
                     continue
                 out.append(inst)

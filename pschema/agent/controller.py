@@ -123,7 +123,7 @@ class Agent:
     def _direct(
         self, world: WorldState, target: Sequence[Observation], exclude: Collection[int]
     ) -> Instance | None:
-        state = frozenset(o for o in world.observations if self.memory.ontology.is_condition(o))
+        state = world.conditions(self.memory.ontology)
         best: tuple[tuple[float, int, int], Instance] | None = None
         for s in self.planner.relevant(target, exclude):
             if isinstance(s.action, TargetAction):

@@ -105,3 +105,94 @@ def play_step(agent: Agent, world_obj, actions=None):
 
 def new_agent(**cfg) -> Agent:
     return Agent(SchemaMemory(config=MemoryConfig(**cfg)))
+
+
+@dataclass
+class ToyICub:
+    """Gaze-coordinate reaches; objects at (x, y) with a reachable flag (§5.3.2 depth)."""
+
+    spots: list[tuple[float, float]]
+    objects: dict[int, tuple[float, float]] = field(default_factory=dict)
+    colours: dict[int, str] = field(default_factory=dict)
+    unreachable: set[tuple[float, float]] = field(default_factory=set)
+    depth: bool = True
+    hand_at: tuple[float, float] = (0.0, 0.0)
+    holding: int | None = None
+    touching_hand: bool = False
+    fetch_to: list[tuple[float, float]] = field(default_factory=list)
+    fetches: int = 0
+    interfere: tuple[int, tuple[float, float]] | None = None  # move during the next reach
+    words: list[str] = field(default_factory=list)
+
+    def repertoire(self) -> list[Action]:
+        return [reach(x, y) for x, y in self.spots] + [
+            Action.of("press"), Action.of("grasp"), Action.of("release")
+        ]
+
+    def execute(self, action: Action) -> None:
+        self.touching_hand = False
+        if action.name == "reach":
+            p = dict(action.params)
+            self.hand_at = (p["x"], p["y"])
+            if self.interfere is not None:
+                oid, to = self.interfere
+                self.objects[oid] = to
+                self.interfere = None
+            if self.holding is not None:
+                self.objects[self.holding] = self.hand_at
+            for oid, pos in list(self.objects.items()):
+                if pos == self.hand_at and pos in self.unreachable and self.fetch_to:
+                    self.objects[oid] = self.fetch_to[self.fetches % len(self.fetch_to)]
+                    self.fetches += 1
+        elif action.name == "grasp":
+            t = self._touched()
+            if t is None:
+                self.touching_hand = True
+            else:
+                self.holding = t
+        elif action.name == "release":
+            self.holding = None
+
+    def _touched(self) -> int | None:
+        for oid, pos in self.objects.items():
+            if pos == self.hand_at and pos not in self.unreachable:
+                return oid
+        return None
+
+    def perceive(self) -> WorldState:
+        obs = [hand(*self.hand_at)]
+        for oid, (x, y) in self.objects.items():
+            r = (x, y) not in self.unreachable if self.depth else None
+            obs.append(iobj(oid, x, y, self.colours.get(oid, "red"), r))
+        t = self._touched()
+        if self.holding is not None:
+            obs.append(Observation("holding", id=self.holding))
+        elif t is not None:
+            obs.append(Observation("touch", id=t))
+        if self.touching_hand:
+            obs.append(Observation("touch", id="hand"))
+        obs += [word(w) for w in self.words]
+        return WorldState(obs)
+
+
+def run_goal(agent: Agent, toy, goal, max_steps: int = 8):
+    """Execute a goal on a toy world with re-planning (§5.7–5.8); returns (GoalRun, instances)."""
+    from pschema.agent.controller import GoalRun
+
+    gr = GoalRun(agent, tuple(goal))
+    done = []
+    for _ in range(max_steps):
+        before = toy.perceive()
+        inst = gr.next_step(before)
+        if inst is None:
+            break
+        res = agent.resolve(inst, before)
+        assert res.ok, f"cannot resolve {inst}"
+        for st in res.steps:
+            toy.execute(st.action)
+        after = toy.perceive()
+        agent.memory.learn(before, after, inst, res.steps[-1].action)
+        gr.advance(inst)
+        done.append(inst)
+    gr.finish(toy.perceive())
+    return gr, done
