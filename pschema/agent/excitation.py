@@ -183,7 +183,7 @@ class SpecificIndex:
             if s.generalised:
                 continue
             ids.append(s.id)
-            ex.append(max(1, s.executions))
+            ex.append(max(1, s.repeats))
             pl.append(len(s.pre))
             names.append(s.action_name)
             for o in s.predicted():

@@ -266,7 +266,7 @@ class SchemaMemory:
             else:
                 s.record(a_all)
                 events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
-            s.count_execution()
+            s.executions += 1
             executed = s.instantiate({})
             self._attend(executed, before, after)
             events += self._associate(s, before, after)
@@ -274,7 +274,7 @@ class SchemaMemory:
             return events
 
         s = executed.schema
-        s.count_execution(executed.binding)
+        s.executions += 1
         predicted = frozenset(executed.post)
         unexpected = a_all - (b_all | predicted)
         correct = not unexpected and predicted <= a_all
@@ -308,6 +308,8 @@ class SchemaMemory:
                 )
                 events.append(SchemaEvent("created", new.id, {"schema": new.to_json()}))
                 events += self._generalise_events(generalise(self, new))
+        if not any(e.kind == "created" for e in events):
+            s.repeats += 1  # nothing new came of it (§3.4.1)
         self._attend(executed, before, after)
         events += self._associate(s, before, after)
         self.touched()

@@ -92,7 +92,7 @@ class Schema:
         "parent",
         "created_step",
         "conditions",
-        "instance_executions",
+        "repeats",
         "_variables",
         "_ontology",
     )
@@ -123,9 +123,10 @@ class Schema:
         self.parent = parent  # generalised: the schema it was lifted from; counter: the failed one
         self.created_step = created_step
         self.conditions: dict[str, tuple[str, Scalar]] = dict(conditions or {})
-        # §3.6: an instantiated generalised schema is "treated as a normal schema", so its
-        # executions are also counted per binding; excitation divides by those.
-        self.instance_executions: dict[tuple[tuple[str, Scalar], ...], int] = {}
+        # §3.4.1: excitation is diminished by activations that produced no new information
+        # ("schemas that are not producing new information (and so new schemas) become less
+        # interesting"): an execution that created a schema does not count.
+        self.repeats = 0
         post = list(post)
         if post:
             self.record(post)
@@ -227,15 +228,8 @@ class Schema:
         return out
 
     def executions_of(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> int:
-        """Executions of this schema (a generalised one: of this instantiation)."""
-        if self._variables:
-            return self.instance_executions.get(binding, 0)
-        return self.executions
-
-    def count_execution(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> None:
-        self.executions += 1
-        if self._variables:
-            self.instance_executions[binding] = self.instance_executions.get(binding, 0) + 1
+        """The activation count excitation divides by: executions that taught nothing new."""
+        return self.repeats
 
     def _conditions_hold(self, binding: Binding) -> bool:
         # §6.2.2 conditional parameters, e.g. {"$j": (">", 20)}
@@ -287,9 +281,7 @@ class Schema:
                 {"obs": o.to_json(), "count": n} for o, n in self.associations.items()
             ],
             "conditions": {k: [op, v] for k, (op, v) in sorted(self.conditions.items())},
-            "instance_executions": [
-                {"binding": dict(b), "count": n} for b, n in self.instance_executions.items()
-            ],
+            "repeats": self.repeats,
         }
 
     @classmethod
@@ -313,9 +305,7 @@ class Schema:
         s.successes = int(data.get("successes", 0))
         for entry in data.get("associations", []):
             s.associations[Observation.from_json(entry["obs"])] = int(entry["count"])
-        for entry in data.get("instance_executions", []):
-            key = tuple(sorted(entry["binding"].items()))
-            s.instance_executions[key] = int(entry["count"])
+        s.repeats = int(data.get("repeats", 0))
         s._variables = s._collect_variables()
         s._check_variables()
         return s

@@ -86,7 +86,7 @@ def test_excitation_is_divided_by_executions():
     m.learn(WorldState([finger(1)]), WorldState([finger(4)]), None, Action.of("move", j1=0.1, j2=0.1))
     w = WorldState([finger(1), obj(1, 4)])
     e1 = m.excite(w).selected.excitation
-    m.schemas[0].executions = 4
+    m.schemas[0].repeats = 4
     m.touched()
     e4 = m.excite(w).selected.excitation
     assert abs(e1 / e4 - 4.0) < 1e-9
