@@ -96,6 +96,43 @@ def apply_prediction(memory: SchemaMemory, state: State, post: Iterable[Observat
     return frozenset(kept + post)
 
 
+class _Index:
+    """Lookup tables over the memory for fast applicability and relevance (rebuilt on change).
+
+    ``by_pre`` maps an observation to the specific schemas needing it, ``no_pre`` lists the
+    specific schemas applicable anywhere, ``posts`` maps each distinct non-self predicted
+    observation to the schemas predicting it, and ``pre_obs`` is every concrete pre-condition.
+    """
+
+    def __init__(self, memory: SchemaMemory) -> None:
+        self.version = memory.version
+        self.by_pre: dict[Observation, list[int]] = {}
+        self.no_pre: list[int] = []
+        self.general: list[int] = []
+        self.posts: dict[str, dict[Observation, list[int]]] = {}
+        self.target_schemas: list[int] = []
+        onto = memory.ontology
+        for s in memory.schemas:
+            if s.generalised:
+                self.general.append(s.id)
+            elif not s.pre:
+                self.no_pre.append(s.id)
+            else:
+                for o in s.pre:
+                    self.by_pre.setdefault(o, []).append(s.id)
+            for p in s.predicted():
+                if not onto.is_self(p):
+                    self.posts.setdefault(p.type, {}).setdefault(p, []).append(s.id)
+                else:
+                    self.posts.setdefault("__self__", {}).setdefault(p, []).append(s.id)
+        self.gen_posts: dict[str, list[tuple[Observation, list[int]]]] = {
+            t: [(p, ids) for p, ids in pool.items() if p.generalised]
+            for t, pool in self.posts.items()
+        }
+        self.pre_obs = frozenset(self.by_pre)
+        self.general_pre = [o for i in self.general for o in memory.schemas[i].pre]
+
+
 class Planner:
     """Bounded Dijkstra over predicted states (§3.3)."""
 
@@ -111,36 +148,81 @@ class Planner:
         self.max_depth = max_depth
         self.max_expansions = max_expansions
         self.step_cost = step_cost
+        self._idx: _Index | None = None
+
+    def index(self) -> _Index:
+        if self._idx is None or self._idx.version != self.memory.version:
+            self._idx = _Index(self.memory)
+        return self._idx
 
     # -- relevance -------------------------------------------------------------------------
     def relevant(self, goal: Sequence[Observation], exclude: Collection[int] = ()) -> list[Schema]:
-        """Schemas that can contribute to ``goal`` within ``max_depth`` steps (regression)."""
-        wanted: list[Observation] = list(goal)
-        chosen: dict[int, Schema] = {}
+        """Schemas that can contribute to ``goal`` within ``max_depth`` steps (regression).
+
+        Pre-condition patterns are matched against non-self predictions only (the robot's own
+        body is never a pre-condition); goal observations may name the self (a target action
+        such as 'hand at $x,$y').
+        """
+        idx = self.index()
+        onto = self.memory.ontology
+        wanted: set[Observation] = set(goal)
+        chosen: set[int] = set()
         frontier = list(goal)
+        first = True
         for _ in range(self.max_depth):
             new_wanted: list[Observation] = []
-            for s in self.memory.schemas:
-                if s.id in chosen or s.id in exclude or not s.slots:
-                    continue
-                post = s.predicted()
-                if any(unify(p, w) for p in post for w in frontier):
-                    chosen[s.id] = s
-                    new_wanted.extend(s.pre)
-            if not new_wanted:
-                break
+            for w in frontier:
+                pools = [w.type]
+                if first and (onto.is_self(w) or w.generalised):
+                    pools.append("__self__")
+                for key in pools:
+                    pool = idx.posts.get(key, {})
+                    if not w.generalised:
+                        hits = list(pool.get(w, ()))
+                        hits += [i for p, ids in idx.gen_posts.get(key, ()) if unify(p, w)
+                                 for i in ids]
+                    else:
+                        hits = [i for p, ids in pool.items() if unify(p, w) for i in ids]
+                    for i in hits:
+                        if i in chosen or i in exclude:
+                            continue
+                        chosen.add(i)
+                        new_wanted.extend(self.memory.schemas[i].pre)
+            first = False
             frontier = [w for w in new_wanted if w not in wanted]
-            wanted.extend(frontier)
+            wanted.update(frontier)
             if not frontier:
                 break
-        return sorted(chosen.values(), key=lambda s: s.id)
+        return [self.memory.schemas[i] for i in sorted(chosen)]
 
     def _edges(
-        self, state: State, schemas: Sequence[Schema], suppressed: Mapping[int, set[State]]
+        self,
+        state: State,
+        schemas: Sequence[Schema] | None,
+        suppressed: Mapping[int, set[State]],
+        only_needing: Iterable[Observation] | None = None,
     ) -> list[Instance]:
-        out: list[Instance] = []
+        """Applicable instances in ``state``; ``schemas=None`` means every schema (indexed).
+
+        With ``only_needing``, only specific schemas with one of those pre-conditions (and all
+        generalised ones) are considered: what *became* applicable after a step.
+        """
         is_self = self.memory.ontology.is_self
         cond = frozenset(o for o in state if not is_self(o))  # self never binds pre-conditions
+        if schemas is None:
+            idx = self.index()
+            mem = self.memory.schemas
+            ids: set[int] = set()
+            if only_needing is None:
+                ids.update(idx.no_pre)
+                keys: Iterable[Observation] = cond
+            else:
+                keys = only_needing
+            for o in keys:
+                ids.update(idx.by_pre.get(o, ()))
+            ids.update(idx.general)
+            schemas = [mem[i] for i in sorted(ids)]
+        out: list[Instance] = []
         for s in schemas:
             for inst in s.instances(cond):
                 if s.generalised and inst.pre in suppressed.get(s.id, ()):
@@ -240,11 +322,15 @@ class Planner:
         onto = memory.ontology
         start: State = frozenset(o for o in state if onto.is_condition(o))
         suppressed = _suppressed(memory)
-        schemas = [s for s in memory.schemas if s.id not in exclude]
-        needed = [o for s in schemas for o in s.pre if not (not o.generalised and o in start)]
-        if not needed:
+        idx = self.index()
+        if not idx.pre_obs and not idx.general:
             return {}
-        applicable_now = {i.key for i in self._edges(start, schemas, suppressed)}
+        general_pre = idx.general_pre
+
+        def needed(p: Observation) -> bool:
+            return p in idx.pre_obs or any(unify(p, g) for g in general_pre)
+
+        applicable_now = {i.key for i in self._edges(start, None, suppressed)}
         out: dict[tuple[int, BindingKey], int] = {}
         frontier = [start]
         seen = {start}
@@ -255,18 +341,20 @@ class Planner:
                 if expansions >= self.max_expansions:
                     break
                 expansions += 1
-                for inst in self._edges(st, schemas, suppressed):
-                    adds = [p for p in inst.post if p not in st]
-                    if not adds or not any(unify(p, n) for p in adds for n in needed):
+                for inst in self._edges(st, None, suppressed):
+                    if inst.schema.id in exclude:
+                        continue
+                    adds = [p for p in inst.post if p not in st and not onto.is_self(p)]
+                    if not adds or not any(needed(p) for p in adds):
                         continue
                     nxt = apply_prediction(memory, st, inst.post)
                     if nxt in seen:
                         continue
                     seen.add(nxt)
                     nxt_frontier.append(nxt)
-                    for inst2 in self._edges(nxt, schemas, suppressed):
+                    for inst2 in self._edges(nxt, None, suppressed, only_needing=adds):
                         k = inst2.key
-                        if k not in applicable_now and k not in out:
+                        if k not in applicable_now and k not in out and inst2.schema.id not in exclude:
                             out[k] = depth + 1
             frontier = nxt_frontier
             if not frontier:

@@ -89,6 +89,8 @@ class SchemaMemory:
         self.useful_chains: list[tuple[int, ...]] = []
         self._by_key: dict[tuple[frozenset[Observation], AnyAction], int] = {}
         self._index = SpecificIndex()
+        #: bumped whenever any schema changes, so derived indexes know when to refresh
+        self.version = 0
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
@@ -119,6 +121,7 @@ class SchemaMemory:
         if not schema.generalised:
             self._by_key.setdefault((frozenset(schema.pre), schema.action), schema.id)
         self._index.dirty = True
+        self.version += 1
         return schema
 
     def new_schema(
@@ -148,6 +151,7 @@ class SchemaMemory:
     def touched(self) -> None:
         """Tell the excitation index that schema contents changed."""
         self._index.dirty = True
+        self.version += 1
 
     # -- excitation (§3.4) -----------------------------------------------------------------
     def excite(
