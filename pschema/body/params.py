@@ -24,8 +24,8 @@ ADEPT_DEFAULTS: dict[str, Any] = {
 
 ICUB_DEFAULTS: dict[str, Any] = {
     "gaze_step_deg": 8.0,  # gaze-field grid (reach fields are centred on it)
-    "gaze_az_limits_deg": [-40.0, 40.0],
-    "gaze_el_limits_deg": [-72.0, -8.0],
+    "gaze_az_limits_deg": [-40.0, 24.0],
+    "gaze_el_limits_deg": [-72.0, -32.0],
     "depth": False,  # §5.3: stereo-disparity reachability flag on objects
     "forget_after": 1.0,  # §3.2.3: short-term memory of unseen objects (sim seconds)
     "image_size": [160, 120],  # per eye

@@ -9,13 +9,13 @@
       <geom name="backplane_geom" type="box" size="0.6 0.02 0.3" rgba="0.3 0.3 0.35 1" contype="0" conaffinity="0" group="2"/>
     </body>
     <body name="shoulder" pos="0 0 0.054" gravcomp="1">
-      <joint name="j1" type="hinge" axis="0 0 1" range="-3.15 3.15"/>
+      <joint name="j1" type="hinge" axis="0 0 1" range="-180 180"/>
       <geom name="shoulder_geom" type="cylinder" size="0.04 0.03" class="link"/>
       <body name="lift" gravcomp="1">
-        <joint name="lift" type="hinge" axis="0 -1 0" range="0 0.6"/>
+        <joint name="lift" type="hinge" axis="0 -1 0" range="0 35"/>
         <geom name="upper_link" class="link" fromto="0 0 0.03 0.35 0 0.03" size="0.015"/>
         <body name="forearm" pos="0.35 0 0" gravcomp="1">
-          <joint name="j2" type="hinge" axis="0 0 1" range="0 2.7"/>
+          <joint name="j2" type="hinge" axis="0 0 1" range="0 155"/>
           <geom name="fore_link" class="link" fromto="0 0 0.03 0.35 0 0.03" size="0.012"/>
           <body name="finger" pos="0.35 0 0" gravcomp="1">
             <geom name="finger_rod" class="link" fromto="0 0 0.03 0 0 0.012" size="0.005"/>
