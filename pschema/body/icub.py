@@ -50,6 +50,8 @@ class ICub(MujocoEmbodiment):
 
     def reset(self, seed: int) -> None:
         self.seed = seed
+        for n in self.physics.objects:
+            self._collide(n, True)
         self._reset_world()
         self.data.qpos[self.head_q] = np.radians([*self.smc.rest, 0.0, 0.0])
         self.data.qpos[self.arm_q] = self.smc.reaches[0].q

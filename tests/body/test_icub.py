@@ -1,0 +1,103 @@
+"""The simplified iCub in MuJoCo: SMC reaches, grasp/stack, stereo reachability, memory (§4.2, §5.1.2)."""
+
+from __future__ import annotations
+
+import pytest
+
+from pschema.agent.observation import GONE, Action, Observation
+from pschema.body.registry import make_embodiment
+
+
+@pytest.fixture(scope="module")
+def icubs():
+    return {m: make_embodiment("icub", {"depth": True}, m, 0) for m in ("state", "rendered")}
+
+
+def _reach(loc):
+    return Action.of("reach", x=loc.label[0], y=loc.label[1])
+
+
+def test_initial_repertoire_is_47_reaches_and_press_grasp_release(icubs):
+    acts = icubs["state"].actions()
+    assert len(acts) == 50  # Table 5.4: 50 schemas from 50 actions
+    assert sum(a.name == "reach" for a in acts) == 47
+    assert acts[-3:] == [Action.of("press"), Action.of("grasp"), Action.of("release")]
+    e = icubs["state"]
+    assert len(e.locations("reachable")) >= 6 and len(e.locations("unreachable")) >= 6
+
+
+@pytest.mark.parametrize("mode", ["state", "rendered"])
+def test_icub_grasps_lifts_and_stacks_one_block_on_another(icubs, mode):
+    e = icubs[mode]
+    e.reset(0)
+    near = e.locations("reachable")
+    e.place("blue", near[2])
+    e.place("red", near[5])
+    e.execute(_reach(near[2]))
+    ws = e.perceive()
+    assert Observation("touch", id=1) in ws
+    hand = next(o for o in ws.of_type("visual") if o.get("id") == "hand")
+    blue = next(o for o in ws.of_type("visual") if o.get("id") == 1)
+    assert (hand.get("x"), hand.get("y")) == (blue.get("x"), blue.get("y")) == near[2].label
+    e.execute(Action.of("grasp"))
+    assert Observation("holding", id=1) in e.perceive() and e.held() == "blue"
+    e.execute(_reach(near[5]))
+    assert e.physics.object_pos("blue")[2] > 0.06  # lifted clear of the red block
+    e.execute(Action.of("release"))
+    ws = e.perceive()
+    assert Observation("stacked", top=1, bottom=2) in ws
+    assert e.held() is None
+
+
+def test_grasp_on_nothing_is_felt_as_touching_the_hand(icubs):
+    e = icubs["state"]
+    e.reset(0)
+    e.execute(Action.of("grasp"))
+    assert Observation("touch", id="hand") in e.perceive()
+
+
+def test_reaching_beyond_reach_points_along_the_gaze(icubs):
+    e = icubs["rendered"]
+    e.reset(0)
+    far = e.locations("unreachable")[1]
+    e.place("green", far)
+    e.execute(_reach(far))
+    ws = e.perceive()
+    assert Observation("visual", id=3, colour="green", x=far.label[0], y=far.label[1], reachable=False) in ws
+    assert Observation("visual", id="hand", colour="yellow", x=far.label[0], y=far.label[1]) in ws
+    assert not ws.of_type("touch") and e.pointed_at() == "green"
+
+
+def test_rendered_and_state_perception_agree(icubs):
+    import numpy as np
+
+    rng = np.random.default_rng(3)
+    locs = icubs["state"].locations("any")
+    acts = icubs["state"].actions()
+    for _ in range(5):
+        picks = rng.choice(len(locs), 3, replace=False)
+        a = acts[int(rng.integers(len(acts)))]
+        got = []
+        for e in icubs.values():
+            e.reset(0)
+            for name, i in zip(["blue", "red", "green"], picks):
+                e.place(name, locs[int(i)])
+            got.append(e.perceive())
+            e.execute(a)
+            got.append(e.perceive())
+        assert got[0] == got[2] and got[1] == got[3]
+        assert len([o for o in got[0].of_type("visual") if o.get("id") != "hand"]) == 3
+
+
+def test_removed_object_is_remembered_then_reported_gone(icubs):
+    e = icubs["state"]
+    e.reset(0)
+    e.place("red", e.locations("reachable")[0])
+    seen = next(o for o in e.perceive().of_type("visual") if o.get("id") == 2)
+    e.remove("red")
+    assert seen in e.perceive()  # short-term memory
+    e.physics.settle(max_steps=1)
+    e.data.time += 1.5
+    ws = e.perceive()
+    assert Observation(GONE, of="visual", id=2) in ws
+    assert not e.perceive().of_type(GONE)
