@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from pschema.errors import TruncatedLogError, UsageError
+from pschema.errors import PschemaError, TruncatedLogError, UsageError
 
 if TYPE_CHECKING:
     from pschema.log.reader import LogData
@@ -39,41 +39,69 @@ def _fmt_exc(v: float | None) -> str:
     return "" if v is None else f"{v:.3f}"
 
 
-def _timeline_table(rows: list[StepRow]) -> Any:
-    from rich import box
-    from rich.table import Table
+_TIMELINE_COLUMNS = (
+    ("step", ">"),
+    ("stage", "<"),
+    ("action", "<"),
+    ("schema", "<"),
+    ("excitation", ">"),
+    ("created", "<"),
+    ("caregiver", "<"),
+    ("words", "<"),
+)
+_MAX_CELL = 48
 
-    t = Table(box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)
-    for name, just in (
-        ("step", "right"),
-        ("stage", "left"),
-        ("action", "left"),
-        ("schema", "left"),
-        ("excitation", "right"),
-        ("created", "left"),
-        ("caregiver", "left"),
-        ("words", "left"),
-    ):
-        t.add_column(name, justify=just, no_wrap=name in ("step", "action", "excitation"))  # type: ignore[arg-type]
+
+def _clip(text: str) -> str:
+    return text if len(text) <= _MAX_CELL else text[: _MAX_CELL - 1] + "…"
+
+
+def _timeline_cells(r: StepRow) -> list[str]:
+    schema = f"#{r.schema_id}" if r.schema_id is not None else f"({r.reason})"
+    if r.schema_id is not None and r.schema_kind and r.schema_kind != "other":
+        schema += f" {r.schema_kind}"
+    return [
+        str(r.step),
+        r.stage,
+        r.action,
+        schema,
+        _fmt_exc(r.excitation),
+        " ".join(r.created),
+        "; ".join(r.caregiver),
+        " ".join(r.words),
+    ]
+
+
+def _timeline_lines(rows: list[StepRow]) -> list[str]:
+    """The timeline as aligned text columns with a rule between stages.
+
+    Formatted directly rather than with a rich Table: rich measures every cell and takes
+    seconds on a 10,000-step run (the target is the whole replay in <= 5 s).
+    """
+    cells = [[_clip(c) for c in _timeline_cells(r)] for r in rows]
+    heads = [name for name, _ in _TIMELINE_COLUMNS]
+    widths = [len(h) for h in heads]
+    for row in cells:
+        for i, c in enumerate(row):
+            if len(c) > widths[i]:
+                widths[i] = len(c)
+
+    def line(row: list[str]) -> str:
+        parts = [
+            c.rjust(w) if just == ">" else c.ljust(w)
+            for c, w, (_, just) in zip(row, widths, _TIMELINE_COLUMNS, strict=True)
+        ]
+        return "   ".join(parts).rstrip()
+
+    rule = "─" * (sum(widths) + 3 * (len(widths) - 1))
+    out = [line(heads), rule]
     stage = None
-    for r in rows:
+    for r, row in zip(rows, cells, strict=True):
         if stage is not None and r.stage != stage:
-            t.add_section()
+            out.append(rule)
         stage = r.stage
-        schema = f"#{r.schema_id}" if r.schema_id is not None else f"({r.reason})"
-        if r.schema_id is not None and r.schema_kind and r.schema_kind != "other":
-            schema += f" {r.schema_kind}"
-        t.add_row(
-            str(r.step),
-            r.stage,
-            r.action,
-            schema,
-            _fmt_exc(r.excitation),
-            " ".join(r.created),
-            "; ".join(r.caregiver),
-            " ".join(r.words),
-        )
-    return t
+        out.append(line(row))
+    return out
 
 
 def _schema_table(s: dict[str, Any]) -> Any:
@@ -272,8 +300,7 @@ def replay(
 
         diff, n = run_verify(log)
         if diff is not None:
-            typer.echo(f"not reproduced: first difference at {diff}")
-            raise typer.Exit(1)
+            raise PschemaError(f"not reproduced: first difference at {diff}")
         typer.echo(f"reproduced: {n} messages identical")
     elif fmt is Format.json:
         from pschema.log.timeline import dump
@@ -288,7 +315,7 @@ def replay(
         from pschema.log.timeline import timeline
 
         rows = timeline(log, rng)
-        _console().print(_timeline_table(rows))
+        sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
         print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
 
     if log.truncated:

@@ -12,6 +12,7 @@ from typing import Any
 
 from pschema.errors import LogError
 from pschema.log.reader import LogData
+from pschema.log.views import StepView
 from pschema.run.events import SchemaEventMsg
 
 SchemaJson = dict[str, Any]
@@ -24,9 +25,9 @@ def step_range(log: LogData) -> tuple[int, int] | None:
     for topic in ("/agent/action", "/world/state", "/agent/excitation", "/agent/schemas"):
         if topic not in log.channels:
             continue
-        msgs = log.messages(topic)
+        msgs = log.messages(topic, StepView)
         if msgs:
-            first, last = msgs[0].step, msgs[-1].step  # type: ignore[attr-defined]
+            first, last = min(m.step for m in msgs), max(m.step for m in msgs)
             lo = first if lo is None else min(lo, first)
             hi = last if hi is None else max(hi, last)
     if lo is None or hi is None:
@@ -52,7 +53,7 @@ def memory_at(log: LogData, step: int) -> dict[int, SchemaJson]:
         LogError: ``step`` is negative or beyond the last recorded step.
     """
     check_step(log, step)
-    events: list[SchemaEventMsg] = log.messages("/agent/schemas")  # type: ignore[assignment]
+    events = log.messages("/agent/schemas", SchemaEventMsg)
     upto = [e for e in events if e.step <= step]
     start = 0
     memory: dict[int, SchemaJson] = {}

@@ -4,10 +4,16 @@ excitation contributions (Fig. 5.31). matplotlib with the Agg backend (headless)
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TypeVar
+
+from pydantic import BaseModel
 
 from pschema.errors import LogError
 from pschema.log.reader import LogData
-from pschema.run.events import ActionMsg, ExcitationMsg
+from pschema.log.views import ExcitationPeakView, ExcitationView
+from pschema.run.events import ActionMsg
+
+M = TypeVar("M", bound=BaseModel)
 
 PLOTS = ("excitation", "words")
 
@@ -21,6 +27,10 @@ def _pyplot():  # type: ignore[no-untyped-def]
     return plt
 
 
+def _views(log: LogData, model: type[M], topic: str = "/agent/excitation") -> list[M]:
+    return log.messages(topic, model) if topic in log.channels else []
+
+
 def _keep(steps: set[int] | None, step: int) -> bool:
     return steps is None or step in steps
 
@@ -29,8 +39,7 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
     """Fig. 5.30: the most excited schema's excitation per step (top) and whether the executed
     schema was a touching one (bottom). Returns the number of steps plotted."""
     top: dict[int, float] = {}
-    for m in log.messages("/agent/excitation") if "/agent/excitation" in log.channels else []:
-        assert isinstance(m, ExcitationMsg)
+    for m in _views(log, ExcitationPeakView):
         if not _keep(steps, m.step):
             continue
         values = [c.excitation for c in m.candidates]
@@ -39,8 +48,7 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
         if values:
             top[m.step] = max(values)
     kinds: dict[int, int] = {}
-    for a in log.messages("/agent/action") if "/agent/action" in log.channels else []:
-        assert isinstance(a, ActionMsg)
+    for a in _views(log, ActionMsg, "/agent/action"):
         if _keep(steps, a.step):
             kinds[a.step] = 1 if a.schema_kind == "touching" else 0
     if not top and not kinds:
@@ -68,8 +76,7 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     """Fig. 5.31: the contribution of each heard word to the selected schema's excitation, one
     group of bars per step that had words (``steps``: only these). Returns the number of steps plotted."""
     per_step: dict[int, dict[str, float]] = {}
-    for m in log.messages("/agent/excitation") if "/agent/excitation" in log.channels else []:
-        assert isinstance(m, ExcitationMsg)
+    for m in _views(log, ExcitationView):
         if not _keep(steps, m.step) or m.selected is None or not m.selected.contributions:
             continue
         words = {k: v for k, v in m.selected.contributions.items() if k.startswith("word(")}
@@ -80,17 +87,21 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     names = sorted({w for d in per_step.values() for w in d})
     xs = sorted(per_step)
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(max(6, 0.5 * len(xs) * max(1, len(names)) / 2), 4))
+    fig, ax = plt.subplots(figsize=(9 if len(xs) > 12 else 6, 4))
     width = 0.8 / len(names)
-    pos = list(range(len(xs)))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    few = len(xs) <= 40
+    pos = list(range(len(xs))) if few else xs  # few steps: one labelled group per step
     for i, w in enumerate(names):
-        ax.bar(
-            [p + i * width - 0.4 + width / 2 for p in pos],
-            [per_step[s].get(w, 0.0) for s in xs],
-            width=width,
-            label=w,
-        )
-    ax.set_xticks(pos, [str(s) for s in xs], rotation=90 if len(xs) > 30 else 0)
+        xw = [p + i * width - 0.4 + width / 2 for p in pos]
+        ys = [per_step[s].get(w, 0.0) for s in xs]
+        label = w.removeprefix("word(").removesuffix(")")
+        if few:
+            ax.bar(xw, ys, width=width, label=label, color=colours[i % len(colours)])
+        else:  # thousands of steps: lines draw in one collection, bars one patch each
+            ax.vlines(xw, 0, ys, label=label, color=colours[i % len(colours)], linewidth=1)
+    if few:
+        ax.set_xticks(pos, [str(s) for s in xs])
     ax.set_xlabel("step")
     ax.set_ylabel("contribution to excitation")
     ax.set_title("Word contributions to the selected schema")

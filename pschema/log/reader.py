@@ -12,7 +12,7 @@ import json
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, TypeVar
 
 from mcap.reader import make_reader
 from mcap.records import Attachment, Channel, Message, Metadata, Schema
@@ -24,6 +24,7 @@ from pschema.log.topics import RUN_METADATA, STATUS_METADATA, topic_model
 from pschema.log.writer import partial_path
 
 MAGIC = b"\x89MCAP0\r\n"
+M = TypeVar("M", bound=BaseModel)
 
 
 @dataclass(frozen=True)
@@ -59,7 +60,9 @@ class LogData:
     entries: list[Entry]
     truncated: bool = False
     metadata_records: list[str] = field(default_factory=list)
-    _decoded: dict[str, list[BaseModel]] = field(default_factory=dict, repr=False)
+    _decoded: dict[tuple[str, type[BaseModel]], list[BaseModel]] = field(
+        default_factory=dict, repr=False
+    )
 
     @property
     def epoch_ns(self) -> int:
@@ -72,18 +75,23 @@ class LogData:
             out[e.topic] = out.get(e.topic, 0) + 1
         return out
 
-    def messages(self, topic: str) -> list[BaseModel]:
-        """The messages on a pschema topic decoded as its pydantic model, in log-time order."""
-        got = self._decoded.get(topic)
+    def messages(self, topic: str, model: type[M] | None = None) -> list[M]:
+        """The messages on ``topic`` decoded as its pydantic model, in log-time order.
+
+        ``model`` decodes with another model instead, e.g. a view with ``extra="ignore"`` that
+        reads only the fields it needs (much faster on the large ``/agent/excitation``).
+        """
+        cls: type[BaseModel] | None = model or topic_model(topic)
+        if cls is None:
+            raise LogError(f"{self.path}: {topic} is not a pschema message topic")
+        key = (topic, cls)
+        got = self._decoded.get(key)
         if got is None:
-            model = topic_model(topic)
-            if model is None:
-                raise LogError(f"{self.path}: {topic} is not a pschema message topic")
             got = []
             for e in self.entries:
                 if e.topic == topic:
                     try:
-                        got.append(model.model_validate_json(e.data))
+                        got.append(cls.model_validate_json(e.data))
                     except ValidationError as exc:
                         first = exc.errors()[0]
                         loc = ".".join(str(p) for p in first["loc"])
@@ -91,8 +99,8 @@ class LogData:
                             f"{self.path}: {topic} message at log time {e.log_time}: "
                             f"{loc}: {first['msg']}"
                         ) from None
-            self._decoded[topic] = got
-        return got
+            self._decoded[key] = got
+        return got  # type: ignore[return-value]
 
     @property
     def sim_seconds(self) -> float:

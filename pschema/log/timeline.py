@@ -11,7 +11,8 @@ from typing import Any
 from pschema.errors import LogError
 from pschema.log.reader import Entry, LogData
 from pschema.log.topics import topic_model
-from pschema.run.events import ActionMsg, CaregiverMsg, ExcitationMsg, SchemaEventMsg
+from pschema.log.views import ExcitationView
+from pschema.run.events import ActionMsg, CaregiverMsg, SchemaEventMsg
 
 #: Topics the timeline needs (replay reads only these for speed).
 TIMELINE_TOPICS = ("/agent/action", "/agent/excitation", "/agent/schemas", "/caregiver/event")
@@ -121,8 +122,7 @@ def timeline(log: LogData, rng: StepRange | None = None) -> list[StepRow]:
             r.schema_id, r.schema_kind = m.schema_id, m.schema_kind
             times.setdefault(m.step, (e.log_time - epoch) / 1e9)
     if "/agent/excitation" in topics:
-        for m in log.messages("/agent/excitation"):
-            assert isinstance(m, ExcitationMsg)
+        for m in log.messages("/agent/excitation", ExcitationView):
             r = row(m.step, m.stage)
             if m.selected is not None:
                 r.excitation = m.selected.excitation

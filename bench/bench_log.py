@@ -1,0 +1,108 @@
+"""Recording overhead and replay speed of the MCAP log (issue 6).
+
+1. Recording: build N synthetic steps' worth of messages (world state with 8 observations twice
+   per step, excitation with 60 candidates and their contributions, action, schema event,
+   caregiver act every third step) without writing them (baseline), then build and record
+   them with each chunk compression. Median of repeats; bytes per step.
+2. Replay: `pschema replay` of a 10,000-step log printing its timeline to /dev/null (target
+   <= 5 s).
+
+Run: .venv/bin/python bench/bench_log.py [--steps N] [--repeats R]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from pschema.log.writer import Recorder  # noqa: E402
+from tests.log.synth import CONFIG_YAML, METADATA, events  # noqa: E402
+
+SIZES = {"candidates": 60, "observations": 8, "words_every": 3}
+
+
+def build_only(steps: int) -> float:
+    t0 = time.perf_counter()
+    for _ in events(steps, **SIZES):
+        pass
+    return time.perf_counter() - t0
+
+
+def build_and_record(steps: int, path: Path, compression: str) -> tuple[float, int]:
+    t0 = time.perf_counter()
+    with Recorder(
+        path,
+        metadata=METADATA,
+        attachments={"config.resolved.yaml": CONFIG_YAML},
+        compression=compression,  # type: ignore[arg-type]
+    ) as rec:
+        for topic, msg, t in events(steps, **SIZES):
+            rec.write(topic, msg, t)
+    return time.perf_counter() - t0, path.stat().st_size
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--replay-steps", type=int, default=10_000)
+    args = ap.parse_args()
+
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        base = statistics.median(build_only(args.steps) for _ in range(args.repeats))
+        print(f"Recording {args.steps} steps (median of {args.repeats}); baseline = build only")
+        print(f"{'variant':<16}{'s':>9}{'us/step':>10}{'overhead':>10}{'bytes/step':>12}")
+        print(f"{'build only':<16}{base:>9.3f}{base / args.steps * 1e6:>10.1f}{'':>10}{'':>12}")
+        for comp in ("zstd", "lz4", "none"):
+            runs = [
+                build_and_record(args.steps, d / f"{comp}.mcap", comp) for _ in range(args.repeats)
+            ]
+            t = statistics.median(r[0] for r in runs)
+            size = runs[-1][1]
+            write = t - base
+            print(
+                f"{'+ record ' + comp:<16}{t:>9.3f}{t / args.steps * 1e6:>10.1f}"
+                f"{write / base:>9.0%} {size / args.steps:>11.0f}"
+            )
+        print(
+            "overhead = extra time of serialising + writing relative to building the messages;"
+            " a real run also steps the simulator and the agent, so its share of run time is"
+            " smaller."
+        )
+
+        log = d / "replay.mcap"
+        t0 = time.perf_counter()
+        build_and_record(args.replay_steps, log, "zstd")
+        print(
+            f"\nReplay: {args.replay_steps}-step log written in {time.perf_counter() - t0:.1f} s,"
+            f" {log.stat().st_size / 1e6:.1f} MB"
+        )
+        for label, extra in (
+            ("timeline", []),
+            ("--at last step", ["--at", str(args.replay_steps)]),
+        ):
+            t0 = time.perf_counter()
+            with open("/dev/null", "w") as null:
+                subprocess.run(
+                    [sys.executable, "-m", "pschema", "replay", str(log), *extra],
+                    stdout=null,
+                    stderr=subprocess.PIPE,
+                    check=True,
+                    cwd=ROOT,
+                )
+            dt = time.perf_counter() - t0
+            verdict = "ok" if dt <= 5.0 else "SLOW"
+            print(f"pschema replay {label:<16}{dt:>7.2f} s  (target <= 5 s: {verdict})")
+
+
+if __name__ == "__main__":
+    main()
