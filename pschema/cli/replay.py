@@ -321,7 +321,7 @@ def replay(
     if log.truncated:
         raise TruncatedLogError(
             f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
-            f"{len(log.entries)} messages; the rest is lost"
+            f"{log.recovered} messages; the rest is lost"
         )
 
 

@@ -60,6 +60,8 @@ class LogData:
     entries: list[Entry]
     truncated: bool = False
     metadata_records: list[str] = field(default_factory=list)
+    #: messages a truncated log yielded on every topic (``entries`` may hold only some topics)
+    recovered: int = 0
     _decoded: dict[tuple[str, type[BaseModel]], list[BaseModel]] = field(
         default_factory=dict, repr=False
     )
@@ -217,6 +219,7 @@ def _read_stream(f: IO[bytes], path: Path, wanted: set[str] | None) -> LogData:
     meta: list[Metadata] = []
     attachments: dict[str, bytes] = {}
     entries: list[Entry] = []
+    n = 0
     truncated = True
     it = _records(f)
     while True:
@@ -228,6 +231,7 @@ def _read_stream(f: IO[bytes], path: Path, wanted: set[str] | None) -> LogData:
         except Exception:  # the first broken record: a crash cut the file here
             break
         if isinstance(rec, Message):
+            n += 1
             ch = chans.get(rec.channel_id)
             if ch is not None and (wanted is None or ch.topic in wanted):
                 entries.append(Entry(ch.topic, rec.log_time, rec.sequence, rec.data))
@@ -242,5 +246,13 @@ def _read_stream(f: IO[bytes], path: Path, wanted: set[str] | None) -> LogData:
     run, status, names = _finish_meta(meta)
     channels = {ch.topic: _channel_info(ch, schemas.get(ch.schema_id)) for ch in chans.values()}
     return LogData(
-        path, run, status, attachments, channels, entries, truncated, metadata_records=names
+        path,
+        run,
+        status,
+        attachments,
+        channels,
+        entries,
+        truncated,
+        metadata_records=names,
+        recovered=n,
     )

@@ -254,6 +254,7 @@ def record(
     *,
     images: bool = False,
     metadata: dict[str, str] | None = None,
+    chunk_size: int = 256 * 1024,
     **kw: Any,
 ) -> Path:
     """Write the synthetic run to ``path``; returns the finished log's path."""
@@ -261,6 +262,7 @@ def record(
         path,
         metadata=metadata or METADATA,
         attachments={"config.resolved.yaml": CONFIG_YAML},
+        chunk_size=chunk_size,
     ) as rec:
         for topic, msg, t in events(steps, **kw):
             rec.write(topic, msg, t)
