@@ -19,6 +19,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -49,6 +50,15 @@ def build_and_record(steps: int, path: Path, compression: str) -> tuple[float, i
     return time.perf_counter() - t0, path.stat().st_size
 
 
+def record_only(prebuilt: list[tuple[str, Any, float]], path: Path, compression: str) -> float:
+    """Serialise + write already-built messages: the recorder's own cost."""
+    t0 = time.perf_counter()
+    with Recorder(path, metadata=METADATA, compression=compression) as rec:  # type: ignore[arg-type]
+        for topic, msg, t in prebuilt:
+            rec.write(topic, msg, t)
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=2000)
@@ -60,19 +70,27 @@ def main() -> None:
         d = Path(tmp)
         base = statistics.median(build_only(args.steps) for _ in range(args.repeats))
         print(f"Recording {args.steps} steps (median of {args.repeats}); baseline = build only")
-        print(f"{'variant':<16}{'s':>9}{'us/step':>10}{'overhead':>10}{'bytes/step':>12}")
-        print(f"{'build only':<16}{base:>9.3f}{base / args.steps * 1e6:>10.1f}{'':>10}{'':>12}")
+        prebuilt = list(events(args.steps, **SIZES))
+        print(f"{'variant':<20}{'s':>8}{'us/step':>10}{'overhead':>10}{'bytes/step':>12}")
+        print(f"{'build only':<20}{base:>8.3f}{base / args.steps * 1e6:>10.1f}")
         for comp in ("zstd", "lz4", "none"):
             runs = [
                 build_and_record(args.steps, d / f"{comp}.mcap", comp) for _ in range(args.repeats)
             ]
             t = statistics.median(r[0] for r in runs)
             size = runs[-1][1]
-            write = t - base
             print(
-                f"{'+ record ' + comp:<16}{t:>9.3f}{t / args.steps * 1e6:>10.1f}"
-                f"{write / base:>9.0%} {size / args.steps:>11.0f}"
+                f"{'build + record ' + comp:<20}{t:>8.3f}{t / args.steps * 1e6:>10.1f}"
+                f"{(t - base) / base:>10.0%}{size / args.steps:>12.0f}"
             )
+            w = statistics.median(
+                record_only(prebuilt, d / f"w{comp}.mcap", comp) for _ in range(args.repeats)
+            )
+            print(f"{'  record only ' + comp:<20}{w:>8.3f}{w / args.steps * 1e6:>10.1f}")
+        print(
+            f"({len(prebuilt) / args.steps:.1f} messages per step; excitation with "
+            f"{SIZES['candidates']} candidates, world state with {SIZES['observations']} obs)"
+        )
         print(
             "overhead = extra time of serialising + writing relative to building the messages;"
             " a real run also steps the simulator and the agent, so its share of run time is"

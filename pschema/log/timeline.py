@@ -115,28 +115,25 @@ def timeline(log: LogData, rng: StepRange | None = None) -> list[StepRow]:
     times: dict[int, float] = {}  # a step's sim time: that of its action
     if "/agent/action" in topics:
         act_entries = [e for e in log.entries if e.topic == "/agent/action"]
-        for e, m in zip(act_entries, log.messages("/agent/action"), strict=True):
-            assert isinstance(m, ActionMsg)
-            r = row(m.step, m.stage)
-            r.action, r.reason = _action_text(m), m.reason
-            r.schema_id, r.schema_kind = m.schema_id, m.schema_kind
-            times.setdefault(m.step, (e.log_time - epoch) / 1e9)
+        for e, a in zip(act_entries, log.messages("/agent/action", ActionMsg), strict=True):
+            r = row(a.step, a.stage)
+            r.action, r.reason = _action_text(a), a.reason
+            r.schema_id, r.schema_kind = a.schema_id, a.schema_kind
+            times.setdefault(a.step, (e.log_time - epoch) / 1e9)
     if "/agent/excitation" in topics:
-        for m in log.messages("/agent/excitation", ExcitationView):
-            r = row(m.step, m.stage)
-            if m.selected is not None:
-                r.excitation = m.selected.excitation
-            r.words = list(m.words)
+        for x in log.messages("/agent/excitation", ExcitationView):
+            r = row(x.step, x.stage)
+            if x.selected is not None:
+                r.excitation = x.selected.excitation
+            r.words = list(x.words)
     if "/agent/schemas" in topics:
-        for m in log.messages("/agent/schemas"):
-            assert isinstance(m, SchemaEventMsg)
+        for m in log.messages("/agent/schemas", SchemaEventMsg):
             mark = _CREATING.get(m.kind)
             if mark is not None and m.schema_id is not None:
                 row(m.step, m.stage).created.append(f"#{m.schema_id}{mark}")
     if "/caregiver/event" in topics:
-        for m in log.messages("/caregiver/event"):
-            assert isinstance(m, CaregiverMsg)
-            row(m.step, m.stage).caregiver.append(m.response)
+        for c in log.messages("/caregiver/event", CaregiverMsg):
+            row(c.step, c.stage).caregiver.append(c.response)
     out = []
     for step in sorted(rows):
         r = rows[step]
