@@ -235,13 +235,11 @@ def replay(
         ),
     ] = False,
 ) -> None:
-    """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a
-    reproduction check.
+    """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a reproduction check.
 
-    The timeline shows per step: stage, action, selected schema, its excitation, schemas
-    created (g = generalised, c = counter-example), caregiver acts and words heard.
-    Exit codes: 0 ok, 1 --verify found a difference, 2 not a pschema log or a step beyond
-    the end, 3 truncated log (what could be read is shown).
+    The timeline shows per step: stage, action, selected schema, its excitation, schemas created (g = generalised, c = counter-example), caregiver acts and words heard.
+
+    Exit codes: 0 ok, 1 --verify found a difference, 2 not a pschema log or a step beyond the end, 3 truncated log (what could be read is shown).
 
     Example:
 
