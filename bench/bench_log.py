@@ -59,6 +59,21 @@ def record_only(prebuilt: list[tuple[str, Any, float]], path: Path, compression:
     return time.perf_counter() - t0
 
 
+def icub_step_seconds() -> float | None:
+    """Seconds per iCub action with state perception (the body's share of a run step)."""
+    try:
+        from pschema.body.registry import make_embodiment
+    except ImportError:
+        return None
+    e = make_embodiment("icub", {}, "state", 0)
+    acts = e.actions()
+    t0 = time.perf_counter()
+    for a in acts:
+        e.execute(a)
+        e.perceive()
+    return (time.perf_counter() - t0) / len(acts)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=2000)
@@ -87,6 +102,8 @@ def main() -> None:
                 record_only(prebuilt, d / f"w{comp}.mcap", comp) for _ in range(args.repeats)
             )
             print(f"{'  record only ' + comp:<20}{w:>8.3f}{w / args.steps * 1e6:>10.1f}")
+            if comp == "zstd":
+                w_zstd = w
         print(
             f"({len(prebuilt) / args.steps:.1f} messages per step; excitation with "
             f"{SIZES['candidates']} candidates, world state with {SIZES['observations']} obs)"
@@ -96,6 +113,15 @@ def main() -> None:
             " a real run also steps the simulator and the agent, so its share of run time is"
             " smaller."
         )
+        body = icub_step_seconds()
+        if body is not None:
+            rec = w_zstd / args.steps
+            step = body + base / args.steps  # body + building the messages (agent not counted)
+            print(
+                f"iCub state-perception action: {body * 1e3:.2f} ms; recording (zstd) "
+                f"{rec * 1e3:.2f} ms/step = {rec / step:.1%} of body + messages "
+                f"(target <= 15%: {'ok' if rec / step <= 0.15 else 'OVER'})"
+            )
 
         log = d / "replay.mcap"
         t0 = time.perf_counter()
