@@ -120,7 +120,10 @@ class _Index:
             else:
                 for o in s.pre:
                     self.by_pre.setdefault(o, []).append(s.id)
+            pre = set(s.pre)
             for p in s.predicted():
+                if p in pre:
+                    continue  # unchanged context is not an effect of the schema
                 if not onto.is_self(p):
                     self.posts.setdefault(p.type, {}).setdefault(p, []).append(s.id)
                 else:
@@ -149,6 +152,7 @@ class Planner:
         self.max_expansions = max_expansions
         self.step_cost = step_cost
         self._idx: _Index | None = None
+        self.regression_truncated = False
 
     def index(self) -> _Index:
         if self._idx is None or self._idx.version != self.memory.version:
@@ -157,19 +161,24 @@ class Planner:
 
     # -- relevance -------------------------------------------------------------------------
     def relevant(self, goal: Sequence[Observation], exclude: Collection[int] = ()) -> list[Schema]:
+        return [self.memory.schemas[i] for i in sorted(self.levels(goal, exclude))]
+
+    def levels(self, goal: Sequence[Observation], exclude: Collection[int] = ()) -> dict[int, int]:
         """Schemas that can contribute to ``goal`` within ``max_depth`` steps (regression).
 
-        Pre-condition patterns are matched against non-self predictions only (the robot's own
-        body is never a pre-condition); goal observations may name the self (a target action
-        such as 'hand at $x,$y').
+        Returns ``{schema id: level}``, the level being the fewest steps from that schema to
+        the goal. Only a schema's *effects* (predicted observations not among its
+        pre-conditions) count, and pre-condition patterns are matched against non-self effects
+        only (the robot's own body is never a pre-condition); goal observations may name the
+        self (a target action such as 'hand at $x,$y').
         """
         idx = self.index()
         onto = self.memory.ontology
         wanted: set[Observation] = set(goal)
-        chosen: set[int] = set()
+        chosen: dict[int, int] = {}
         frontier = list(goal)
         first = True
-        for _ in range(self.max_depth):
+        for level in range(1, self.max_depth + 1):
             new_wanted: list[Observation] = []
             for w in frontier:
                 pools = [w.type]
@@ -186,14 +195,18 @@ class Planner:
                     for i in hits:
                         if i in chosen or i in exclude:
                             continue
-                        chosen.add(i)
+                        chosen[i] = level
                         new_wanted.extend(self.memory.schemas[i].pre)
             first = False
             frontier = [w for w in new_wanted if w not in wanted]
             wanted.update(frontier)
             if not frontier:
                 break
-        return [self.memory.schemas[i] for i in sorted(chosen)]
+        else:
+            self.regression_truncated = bool(frontier)
+            return chosen
+        self.regression_truncated = False
+        return chosen
 
     def _edges(
         self,
@@ -254,9 +267,13 @@ class Planner:
                 found=False,
                 reason=f"no schema predicts observations of type {', '.join(unknown)}",
             )
-        schemas = self.relevant(goal, exclude)
-        if not schemas:
+        levels = self.levels(goal, exclude)
+        if not levels:
             return Plan(found=False, reason="no schema leads towards the goal")
+        by_level: dict[int, list[Schema]] = {}
+        for i, lv in sorted(levels.items()):
+            for k in range(lv, self.max_depth + 1):
+                by_level.setdefault(k, []).append(memory.schemas[i])
         suppressed = _suppressed(memory)
         counter = itertools.count()
         heap: list[tuple[float, int, int, State, list[PlanStep]]] = [
@@ -278,7 +295,9 @@ class Planner:
                 bound_hit = f"max_expansions={self.max_expansions}"
                 break
             expansions += 1
-            for inst in self._edges(st, schemas, suppressed):
+            # a schema whose effects are k steps from the goal is useful only with k steps left
+            usable = by_level.get(self.max_depth - depth, [])
+            for inst in self._edges(st, usable, suppressed):
                 nxt = apply_prediction(memory, st, inst.post)
                 if nxt == st:
                     continue
@@ -287,6 +306,8 @@ class Planner:
                     best[nxt] = c
                     step = PlanStep(inst.schema.id, inst.binding, nxt)
                     heapq.heappush(heap, (c, next(counter), depth + 1, nxt, path + [step]))
+        if bound_hit is None and self.regression_truncated:
+            bound_hit = f"max_depth={self.max_depth}"
         reason = "no chain of known schemas reaches the goal"
         if bound_hit:
             reason += f" within the search bounds ({bound_hit} reached)"
@@ -314,9 +335,10 @@ class Planner:
     ) -> dict[tuple[int, BindingKey], int]:
         """Chain distance of every instance reachable from ``state`` but not applicable now.
 
-        One bounded forward expansion per decision step (not one search per schema): the
-        distance of an instance first applicable in a state ``k`` steps away is ``k + 1``.
-        Only edges that add an observation some schema still needs are expanded.
+        One breadth-first sweep per decision step (not one search per schema): an instance that
+        becomes applicable after a chain of ``k`` predicted steps has distance ``k + 1``. Only
+        what a step *adds* can make a new schema applicable, so each level looks up just the
+        schemas needing an added observation (and the few generalised ones).
         """
         memory = self.memory
         onto = memory.ontology
@@ -325,39 +347,46 @@ class Planner:
         idx = self.index()
         if not idx.pre_obs and not idx.general:
             return {}
-        general_pre = idx.general_pre
-
-        def needed(p: Observation) -> bool:
-            return p in idx.pre_obs or any(unify(p, g) for g in general_pre)
-
-        applicable_now = {i.key for i in self._edges(start, None, suppressed)}
+        mem = memory.schemas
+        general = [mem[i] for i in idx.general if i not in exclude]
+        now = [i for i in self._edges(start, None, suppressed) if i.schema.id not in exclude]
+        applicable_now = {i.key for i in now}
         out: dict[tuple[int, BindingKey], int] = {}
-        frontier = [start]
-        seen = {start}
-        expansions = 0
-        for depth in range(1, self.max_depth):
-            nxt_frontier = []
-            for st in frontier:
-                if expansions >= self.max_expansions:
+        frontier: list[tuple[State, Instance]] = [(start, i) for i in now]
+        budget = self.max_expansions
+        for depth in range(2, self.max_depth + 1):
+            nxt_frontier: list[tuple[State, Instance]] = []
+            seen_states: set[State] = set()
+            for st, inst in frontier:
+                adds = [p for p in inst.post if p not in st and not onto.is_self(p)]
+                if not adds:
+                    continue
+                nxt = apply_prediction(memory, st, inst.post)
+                if nxt in seen_states:
+                    continue
+                seen_states.add(nxt)
+                budget -= 1
+                if budget < 0:
                     break
-                expansions += 1
-                for inst in self._edges(st, None, suppressed):
-                    if inst.schema.id in exclude:
-                        continue
-                    adds = [p for p in inst.post if p not in st and not onto.is_self(p)]
-                    if not adds or not any(needed(p) for p in adds):
-                        continue
-                    nxt = apply_prediction(memory, st, inst.post)
-                    if nxt in seen:
-                        continue
-                    seen.add(nxt)
-                    nxt_frontier.append(nxt)
-                    for inst2 in self._edges(nxt, None, suppressed, only_needing=adds):
+                cand_ids: set[int] = set()
+                for p in adds:
+                    cand_ids.update(idx.by_pre.get(p, ()))
+                cands = [mem[i] for i in sorted(cand_ids) if i not in exclude]
+                cands += [g for g in general if any(unify(p, q) for p in adds for q in g.pre)]
+                if not cands:
+                    continue
+                cond = frozenset(o for o in nxt if not onto.is_self(o))
+                for s in cands:
+                    for inst2 in s.instances(cond):
+                        if s.generalised and inst2.pre in suppressed.get(s.id, ()):
+                            continue
                         k = inst2.key
-                        if k not in applicable_now and k not in out and inst2.schema.id not in exclude:
-                            out[k] = depth + 1
+                        if k in applicable_now or k in out:
+                            continue
+                        out[k] = depth
+                        nxt_frontier.append((nxt, inst2))
             frontier = nxt_frontier
-            if not frontier:
+            if not frontier or budget < 0:
                 break
         return out
 

@@ -17,12 +17,13 @@ specific schemas at once with numpy, since the memory grows to ~20,000 schemas (
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from pschema.agent.matching import match_one
 from pschema.agent.observation import Observation
 
 if TYPE_CHECKING:
@@ -166,6 +167,43 @@ class SpecificIndex:
         self.assoc_rows = self.assoc_cols = np.zeros(0, dtype=np.int64)
         self.assoc_w = np.zeros(0)
         self.action_names: list[str] = []
+        self.row_of: dict[int, int] = {}
+        self.counter_examples: list[tuple[int, frozenset[Observation]]] = []
+        self._allowed_cache: dict[frozenset[str] | None, np.ndarray] = {}
+        # observation -> elements (type / property triples / symbols) as a sparse matrix
+        self._elem_ids: dict[tuple, int] = {}
+        self._obs_rows: list[int] = []
+        self._obs_cols: list[int] = []
+        self._n_obs_done = 0
+        self.obs_rows = self.obs_cols = np.zeros(0, dtype=np.int64)
+
+    def allowed(self, actions: Collection[str] | None) -> np.ndarray:
+        key = None if actions is None else frozenset(actions)
+        a = self._allowed_cache.get(key)
+        if a is None:
+            if key is None:
+                a = np.ones(len(self.schema_ids), dtype=bool)
+            else:
+                a = np.array([n == "target" or n in key for n in self.action_names], dtype=bool)
+            self._allowed_cache[key] = a
+        return a
+
+    def _elements(self, o: Observation, symbolic: frozenset[str]) -> list[tuple]:
+        if o.type in symbolic:
+            return [("sym", o)]
+        return [("type", o.type)] + [(o.type, k, (type(v), v)) for k, v in o.props]
+
+    def _index_new_obs(self, symbolic: frozenset[str]) -> None:
+        for i in range(self._n_obs_done, len(self.obs)):
+            for e in self._elements(self.obs[i], symbolic):
+                j = self._elem_ids.get(e)
+                if j is None:
+                    j = self._elem_ids[e] = len(self._elem_ids)
+                self._obs_rows.append(i)
+                self._obs_cols.append(j)
+        self._n_obs_done = len(self.obs)
+        self.obs_rows = np.asarray(self._obs_rows, dtype=np.int64)
+        self.obs_cols = np.asarray(self._obs_cols, dtype=np.int64)
 
     def _oid(self, o: Observation) -> int:
         i = self.obs_ids.get(o)
@@ -207,6 +245,14 @@ class SpecificIndex:
         self.pre_rows, self.pre_cols = np.asarray(qr, np.int64), np.asarray(qc, np.int64)
         self.assoc_rows, self.assoc_cols = np.asarray(ar, np.int64), np.asarray(ac, np.int64)
         self.assoc_w = np.asarray(aw, dtype=np.float64)
+        self.row_of = {int(sid): r for r, sid in enumerate(ids)}
+        self.counter_examples = [
+            (s.parent, frozenset(s.pre))
+            for s in memory.schemas
+            if s.kind == "counter_example" and s.parent is not None
+        ]
+        self._allowed_cache = {}
+        self._index_new_obs(memory.ontology.associative_types)
         self.dirty = False
 
     def evaluate(
@@ -221,14 +267,25 @@ class SpecificIndex:
             return z, z.astype(bool), z
         ww = _WorldWeights(memory, world)
         omega = memory.config.association_weight
-        world_types = ww.type_w
+        # Σ_w sim(w, o)/N(w) for every distinct observation o at once: sim counts shared
+        # elements (type, equal properties, or the same symbol), so sum element weights.
+        elem_w = np.zeros(len(self._elem_ids))
+        sym = ww.symbolic
+        for w in world:
+            inv = 1.0 / memory.attention_of(w)
+            for e in self._elements(w, sym):
+                j = self._elem_ids.get(e)
+                if j is not None:
+                    elem_w[j] += inv
+        v = np.bincount(self.obs_rows, weights=elem_w[self.obs_cols], minlength=len(self.obs))
         oa = memory.obs_assoc
-        has_oa = bool(oa.seen) and any(w in oa.seen for w in world)
-        v = np.zeros(len(self.obs))
-        for i, o in enumerate(self.obs):
-            if o.type in world_types or o.type in ww.symbolic:
-                v[i] = ww.sim_sum(o)
-            if has_oa:
+        if oa.seen and any(w in oa.seen for w in world):
+            patterns = [p for p, _ in oa.generalised]
+            for o, i in self.obs_ids.items():
+                if o not in oa.by_first and not any(
+                    p.type == o.type and match_one(p, o, {}) is not None for p in patterns
+                ):
+                    continue
                 extra = 0.0
                 for a, ratio in oa.associated_with(o):
                     extra += ww.sim_sum(a) * ratio

@@ -59,15 +59,64 @@ class SchemaEvent:
     detail: dict[str, Any] = field(default_factory=dict)
 
 
-@dataclass
 class Excitation:
-    """The result of one excitation pass over every candidate instance."""
+    """The result of one excitation pass over every candidate instance.
 
-    candidates: list[Candidate]
-    selected: Candidate | None
+    Specific schemas' scores stay in numpy arrays; :attr:`candidates` materialises the full,
+    sorted list of :class:`Candidate` only when asked (the log, tests, plots).
+    """
+
+    def __init__(
+        self,
+        ids: np.ndarray,
+        exc: np.ndarray,
+        raw: np.ndarray,
+        dist: np.ndarray,
+        extra: list[Candidate],
+    ) -> None:
+        self._ids, self._exc, self._raw, self._dist = ids, exc, raw, dist
+        self._extra = extra
+        self._all: list[Candidate] | None = None
+        best: Candidate | None = None
+        if len(exc):
+            top = float(exc.max())
+            if top > 0:
+                r = int(np.flatnonzero(exc == top)[0])  # lowest schema id among the ties
+                best = Candidate(int(ids[r]), (), top, float(raw[r]), int(dist[r]))
+        for c in extra:
+            if c.excitation > 0 and (
+                best is None
+                or (c.excitation, -c.schema_id) > (best.excitation, -best.schema_id)
+            ):
+                best = c
+        self.selected = best
+
+    def __len__(self) -> int:
+        return len(self._ids) + len(self._extra)
+
+    @property
+    def candidates(self) -> list[Candidate]:
+        if self._all is None:
+            out = [
+                Candidate(int(i), (), float(e), float(r), int(d))
+                for i, e, r, d in zip(self._ids, self._exc, self._raw, self._dist, strict=True)
+            ]
+            out += self._extra
+            out.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
+            self._all = out
+        return self._all
 
     def top(self, k: int = 10) -> list[Candidate]:
-        return sorted(self.candidates, key=lambda c: (-c.excitation, c.schema_id, c.binding))[:k]
+        if self._all is not None or len(self._ids) <= 4 * k:
+            return self.candidates[:k]
+        part = np.argpartition(-self._exc, k)[:k]
+        out = [
+            Candidate(int(self._ids[r]), (), float(self._exc[r]), float(self._raw[r]),
+                      int(self._dist[r]))
+            for r in part
+        ] + self._extra
+        out.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
+        return out[:k]
 
     def of(self, schema_id: int) -> list[Candidate]:
         return [c for c in self.candidates if c.schema_id == schema_id]
@@ -176,23 +225,27 @@ class SchemaMemory:
         cond = frozenset(
             o for o in wlist if not self.ontology.is_self(o) and self.ontology.is_condition(o)
         )
-        cands: list[Candidate] = []
         raw, applicable, execs = self._index.evaluate(self, wlist)
         ids = self._index.schema_ids
-        names = self._index.action_names
-        allowed = np.ones(len(ids), dtype=bool)
-        if actions is not None:
-            allowed = np.array([n == "target" or n in actions for n in names], dtype=bool)
+        allowed = self._index.allowed(actions)
         if exclude:
-            allowed &= ~np.isin(ids, np.fromiter(exclude, dtype=np.int64))
+            allowed = allowed & ~np.isin(ids, np.fromiter(exclude, dtype=np.int64))
         suppressed = self._suppressed_generalised(cond)
         # instances whose pre-conditions do not hold now: the planner says how far they are
         dist = distance(self, frozenset(o for o in wlist if self.ontology.is_condition(o)))
-        for r in np.flatnonzero(allowed):
-            sid = int(ids[r])
-            d = 1 if applicable[r] else dist.get((sid, ()), 0)
-            e = float(raw[r] / (execs[r] * d)) if d > 0 else 0.0
-            cands.append(Candidate(sid, (), e, float(raw[r]), d))
+        d = applicable.astype(np.int64)
+        if dist:
+            row_of = self._index.row_of
+            for (sid, binding), dd in dist.items():
+                r = row_of.get(sid)
+                if r is not None and not binding and not applicable[r]:
+                    d[r] = dd
+        keep = np.flatnonzero(allowed)
+        d = d[keep]
+        raw_k = raw[keep]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            exc = np.where(d > 0, raw_k / (execs[keep] * np.maximum(d, 1)), 0.0)
+        extra: list[Candidate] = []
         excluded = set(exclude)
         for s in self.schemas:
             if not s.generalised or s.id in excluded:
@@ -203,30 +256,26 @@ class SchemaMemory:
                 if inst.pre in suppressed.get(s.id, ()):
                     continue  # a specific counter-example covers this context
                 e, bd = excite_direct(self, inst, wlist, 1)
-                cands.append(Candidate(s.id, inst.binding, e, bd.raw, 1))
-        for (sid, binding), d in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
+                extra.append(Candidate(s.id, inst.binding, e, bd.raw, 1))
+        for (sid, binding), dd in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
             s = self.schemas[sid]
             if not s.generalised or sid in excluded:
                 continue
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
             inst = s.instantiate(dict(binding))
-            e, bd = excite_direct(self, inst, wlist, d)
-            cands.append(Candidate(sid, binding, e, bd.raw, d))
-        cands.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
-        selected = cands[0] if cands and cands[0].excitation > 0 else None
-        return Excitation(cands, selected)
+            e, bd = excite_direct(self, inst, wlist, dd)
+            extra.append(Candidate(sid, binding, e, bd.raw, dd))
+        return Excitation(ids[keep], exc, raw_k, d, extra)
 
     def _suppressed_generalised(self, cond: frozenset[Observation]) -> dict[int, set[frozenset]]:
         # Specific schemas are preferred over generalised ones when both apply (§3.5): a
         # counter-example created from a generalised schema's failure shadows that schema's
         # instance in the same context.
         out: dict[int, set[frozenset]] = {}
-        for s in self.schemas:
-            if s.kind == "counter_example" and s.parent is not None:
-                pre = frozenset(s.pre)
-                if pre <= cond:
-                    out.setdefault(s.parent, set()).add(pre)
+        for parent, pre in self._index.counter_examples:
+            if pre <= cond:
+                out.setdefault(parent, set()).add(pre)
         return out
 
     def instance_of(self, cand: Candidate) -> Instance:

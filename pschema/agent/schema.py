@@ -93,6 +93,7 @@ class Schema:
         "created_step",
         "conditions",
         "repeats",
+        "_plain",
         "_variables",
         "_ontology",
     )
@@ -127,6 +128,7 @@ class Schema:
         # ("schemas that are not producing new information (and so new schemas) become less
         # interesting"): an execution that created a schema does not count.
         self.repeats = 0
+        self._plain: Instance | None = None  # cached instance of a specific schema
         post = list(post)
         if post:
             self.record(post)
@@ -196,6 +198,7 @@ class Schema:
         Returns True when the recorded outcome changed what the schema predicts.
         """
         before = self.predicted() if self.slots else ()
+        self._plain = None
         self.trials += 1
         for o in sorted(outcome, key=Observation.sort_key):
             key = self.slot_key(o)
@@ -241,7 +244,13 @@ class Schema:
 
     def instantiate(self, binding: Binding | None = None) -> Instance:
         """Bind variables into copies; the stored schema is left untouched."""
-        b = dict(binding or {})
+        if not binding:
+            if self._plain is None or self._variables:
+                self._plain = self._make_instance({})
+            return self._plain
+        return self._make_instance(dict(binding))
+
+    def _make_instance(self, b: dict[str, Scalar]) -> Instance:
         items = tuple(sorted(b.items()))
         pre = frozenset(o.bind(b) for o in self.pre)
         action = self.action.bind(b) if isinstance(self.action, TargetAction) else self.action
