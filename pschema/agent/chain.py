@@ -128,11 +128,24 @@ class _Index:
                     self.posts.setdefault(p.type, {}).setdefault(p, []).append(s.id)
                 else:
                     self.posts.setdefault("__self__", {}).setdefault(p, []).append(s.id)
-        self.gen_posts: dict[str, list[tuple[Observation, list[int]]]] = {
-            t: [(p, ids) for p, ids in pool.items() if p.generalised]
-            for t, pool in self.posts.items()
-        }
+        # generalised effects grouped by (pool, type, property names): a concrete observation
+        # can only unify with patterns of its own shape
+        # ...and within a shape by the values of their concrete properties, so a concrete
+        # observation finds the patterns it unifies with by dictionary lookups
+        self.gen_posts: dict[
+            tuple[str, str, tuple[str, ...]],
+            dict[tuple[str, ...], dict[tuple[Any, ...], list[int]]],
+        ] = {}
+        for t, pool in self.posts.items():
+            for p, ids in pool.items():
+                if p.generalised:
+                    shape = (t, p.type, tuple(k for k, _ in p.props))
+                    names = tuple(k for k, v in p.props if not is_variable(v))
+                    vals = tuple((type(v), v) for k, v in p.props if not is_variable(v))
+                    by_names = self.gen_posts.setdefault(shape, {}).setdefault(names, {})
+                    by_names.setdefault(vals, []).extend(ids)
         self.pre_obs = frozenset(self.by_pre)
+        self.known_types = frozenset(o.type for s in memory.schemas for o in s.predicted())
         self.general_pre = [o for i in self.general for o in memory.schemas[i].pre]
 
 
@@ -188,8 +201,11 @@ class Planner:
                     pool = idx.posts.get(key, {})
                     if not w.generalised:
                         hits = list(pool.get(w, ()))
-                        hits += [i for p, ids in idx.gen_posts.get(key, ()) if unify(p, w)
-                                 for i in ids]
+                        shape = (key, w.type, tuple(k for k, _ in w.props))
+                        wp = w.properties
+                        for names, by_vals in idx.gen_posts.get(shape, {}).items():
+                            vals = tuple((type(wp[n]), wp[n]) for n in names)
+                            hits += by_vals.get(vals, ())
                     else:
                         hits = [i for p, ids in pool.items() if unify(p, w) for i in ids]
                     for i in hits:
@@ -260,20 +276,16 @@ class Planner:
             return Plan(found=False, reason="empty goal")
         if all(self._holds(g, start) for g in goal):
             return Plan(steps=[], cost=0.0, reason="goal already holds")
-        known = {o.type for s in memory.schemas for o in s.predicted()}
-        unknown = sorted({g.type for g in goal} - known)
+        idx = self.index()
+        unknown = sorted({g.type for g in goal} - idx.known_types)
         if unknown:
             return Plan(
                 found=False,
                 reason=f"no schema predicts observations of type {', '.join(unknown)}",
             )
-        levels = self.levels(goal, exclude)
-        if not levels:
-            return Plan(found=False, reason="no schema leads towards the goal")
-        by_level: dict[int, list[Schema]] = {}
-        for i, lv in sorted(levels.items()):
-            for k in range(lv, self.max_depth + 1):
-                by_level.setdefault(k, []).append(memory.schemas[i])
+        # The robot's body is never a pre-condition, so a step that changes only the self can
+        # enable nothing else: it is worth taking only when the goal is about the self.
+        goal_mentions_self = any(onto.is_self(g) or g.generalised for g in goal)
         suppressed = _suppressed(memory)
         counter = itertools.count()
         heap: list[tuple[float, int, int, State, list[PlanStep]]] = [
@@ -296,8 +308,13 @@ class Planner:
                 break
             expansions += 1
             # a schema whose effects are k steps from the goal is useful only with k steps left
-            usable = by_level.get(self.max_depth - depth, [])
-            for inst in self._edges(st, usable, suppressed):
+            for inst in self._edges(st, None, suppressed):
+                if inst.schema.id in exclude:
+                    continue
+                if not goal_mentions_self and all(
+                    onto.is_self(p) or p in st for p in inst.post
+                ):
+                    continue
                 nxt = apply_prediction(memory, st, inst.post)
                 if nxt == st:
                     continue

@@ -74,7 +74,7 @@ class Agent:
         When nothing is excited the agent is 'bored' (§3.4.1) and runs the least-executed
         applicable schema, so play never stalls.
         """
-        tried = {s.action for s in self.memory.schemas if isinstance(s.action, Action)}
+        tried = self.memory.tried_actions
         for a in repertoire:
             if (actions is None or a.name in actions) and a not in tried:
                 return Decision(None, a, None, "untried")

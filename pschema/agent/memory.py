@@ -137,6 +137,8 @@ class SchemaMemory:
         self.step = 0
         self.useful_chains: list[tuple[int, ...]] = []
         self._by_key: dict[tuple[frozenset[Observation], AnyAction], int] = {}
+        #: primitive actions some schema already uses (never-tried ones are explored first)
+        self.tried_actions: set[Action] = set()
         self._index = SpecificIndex()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
@@ -167,6 +169,8 @@ class SchemaMemory:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
         self.schemas.append(schema)
+        if isinstance(schema.action, Action):
+            self.tried_actions.add(schema.action)
         if not schema.generalised:
             self._by_key.setdefault((frozenset(schema.pre), schema.action), schema.id)
         self._index.dirty = True

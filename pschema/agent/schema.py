@@ -94,6 +94,7 @@ class Schema:
         "conditions",
         "repeats",
         "_plain",
+        "pre_set",
         "_variables",
         "_ontology",
     )
@@ -113,6 +114,7 @@ class Schema:
     ) -> None:
         self.id = id
         self.pre: tuple[Observation, ...] = tuple(sorted(set(pre), key=Observation.sort_key))
+        self.pre_set: frozenset[Observation] = frozenset(self.pre)
         self.action = action
         self._ontology = ontology
         self.slots: dict[tuple[Any, ...], OutcomeSlot] = {}
@@ -224,7 +226,7 @@ class Schema:
     def bindings(self, state: frozenset[Observation]) -> list[dict[str, Scalar]]:
         """Every consistent binding of the pre-conditions against ``state`` (§3.6)."""
         if not self._variables:
-            return [{}] if all(o in state for o in self.pre) else []
+            return [{}] if self.pre_set <= state else []
         out = bind_all(self.pre, state)
         if self.conditions:
             out = [b for b in out if self._conditions_hold(b)]
@@ -258,6 +260,8 @@ class Schema:
         return Instance(self, items, pre, action, post)
 
     def instances(self, state: frozenset[Observation]) -> list[Instance]:
+        if not self._variables:
+            return [self.instantiate()] if self.pre_set <= state else []
         return [self.instantiate(b) for b in self.bindings(state)]
 
     # -- presentation / persistence --------------------------------------------------------
