@@ -36,7 +36,7 @@ class ICub(MujocoEmbodiment):
         self.arm_q = np.array([j("shoulder_yaw"), j("shoulder_pitch"), j("elbow")])
         self.hand_geom = self.model.geom("hand_geom").id
         self.hand_body = self.model.body("hand").id
-        self.smc: SMC = learn(self.model, params, seed, HOVER, BLOCK_HALF, self.table)
+        self.smc: SMC = learn(self.model, params, int(params["smc_seed"]), HOVER, BLOCK_HALF, self.table)
         self.step = float(params["gaze_step_deg"])
         self._reach = {Action.of("reach", x=r.gaze[0], y=r.gaze[1]): r for r in self.smc.reaches}
         self._actions = [*self._reach, Action.of("press"), Action.of("grasp"), Action.of("release")]

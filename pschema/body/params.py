@@ -33,6 +33,7 @@ ICUB_DEFAULTS: dict[str, Any] = {
     "objects": ["blue", "red", "green"],
     "start_poses": {},
     "babble_samples": 1500,  # SMC arm babbling samples (appendix A.3)
+    "smc_seed": 0,  # seed of the SMC babbling: the reach repertoire is the robot's, not the run's
     "motion_steps": 10,
 }
 
