@@ -33,26 +33,27 @@ if TYPE_CHECKING:
 
 def similarity(
     o1: Observation, o2: Observation, symbolic: frozenset[str] = frozenset({"word"})
-) -> int:
-    """Shared elements of two observations: the type itself plus equal-valued properties.
+) -> float:
+    """How much the perceived ``o1`` resembles the remembered ``o2``, in [0, 1].
 
-    Observations of different types share nothing (0). Counting the type lets a
-    property-less observation (the Adept's ``touch``) or a touch of a different thing (touching
-    the hand vs an object, Fig. 5.12) still excite — eq. 1 counts ``|Υ_i ∩ Ψ_j|``. For
-    *symbolic* types (words) the type is not counted: two different words share nothing.
+    The share of ``o2``'s elements — its type and each of its properties — that ``o1`` has
+    too (same type, equal value): "determined by how many of these properties are the same"
+    (§3.4.1), as a proportion of what is remembered so that observations with many
+    properties do not drown those with few. Different types share nothing. Counting the type
+    lets a property-less observation (the Adept's ``touch``) or a touch of another thing
+    (touching the hand vs an object, Fig. 5.12) still excite. For *symbolic* types (words)
+    two observations are the same word or nothing.
     """
     if o1.type != o2.type:
-        return 0
+        return 0.0
     if o1.type in symbolic:
-        return 1 if o1 == o2 else 0
-    if len(o2.props) < len(o1.props):
-        o1, o2 = o2, o1
-    p2 = o2.properties
+        return 1.0 if o1 == o2 else 0.0
+    p1 = o1.properties
     n = 1
-    for k, v in o1.props:
-        if k in p2 and p2[k] == v and type(p2[k]) is type(v):
+    for k, v in o2.props:
+        if k in p1 and p1[k] == v and type(p1[k]) is type(v):
             n += 1
-    return n
+    return n / (1 + len(o2.props))
 
 
 @dataclass
@@ -143,7 +144,7 @@ class _WorldWeights:
         t = o.type
         for k, v in o.props:
             total += pw.get((t, k, (type(v), v)), 0.0)
-        return total
+        return total / (1 + len(o.props))
 
 
 class SpecificIndex:
@@ -202,6 +203,9 @@ class SpecificIndex:
                 self._obs_rows.append(i)
                 self._obs_cols.append(j)
         self._n_obs_done = len(self.obs)
+        self.obs_size = np.asarray(
+            [1 if o.type in symbolic else 1 + len(o.props) for o in self.obs], dtype=np.float64
+        )
         self.obs_rows = np.asarray(self._obs_rows, dtype=np.int64)
         self.obs_cols = np.asarray(self._obs_cols, dtype=np.int64)
 
@@ -278,6 +282,7 @@ class SpecificIndex:
                 if j is not None:
                     elem_w[j] += inv
         v = np.bincount(self.obs_rows, weights=elem_w[self.obs_cols], minlength=len(self.obs))
+        v /= self.obs_size
         oa = memory.obs_assoc
         if oa.seen and any(w in oa.seen for w in world):
             patterns = [p for p, _ in oa.generalised]

@@ -9,9 +9,10 @@ Reading of the algorithms (the decisions are listed in docs/ALGORITHMS.md):
   fewest pre-conditions whose pre-conditions hold in the new schema's and whose post-conditions
   are among the new schema's. Actions without parameters are kept (Fig. 5.14).
 * Alg. 6 *findVariables*, with respect to one other similar schema: a pre-condition value
-  becomes a variable when the same property of an observation of the same type *differs* in
-  the other schema's pre-conditions, and the value reappears in a same-named property of the
-  post-conditions or target. Constant properties stay concrete, which is why the iCub's
+  becomes a variable when it reappears in a same-named property of the post-conditions or
+  target and either the same property of an observation of the same type *differs* in the
+  other schema's pre-conditions, or the value is one the target action is expressed in (the
+  place the hand must go). Other constant properties stay concrete, which is why the iCub's
   touching schema keeps ``reachable=True`` (Fig. 5.7) and the pointing schema keeps its
   arrival place (Fig. 5.10).
 * Alg. 5 *generaliseState*: a property is replaced by the variable when its name and value
@@ -101,6 +102,7 @@ def find_variables(
     for o in list(new.predicted()) + list(target or ()):
         for k, v in o.props:
             post_values.add(_vkey(k, v))
+    target_values = {_vkey(k, v) for o in (target or ()) for k, v in o.props}
     other_by_type: dict[str, list[Observation]] = {}
     for o in other.pre:
         other_by_type.setdefault(o.type, []).append(o)
@@ -115,7 +117,12 @@ def find_variables(
                 k in o2.properties and _vkey(k, o2.properties[k]) != key  # type: ignore[arg-type]
                 for o2 in other_by_type.get(o1.type, ())
             )
-            if varies:
+            # a value the (target) action is expressed in is a parameter of the action even if
+            # the examples happened to share it (Fig. 3.11: the object's place is the reach's)
+            in_action = key in target_values and any(
+                k in o2.properties for o2 in other_by_type.get(o1.type, ())
+            )
+            if varies or in_action:
                 variables[key] = _var_name(k, used)
     return variables
 

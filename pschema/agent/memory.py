@@ -45,6 +45,7 @@ class MemoryConfig:
     removal_threshold: int = 2  # Alg. 9's static threshold (§6.2.1)
     conditional_parameters: bool = False  # §6.2.2, an extension, off in the thesis
     working_memory: int | None = None  # §6.2.3: max attended stimuli (None = unlimited)
+    self_excites: bool = False  # does the robot's own body excite schemas? (ALGORITHMS.md)
 
     def to_json(self) -> dict[str, Any]:
         return dict(self.__dict__)
@@ -225,7 +226,7 @@ class SchemaMemory:
                 missing ones are unreachable (excitation 0). The planner fills this in.
             exclude: schema ids not to consider.
         """
-        wlist = list(world.sorted() if isinstance(world, WorldState) else world)
+        wlist = self._exciting(world)
         cond = frozenset(
             o for o in wlist if not self.ontology.is_self(o) and self.ontology.is_condition(o)
         )
@@ -272,6 +273,14 @@ class SchemaMemory:
             extra.append(Candidate(sid, binding, e, bd.raw, dd))
         return Excitation(ids[keep], exc, raw_k, d, extra)
 
+    def _exciting(self, world: WorldState | Iterable[Observation]) -> list[Observation]:
+        """The world observations that excite: all but the robot's own body, by default —
+        the body is always perceived and would pull towards repeating the last movement."""
+        wlist = list(world.sorted() if isinstance(world, WorldState) else world)
+        if self.config.self_excites:
+            return wlist
+        return [o for o in wlist if not self.ontology.is_self(o)]
+
     def _suppressed_generalised(self, cond: frozenset[Observation]) -> dict[int, set[frozenset]]:
         # Specific schemas are preferred over generalised ones when both apply (§3.5): a
         # counter-example created from a generalised schema's failure shadows that schema's
@@ -287,7 +296,7 @@ class SchemaMemory:
 
     def breakdown(self, cand: Candidate, world: WorldState | Iterable[Observation]) -> Breakdown:
         """Per-world-observation contributions to a candidate's excitation (Fig. 5.31)."""
-        wlist = list(world.sorted() if isinstance(world, WorldState) else world)
+        wlist = self._exciting(world)
         return excite_direct(self, self.instance_of(cand), wlist, cand.distance)[1]
 
     # -- learning (§3.5) -------------------------------------------------------------------
@@ -314,14 +323,17 @@ class SchemaMemory:
 
         if executed is None:
             # First execution of a primitive: its schema is learnt from a blank one (§5.1).
-            changed = not (a_all <= b_all)
             s = self.find(b_cond, primitive)
             if s is None:
-                s = self.new_schema(b_cond, primitive, a_all if changed else ())
+                # In an empty context the blank schema records what changed (Fig. 3.10's
+                # 'Move -> Finger in field 4', Fig. 5.12's 'Grasp -> Touching hand'); in a
+                # context it is a new schema holding the whole outcome (Fig. 3.9).
+                post = (a_all - b_all) if not b_cond else (a_all if not a_all <= b_all else ())
+                s = self.new_schema(b_cond, primitive, post)
                 events.append(SchemaEvent("created", s.id, {"schema": s.to_json()}))
                 events += self._generalise_events(generalise(self, s))
             else:
-                s.record(a_all)
+                s.record(a_all - (b_all - frozenset(s.predicted())))
                 events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
             s.executions += 1
             executed = s.instantiate({})
@@ -342,21 +354,24 @@ class SchemaMemory:
         if correct:
             s.successes += 1
         same_context = executed.pre == b_cond
+        # the outcome recorded into an existing schema: what it predicted and what was new,
+        # not the unchanged context it never predicted (§3.2.2, Fig. 5.12)
+        outcome = a_all - (b_all - predicted)
         if not unexpected:
             if same_context:
-                s.record(self._lift(a_all, executed))
+                s.record(self._lift(outcome, executed))
         elif same_context and not s.generalised:
-            s.record(a_all)
+            s.record(outcome)
             events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
         elif s.generalised and self._fits_concrete_slots(executed, unexpected):
             # e.g. the pointing schema's arrival place (§5.3.2, §5.7): an alternative
             # outcome of a slot the generalisation left concrete.
-            s.record(self._lift(a_all, executed))
+            s.record(self._lift(outcome, executed))
             events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
         else:
             existing = self.find(b_cond, primitive)
             if existing is not None:
-                existing.record(a_all)
+                existing.record(a_all - (b_all - frozenset(existing.predicted())))
                 events.append(SchemaEvent("updated", existing.id, {"schema": existing.to_json()}))
             else:
                 kind = "counter_example" if s.generalised else "specific"
@@ -366,7 +381,7 @@ class SchemaMemory:
                 events.append(SchemaEvent("created", new.id, {"schema": new.to_json()}))
                 events += self._generalise_events(generalise(self, new))
         if not any(e.kind == "created" for e in events):
-            s.repeats += 1  # nothing new came of it (§3.4.1)
+            s.count_repeat(executed.binding)  # nothing new came of it (§3.4.1)
         self._attend(executed, before, after)
         events += self._associate(s, before, after)
         self.touched()

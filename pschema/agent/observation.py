@@ -294,9 +294,13 @@ class WorldState:
         return WorldState(self.observations - frozenset(other))
 
     def conditions(self, ontology: Ontology) -> frozenset[Observation]:
-        """Observations usable as pre-conditions: not the robot's own body, not words."""
+        """Observations usable as pre-conditions: not the robot's own body, not words, and
+        not disappearance reports — those are outcomes of what happened, not context for an
+        action (§3.2.3)."""
         return frozenset(
-            o for o in self.observations if not ontology.is_self(o) and ontology.is_condition(o)
+            o
+            for o in self.observations
+            if not ontology.is_self(o) and ontology.is_condition(o) and o.type != GONE
         )
 
     def to_json(self) -> list[dict[str, Any]]:

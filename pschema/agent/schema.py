@@ -93,6 +93,7 @@ class Schema:
         "created_step",
         "conditions",
         "repeats",
+        "instance_repeats",
         "_plain",
         "pre_set",
         "_variables",
@@ -130,6 +131,9 @@ class Schema:
         # ("schemas that are not producing new information (and so new schemas) become less
         # interesting"): an execution that created a schema does not count.
         self.repeats = 0
+        # ...counted per instantiation for a generalised schema, which "is treated as a normal
+        # schema" once its variables are bound (§3.6): a new object in a new place is novel
+        self.instance_repeats: dict[tuple[tuple[str, Scalar], ...], int] = {}
         self._plain: Instance | None = None  # cached instance of a specific schema
         post = list(post)
         if post:
@@ -233,8 +237,16 @@ class Schema:
         return out
 
     def executions_of(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> int:
-        """The activation count excitation divides by: executions that taught nothing new."""
+        """The activation count excitation divides by: executions that taught nothing new
+        (of this instantiation, for a generalised schema)."""
+        if self._variables:
+            return self.instance_repeats.get(binding, 0)
         return self.repeats
+
+    def count_repeat(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> None:
+        self.repeats += 1
+        if self._variables:
+            self.instance_repeats[binding] = self.instance_repeats.get(binding, 0) + 1
 
     def _conditions_hold(self, binding: Binding) -> bool:
         # §6.2.2 conditional parameters, e.g. {"$j": (">", 20)}
@@ -295,6 +307,9 @@ class Schema:
             ],
             "conditions": {k: [op, v] for k, (op, v) in sorted(self.conditions.items())},
             "repeats": self.repeats,
+            "instance_repeats": [
+                {"binding": dict(b), "count": n} for b, n in self.instance_repeats.items()
+            ],
         }
 
     @classmethod
@@ -319,6 +334,8 @@ class Schema:
         for entry in data.get("associations", []):
             s.associations[Observation.from_json(entry["obs"])] = int(entry["count"])
         s.repeats = int(data.get("repeats", 0))
+        for entry in data.get("instance_repeats", []):
+            s.instance_repeats[tuple(sorted(entry["binding"].items()))] = int(entry["count"])
         s._variables = s._collect_variables()
         s._check_variables()
         return s

@@ -54,7 +54,9 @@ class ICub(MujocoEmbodiment):
             self._collide(n, True)
         self._reset_world()
         self.data.qpos[self.head_q] = np.radians([*self.smc.rest, 0.0, 0.0])
-        self.data.qpos[self.arm_q] = self.smc.reaches[0].q
+        # the arm starts lowered at the side, out of both eyes' view, so the first reach of
+        # initial learning is seen to move the hand like every other (§5.1.2)
+        self.data.qpos[self.arm_q] = np.array([0.0, -1.3, 0.0])[: len(self.arm_q)]
         self._held: str | None = None
         self._offset = np.zeros(3)
         self._grasp_empty = False
@@ -155,8 +157,21 @@ class ICub(MujocoEmbodiment):
     def smc_reach_len(self) -> float:
         return float(self.model.body("forearm").pos[1] + self.model.body("hand").pos[1])
 
+    def remove(self, name: str) -> None:
+        """Take an object away — out of the hand too, if it is being held."""
+        if self._held == name:
+            self._held = None
+            self._collide(name, True)
+        super().remove(name)
+
     def held(self) -> str | None:
         return self._held
+
+    def touching(self) -> str | None:
+        """The block the hand is touching (not the one it holds), without perceiving."""
+        hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects())
+                if n != self._held]
+        return hits[0] if hits else None
 
     def pointed_at(self) -> str | None:
         if self._reach_now.reachable or self.physics.touching(self.hand_geom, self.present_objects()):
@@ -246,7 +261,10 @@ class ICub(MujocoEmbodiment):
             if n != self._held:
                 obs.append(Observation("touch", id=self.ids[n]))
         if self._grasp_empty:
+            # felt once as the empty grasp closes (§5.1.2); the hand then relaxes open, so the
+            # sensation is not a standing context for whatever the robot does next (Fig. 5.42)
             obs.append(Observation("touch", id="hand"))
+            self._grasp_empty = False
         obs.extend(self._stacks())
         other = self._other_touching()
         if other is not None:

@@ -486,6 +486,7 @@ class Condition(OneOf):
     generalised_schema: GeneralisedSchemaCondition | None = None
     holding: Name | None = None
     schemas_created: Annotated[int, Field(ge=1)] | None = None
+    observed: ObservationSpec | None = None  # e.g. {type: stacked}: perceived after a step
 
 
 class End(StrictModel):

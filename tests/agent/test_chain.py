@@ -8,7 +8,8 @@ from pschema.agent.memory import SchemaMemory
 from .toyworld import TOUCH, ToyAdept, ToyICub, new_agent, play_step, run_goal
 
 GRASP = Action.of("grasp")
-NEAR = [(35.0, -66.0), (10.0, 20.0), (-5.0, 40.0), (3.4, 74.95), (14.0, 76.12), (19.74, 81.98)]
+NEAR = [(35.0, -66.0), (10.0, 20.0), (-5.0, 40.0), (3.4, 74.95), (14.0, 76.12), (19.74, 81.98),
+        (18.86, 78.79), (21.35, 75.94)]
 FAR = [(48.52, 16.03), (20.38, 55.62), (60.0, 10.0)]
 
 

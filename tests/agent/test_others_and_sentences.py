@@ -32,8 +32,9 @@ def _exp11():
     agent, toy, touch_g, _, grasp_g = developed_icub_world()
     m = agent.memory
     # touching is far more familiar than grasping (Exp. 11's premise)
-    for (oid, colour), pos in zip([(1, "red"), (3, "green")] * 2,
-                                  [(35.0, -66.0), (10.0, 20.0), (-5.0, 40.0), (3.4, 74.95)]):
+    # ...at the very places the objects will be (per-instantiation counts, §3.6)
+    for (oid, colour), pos in zip([(1, "red"), (3, "green")] * 3,
+                                  [(18.86, 78.79), (21.35, 75.94)] * 3):
         toy.objects, toy.colours[oid] = {oid: pos}, colour
         toy.words = ["touch"]
         toy.hand_at = (0.0, 0.0)
