@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from pschema.agent.matching import bind_all
-from pschema.agent.observation import Observation, is_variable
+from pschema.agent.observation import Observation, WorldState, is_variable
 
 if TYPE_CHECKING:
     from pschema.agent.memory import SchemaMemory
@@ -236,8 +236,8 @@ class Planner:
         With ``only_needing``, only specific schemas with one of those pre-conditions (and all
         generalised ones) are considered: what *became* applicable after a step.
         """
-        is_self = self.memory.ontology.is_self
-        cond = frozenset(o for o in state if not is_self(o))  # self never binds pre-conditions
+        # the body (and what it holds) never binds pre-conditions
+        cond = WorldState(state).conditions(self.memory.ontology)
         if schemas is None:
             idx = self.index()
             mem = self.memory.schemas
@@ -392,7 +392,7 @@ class Planner:
                 cands += [g for g in general if any(unify(p, q) for p in adds for q in g.pre)]
                 if not cands:
                     continue
-                cond = frozenset(o for o in nxt if not onto.is_self(o))
+                cond = WorldState(nxt).conditions(onto)
                 for s in cands:
                     for inst2 in s.instances(cond):
                         if s.generalised and inst2.pre in suppressed.get(s.id, ()):

@@ -227,8 +227,8 @@ class SchemaMemory:
             exclude: schema ids not to consider.
         """
         wlist = self._exciting(world)
-        cond = frozenset(
-            o for o in wlist if not self.ontology.is_self(o) and self.ontology.is_condition(o)
+        cond = (world if isinstance(world, WorldState) else WorldState(wlist)).conditions(
+            self.ontology
         )
         raw, applicable, execs = self._index.evaluate(self, wlist)
         ids = self._index.schema_ids
@@ -279,7 +279,11 @@ class SchemaMemory:
         wlist = list(world.sorted() if isinstance(world, WorldState) else world)
         if self.config.self_excites:
             return wlist
-        return [o for o in wlist if not self.ontology.is_self(o)]
+        attached = self.ontology.attached(wlist)
+        return [
+            o for o in wlist
+            if not self.ontology.is_self(o) and not self.ontology.is_attached(o, attached)
+        ]
 
     def _suppressed_generalised(self, cond: frozenset[Observation]) -> dict[int, set[frozenset]]:
         # Specific schemas are preferred over generalised ones when both apply (§3.5): a
@@ -346,6 +350,9 @@ class SchemaMemory:
         s.executions += 1
         predicted = frozenset(executed.post)
         unexpected = a_all - (b_all | predicted)
+        # a held object carried along with the hand moved by self-motion (§5.13)
+        carried = onto.attached(before.observations) & onto.attached(after.observations)
+        unexpected = frozenset(o for o in unexpected if not onto.is_attached(o, carried))
         correct = not unexpected and predicted <= a_all
         if s.generalised:
             self.upsilon += 1

@@ -178,6 +178,22 @@ class Ontology:
         {("visual", "id", "hand"), ("visual", "id", "finger")}
     )
     associative_types: frozenset[str] = frozenset({"word"})
+    #: relations that make a thing part of the body while they hold: ``{"holding": "id"}``
+    #: means an observation ``holding(id=k)`` attaches whatever has ``id == k`` to the hand,
+    #: so a held block moving with the hand is self-motion, not news (§5.13)
+    attached_by: Mapping[str, str] = field(default_factory=lambda: {"holding": "id"})
+
+    def attached(self, observations: Iterable[Observation]) -> set[Scalar]:
+        """Identities attached to the body in a state (e.g. the ids of held objects)."""
+        out: set[Scalar] = set()
+        for o in observations:
+            prop = self.attached_by.get(o.type)
+            if prop is not None and prop in o.properties:
+                out.add(o.properties[prop])
+        return out
+
+    def is_attached(self, obs: Observation, attached: set[Scalar]) -> bool:
+        return bool(attached) and obs.type == "visual" and obs.get("id") in attached
 
     def identity_props(self, obs: Observation) -> tuple[str, ...]:
         names = self.identity.get(obs.type)
@@ -217,6 +233,7 @@ class Ontology:
             "identity": {k: list(v) for k, v in sorted(self.identity.items())},
             "self_ids": sorted([list(t) for t in self.self_ids], key=repr),
             "associative_types": sorted(self.associative_types),
+            "attached_by": dict(sorted(self.attached_by.items())),
         }
 
     @classmethod
@@ -225,6 +242,7 @@ class Ontology:
             identity={k: tuple(v) for k, v in data.get("identity", {}).items()},
             self_ids=frozenset(tuple(t) for t in data.get("self_ids", [])),  # type: ignore[misc]
             associative_types=frozenset(data.get("associative_types", [])),
+            attached_by=dict(data.get("attached_by", {"holding": "id"})),
         )
 
 
@@ -297,10 +315,14 @@ class WorldState:
         """Observations usable as pre-conditions: not the robot's own body, not words, and
         not disappearance reports — those are outcomes of what happened, not context for an
         action (§3.2.3)."""
+        attached = ontology.attached(self.observations)
         return frozenset(
             o
             for o in self.observations
-            if not ontology.is_self(o) and ontology.is_condition(o) and o.type != GONE
+            if not ontology.is_self(o)
+            and ontology.is_condition(o)
+            and o.type != GONE
+            and not ontology.is_attached(o, attached)
         )
 
     def to_json(self) -> list[dict[str, Any]]:
