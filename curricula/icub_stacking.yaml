@@ -45,8 +45,10 @@ stages:
       senses: [vision, touch, depth, proprioception]
       objects: [green, red]
     caregiver:
+      # two distant objects in two directions (§5.3.2: "a few additional examples with
+      # different objects in different locations")
       - when: {stage_start: true}
-        do: {place: {object: green, at: random_unused, region: unreachable}}
+        do: {place: {object: green, at: far-15}}
       # §5.3: the caregiver fetches what the robot points at, to the same place each time
       - when: {robot_points_at_unreachable: true}
         do: {fetch: {to: near-10}}
@@ -54,7 +56,7 @@ stages:
         do: {remove: {object: green}}
         times: 1
       - when: {after_action: {schema: pointing}}
-        do: {place: {object: red, at: random_unused, region: unreachable}}
+        do: {place: {object: red, at: far-23}}
         times: 1
     end:
       condition: {generalised_schema: {action: target, count: 1}}

@@ -1,0 +1,132 @@
+"""Acceptance of `pschema run` on the two thesis progressions (issue: pschema run).
+
+Runs the real curricula on the real MuJoCo scenes (rendered perception, as a user would) and
+checks the schemas of the thesis figures exist at the end of their stages.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from pschema.agent import Observation, TargetAction
+from pschema.agent.persist import load_memory, memory_from_json
+from pschema.log import read_log
+from pschema.run.api import execute, prepare
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def icub_run(tmp_path_factory):
+    job = prepare(ROOT / "curricula/icub_stacking.yaml")
+    return execute(job, tmp_path_factory.mktemp("runs"))
+
+
+@pytest.fixture(scope="module")
+def adept_run(tmp_path_factory):
+    job = prepare(ROOT / "curricula/adept_progression.yaml")
+    return execute(job, tmp_path_factory.mktemp("runs"))
+
+
+def _snapshots(run_dir: Path) -> dict[str, object]:
+    """The memory at the end of each stage, from the log's stage-end snapshots."""
+    out = {}
+    for e in read_log(run_dir / "log.mcap").entries:
+        if e.topic == "/agent/schemas":
+            j = e.json()
+            if j["kind"] == "snapshot":
+                out[j["stage"]] = memory_from_json(j["memory"])
+    return out
+
+
+def _shape(s) -> tuple[set[str], str, set[str]]:
+    return ({str(o) for o in s.pre}, str(s.action), {str(o) for o in s.predicted()})
+
+
+def test_icub_progression_completes_with_its_run_directory(icub_run):
+    d = icub_run.run_dir
+    assert icub_run.status == "COMPLETED"
+    for name in ("config.resolved.yaml", "manifest.json", "memory.json", "summary.json", "log.mcap"):
+        assert (d / name).is_file(), name
+    manifest = json.loads((d / "manifest.json").read_text())
+    assert manifest["status"] == "COMPLETED" and manifest["seed"] == 0
+    assert manifest["git"].keys() >= {"commit", "dirty"} and "numpy" in manifest["versions"]
+    summary = json.loads((d / "summary.json").read_text())
+    assert [r["stage"] for r in summary["stages"]] == [
+        "initial learning", "learning to touch", "learning to point", "learning to grasp",
+        "stacking objects",
+    ]
+
+
+def test_icub_progression_learns_fig_5_3_5_10_5_14_schemas_in_their_stages(icub_run):
+    snaps = _snapshots(icub_run.run_dir)
+    touch = [s for s in snaps["learning to touch"].generalised()]
+    assert len(touch) == 1
+    pre, act, post = _shape(touch[0])
+    assert pre == {"visual(colour=$c, id=$a, reachable=True, x=$x, y=$y)"}  # Fig. 5.3/5.7
+    assert act == "Target: visual(colour=yellow, id=hand, x=$x, y=$y)"
+    assert "touch(id=$a)" in post
+    point = [s for s in snaps["learning to point"].generalised() if s.id != touch[0].id]
+    assert len(point) == 1
+    pre, act, post = _shape(point[0])
+    assert pre == {"visual(colour=$c, id=$a, reachable=False, x=$x, y=$y)"}  # Fig. 5.10
+    (arrival,) = [o for o in point[0].predicted() if o.get("id") == "$a"]
+    # the place the caregiver brings the object to stays concrete (Fig. 5.10)
+    assert arrival.get("reachable") is True
+    assert not str(arrival.get("x")).startswith("$") and not str(arrival.get("y")).startswith("$")
+    grasp = [s for s in snaps["learning to grasp"].generalised() if s.action_name == "grasp"]
+    assert len(grasp) == 1
+    pre, act, post = _shape(grasp[0])
+    assert act == "grasp" and "touch(id=$a)" in pre and "holding(id=$a)" in post  # Fig. 5.14
+
+
+def test_icub_progression_stacks_after_hearing_drop_fig_5_44(icub_run):
+    d = icub_run.run_dir
+    mem = load_memory(d / "memory.json")
+    stacking = [s for s in mem.schemas if any(o.type == "stacked" for o in s.predicted())]
+    assert len(stacking) == 1 and stacking[0].action_name == "release"
+    heard_drop_at = None
+    created_at = None
+    for e in read_log(d / "log.mcap").entries:
+        j = e.json()
+        if e.topic == "/world/state" and j["stage"] == "stacking objects" and j["phase"] == "before":
+            if any(o["type"] == "word" and o["props"]["word"] == "drop" for o in j["observations"]):
+                heard_drop_at = heard_drop_at or j["step"]
+        if e.topic == "/agent/schemas" and j["kind"] == "created" and j["schema_id"] == stacking[0].id:
+            created_at = j["step"]
+    assert heard_drop_at is not None and created_at is not None and created_at >= heard_drop_at
+
+
+def test_icub_progression_matches_table_5_4_schema_counts(icub_run):
+    rows = {r["stage"]: r for r in icub_run.rows}
+    for stage, r in rows.items():
+        t = r["thesis"]
+        assert (r["schemas"], r["generalised"]) == (t["schemas"], t["generalised"]), stage
+        assert r["actions"] >= r["schemas"]  # reported; actions differ, see docs/REPRODUCTION.md
+
+
+def test_adept_progression_one_generalised_touch_and_one_pointing_schema_per_far_field(adept_run):
+    mem = load_memory(adept_run.run_dir / "memory.json")
+    gens = mem.generalised()
+    assert len(gens) == 1 and isinstance(gens[0].action, TargetAction)
+    assert any(o.type == "touch" for o in gens[0].predicted())
+    pointing = [s for s in mem.schemas if s.kind == "counter_example"]
+    far_fields = {s.pre[0].get("field") for s in pointing}
+    assert len(pointing) == 22 == len(far_fields)
+    assert all(s.parent == gens[0].id for s in pointing)
+    assert not any(o.type == "touch" for s in pointing for o in s.predicted())
+
+
+def test_adept_progression_matches_table_5_3(adept_run):
+    got = [(r["schemas"], r["generalised"], r["actions"]) for r in adept_run.rows]
+    assert got == [(111, 0, 111), (113, 1, 113), (135, 1, 135)]
+
+
+def test_perception_modes_give_the_same_progression(adept_run, tmp_path):
+    job = prepare(ROOT / "curricula/adept_progression.yaml", perception="state")
+    state = execute(job, tmp_path)
+    a = json.loads((adept_run.run_dir / "memory.json").read_text())
+    b = json.loads((state.run_dir / "memory.json").read_text())
+    assert a["schemas"] == b["schemas"]
+    assert Observation  # the vocabulary is the agent's; nothing robot-specific was needed
