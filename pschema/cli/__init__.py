@@ -56,7 +56,12 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
     _register()
     try:
-        app(args=argv, standalone_mode=False)
+        rv = app(args=argv, standalone_mode=False)
+        # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
+        if isinstance(rv, int) and not isinstance(rv, bool) and rv:
+            if rv == 130:
+                print("Error: interrupted", file=sys.stderr)
+            sys.exit(rv)
     except PschemaError as exc:
         if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
             raise

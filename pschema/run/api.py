@@ -134,6 +134,9 @@ def execute(
         status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
         raise
     except BaseException as exc:
+        if _is_interrupt(exc):  # Ctrl-C inside a C call (OpenGL) arrives wrapped by ctypes
+            status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+            raise KeyboardInterrupt from exc
         status, log_status = "FAILED", "failed"
         failure = f"{type(exc).__name__}: {exc}"
         raise RunFailed(f"run failed: {failure} (see {run_dir}/manifest.json)") from exc
@@ -155,6 +158,15 @@ def execute(
             if callable(close):
                 close()
     return RunResult(run_dir, status, rows, seconds)
+
+
+def _is_interrupt(exc: BaseException) -> bool:
+    seen: BaseException | None = exc
+    while seen is not None:
+        if isinstance(seen, KeyboardInterrupt) or "KeyboardInterrupt" in str(seen):
+            return True
+        seen = seen.__cause__ or seen.__context__
+    return False
 
 
 def run_to_dir(
