@@ -186,3 +186,84 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         existing.add(sig)
         made.append(g)
     return made
+
+
+# -- §6.2.1 Alg. 9: discarding extraneous pre-conditions (an extension, off by default) -------
+def drop_preconditions(memory: SchemaMemory, new: Schema) -> list[Schema]:
+    """Alg. 9's addition: if more than ``removal_threshold`` similar schemas share ``new``'s
+    post-conditions while one of its concrete pre-conditions takes other values in them, that
+    pre-condition does not matter — add the simpler schemas without it."""
+    if not memory.config.drop_preconditions or new.generalised or not new.pre:
+        return []
+    similar_set = [s for s in memory.schemas if not s.generalised and similar(new, s)]
+    post = frozenset(new.predicted())
+    made: list[Schema] = []
+    for obs in new.pre:
+        if obs.generalised:
+            continue
+        remove_list = [
+            t for t in similar_set
+            if t is not new and frozenset(t.predicted()) == post
+            and any(o.type == obs.type and o != obs for o in t.pre)
+        ]
+        if len(remove_list) <= memory.config.removal_threshold:
+            continue
+        for base in [new, *remove_list]:
+            pre = [o for o in base.pre if not (o.type == obs.type and
+                                                (o == obs or base is not new))]
+            if memory.find(pre, base.action) is None:
+                made.append(memory.new_schema(pre, base.action, base.predicted(),
+                                              parent=base.id))
+    return made
+
+
+# -- §6.2.2 conditional parameters (an extension, off by default) -----------------------------
+def add_conditions(memory: SchemaMemory, general: Schema) -> list[Schema]:
+    """Restrict a generalised schema that keeps failing to the part of the space where it works.
+
+    For each numeric variable, if a threshold separates the values the schema's successful
+    examples bound from those of its counter-examples, add a copy of the schema with the
+    condition (Fig. 6.1, e.g. ``$y < -56``). The Adept's random field ids admit no such
+    threshold — the thesis's point about its pointing (§5.3.1).
+    """
+    if not memory.config.conditional_parameters or not general.generalised:
+        return []
+    good: list[dict] = []
+    bad: list[dict] = []
+    for s in memory.schemas:
+        if s.generalised or not s.pre:
+            continue
+        binds = bind_all(general.pre, frozenset(s.pre))
+        if not binds:
+            continue
+        if s.kind == "counter_example" and s.parent == general.id:
+            bad.append(binds[0])
+        elif s.kind != "counter_example" and satisfies(general, s):
+            good.append(binds[0])
+    if not good or not bad:
+        return []
+    made: list[Schema] = []
+    # identities are names, not magnitudes: never threshold them
+    names = {
+        v for o in general.pre for k, v in o.props
+        if k in memory.ontology.identity_props(o) and isinstance(v, str)
+    }
+    for var in sorted(general.variables - names):
+        gv = [b.get(var) for b in good]
+        bv = [b.get(var) for b in bad]
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in gv + bv):
+            continue
+        if max(gv) < min(bv):  # type: ignore[type-var]
+            cond = (var, ("<", (max(gv) + min(bv)) / 2))  # type: ignore[operator]
+        elif min(gv) > max(bv):  # type: ignore[type-var]
+            cond = (var, (">", (min(gv) + max(bv)) / 2))  # type: ignore[operator]
+        else:
+            continue
+        conditions = {**general.conditions, cond[0]: cond[1]}
+        if any(g.generalised and g.conditions == conditions and g.pre == general.pre
+               for g in memory.schemas):
+            continue
+        made.append(memory.new_schema(general.pre, general.action, general.predicted(),
+                                      kind="generalised", parent=general.id,
+                                      conditions=conditions))
+    return made

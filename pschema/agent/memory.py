@@ -334,8 +334,7 @@ class SchemaMemory:
                 # context it is a new schema holding the whole outcome (Fig. 3.9).
                 post = (a_all - b_all) if not b_cond else (a_all if not a_all <= b_all else ())
                 s = self.new_schema(b_cond, primitive, post)
-                events.append(SchemaEvent("created", s.id, {"schema": s.to_json()}))
-                events += self._generalise_events(generalise(self, s))
+                events += self._created(s)
             else:
                 s.record(a_all - (b_all - frozenset(s.predicted())))
                 events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
@@ -385,13 +384,26 @@ class SchemaMemory:
                 new = self.new_schema(
                     b_cond, primitive, a_all, kind=kind, parent=s.id if s.generalised else None
                 )
-                events.append(SchemaEvent("created", new.id, {"schema": new.to_json()}))
-                events += self._generalise_events(generalise(self, new))
+                events += self._created(new)
+                if kind == "counter_example":
+                    from pschema.agent.generalise import add_conditions
+
+                    events += self._generalise_events(add_conditions(self, s))
         if not any(e.kind == "created" for e in events):
             s.count_repeat(executed.binding)  # nothing new came of it (§3.4.1)
         self._attend(executed, before, after)
         events += self._associate(s, before, after)
         self.touched()
+        return events
+
+    def _created(self, new: Schema) -> list[SchemaEvent]:
+        """Events for a new schema and what it gives rise to (Alg. 3; Alg. 9 when enabled)."""
+        from pschema.agent.generalise import drop_preconditions, generalise
+
+        events = [SchemaEvent("created", new.id, {"schema": new.to_json()})]
+        events += self._generalise_events(generalise(self, new))
+        events += [SchemaEvent("created", d.id, {"schema": d.to_json()})
+                   for d in drop_preconditions(self, new)]
         return events
 
     def _generalise_events(self, made: Sequence[Schema]) -> list[SchemaEvent]:
