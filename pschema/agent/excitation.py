@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pschema.agent.matching import match_one
-from pschema.agent.observation import Observation
+from pschema.agent.observation import Observation, Scalar
 
 if TYPE_CHECKING:
     from pschema.agent.memory import SchemaMemory
@@ -75,7 +75,7 @@ class Candidate:
     """One scored candidate: a schema instance, its excitation, raw sum and distance."""
 
     schema_id: int
-    binding: tuple[tuple[str, object], ...]
+    binding: tuple[tuple[str, Scalar], ...]
     excitation: float
     raw: float
     distance: int
@@ -281,8 +281,9 @@ class SpecificIndex:
                 j = self._elem_ids.get(e)
                 if j is not None:
                     elem_w[j] += inv
-        v = np.bincount(self.obs_rows, weights=elem_w[self.obs_cols], minlength=len(self.obs))
-        v /= self.obs_size
+        v = np.bincount(
+            self.obs_rows, weights=elem_w[self.obs_cols], minlength=len(self.obs)
+        ).astype(np.float64) / self.obs_size
         oa = memory.obs_assoc
         if oa.seen and any(w in oa.seen for w in world):
             patterns = [p for p, _ in oa.generalised]
@@ -299,7 +300,9 @@ class SpecificIndex:
         if len(self.assoc_cols):
             for i in np.unique(self.assoc_cols):
                 va[i] = ww.sim_sum(self.obs[i])
-        raw = np.bincount(self.post_rows, weights=v[self.post_cols], minlength=n_rows)
+        raw = np.bincount(
+            self.post_rows, weights=v[self.post_cols], minlength=n_rows
+        ).astype(np.float64)
         if len(self.assoc_rows):
             raw += omega * np.bincount(
                 self.assoc_rows, weights=self.assoc_w * va[self.assoc_cols], minlength=n_rows
@@ -307,9 +310,9 @@ class SpecificIndex:
         present = np.zeros(len(self.obs))
         world_set = set(world)
         for o in world_set:
-            i = self.obs_ids.get(o)
-            if i is not None:
-                present[i] = 1.0
+            k = self.obs_ids.get(o)
+            if k is not None:
+                present[k] = 1.0
         have = np.bincount(self.pre_rows, weights=present[self.pre_cols], minlength=n_rows)
         applicable = have >= self.pre_len
         return raw, applicable, self.executions
@@ -317,13 +320,13 @@ class SpecificIndex:
 
 #: (memory, current condition state) -> {(schema id, binding): chain distance >= 2}
 DistanceFn = Callable[
-    ["SchemaMemory", frozenset[Observation]], Mapping[tuple[int, tuple[tuple[str, object], ...]], int]
+    ["SchemaMemory", frozenset[Observation]], Mapping[tuple[int, tuple[tuple[str, Scalar], ...]], int]
 ]
 
 
 def no_chains(
     memory: SchemaMemory, state: frozenset[Observation]
-) -> Mapping[tuple[int, tuple[tuple[str, object], ...]], int]:
+) -> Mapping[tuple[int, tuple[tuple[str, Scalar], ...]], int]:
     """The distance interface without a planner: nothing is reachable by chain (d = 0)."""
     return {}
 

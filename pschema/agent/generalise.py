@@ -249,14 +249,17 @@ def add_conditions(memory: SchemaMemory, general: Schema) -> list[Schema]:
         if k in memory.ontology.identity_props(o) and isinstance(v, str)
     }
     for var in sorted(general.variables - names):
-        gv = [b.get(var) for b in good]
-        bv = [b.get(var) for b in bad]
-        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in gv + bv):
+        raw_g = [b.get(var) for b in good]
+        raw_b = [b.get(var) for b in bad]
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw_g + raw_b):
             continue
-        if max(gv) < min(bv):  # type: ignore[type-var]
-            cond = (var, ("<", (max(gv) + min(bv)) / 2))  # type: ignore[operator]
-        elif min(gv) > max(bv):  # type: ignore[type-var]
-            cond = (var, (">", (min(gv) + max(bv)) / 2))  # type: ignore[operator]
+        gv = [float(v) for v in raw_g]  # type: ignore[arg-type]
+        bv = [float(v) for v in raw_b]  # type: ignore[arg-type]
+        cond: tuple[str, tuple[str, Scalar]]
+        if max(gv) < min(bv):
+            cond = (var, ("<", (max(gv) + min(bv)) / 2))
+        elif min(gv) > max(bv):
+            cond = (var, (">", (min(gv) + max(bv)) / 2))
         else:
             continue
         conditions = {**general.conditions, cond[0]: cond[1]}

@@ -316,7 +316,6 @@ class SchemaMemory:
 
         Returns the events (creations, updates, generalisations, associations) for the log.
         """
-        from pschema.agent.generalise import generalise
 
         self.step += 1
         events: list[SchemaEvent] = []
@@ -424,7 +423,7 @@ class SchemaMemory:
                 if self.ontology.identity_key(t.bind(b)) == key:
                     vals = dict(o.props)
                     for k, v in t.props:
-                        if is_variable(v) and k in vals and vals[k] == b.get(v):
+                        if is_variable(v) and k in vals and vals[k] == b.get(str(v)):
                             vals[k] = v
                     lifted = Observation(o.type, vals)
                     break

@@ -54,6 +54,8 @@ class Observation:
 
     type: str
     props: tuple[tuple[str, Scalar], ...]
+    _hash: int
+    _dict: Mapping[str, Scalar] | None
 
     def __init__(
         self, type: str, properties: Mapping[str, Scalar] | None = None, /, **kw: Scalar
@@ -252,6 +254,8 @@ class WorldState:
     __slots__ = ("observations", "_by_type", "_hash")
 
     observations: frozenset[Observation]
+    _hash: int
+    _by_type: dict[str, tuple[Observation, ...]] | None
 
     def __init__(self, observations: Iterable[Observation] = ()) -> None:
         obs = frozenset(observations)

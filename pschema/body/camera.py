@@ -83,8 +83,8 @@ def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[flo
         if lo <= hi:
             mask = cv2.inRange(hsv[:, :, 0], lo, hi)
         else:
-            mask = cv2.inRange(hsv[:, :, 0], lo, 180) | cv2.inRange(hsv[:, :, 0], 0, hi)
-        mask &= sat_ok
+            mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
+        mask = cv2.bitwise_and(mask, sat_ok)
         m = cv2.moments(mask, binaryImage=True)
         if m["m00"] >= MIN_BLOB_PX:
             out[name] = (m["m10"] / m["m00"], m["m01"] / m["m00"])

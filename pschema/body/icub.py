@@ -118,12 +118,13 @@ class ICub(MujocoEmbodiment):
 
     # -- world API -----------------------------------------------------------------------------
     def _survey(self) -> dict[str, list[Location]]:
-        near, far = [], []
+        near: list[Location] = []
+        far: list[Location] = []
         for r in self.smc.reaches:
             if r.reachable:
                 xyz = (float(r.hand[0]), float(r.hand[1]), BLOCK_HALF)
             else:
-                xyz = tuple(float(v) for v in r.table_spot)
+                xyz = (float(r.table_spot[0]), float(r.table_spot[1]), float(r.table_spot[2]))
             if self._gaze_of_point(np.array(xyz)) != r.gaze:
                 continue
             lst = near if r.reachable else far

@@ -84,6 +84,7 @@ class SMC:
 
 
 class Learner:
+    table: tuple[float, float, float, float]
     """Runs the babbling stages on the model's kinematics."""
 
     HEAD_REST_DEG = (0.0, -45.0)
@@ -240,7 +241,7 @@ class Learner:
 def quantise(g: np.ndarray, step: float, az: tuple[float, float], el: tuple[float, float]) -> tuple[float, float] | None:
     """The gaze-grid cell centre of ``g`` (deg), or None outside the grid (§4.2.2)."""
     out = []
-    for v, (lo, hi) in zip(g, (az, el)):
+    for v, (lo, hi) in zip(g, (az, el), strict=False):
         c = lo + round((float(v) - lo) / step) * step
         if c < lo - 1e-9 or c > hi + 1e-9:
             return None

@@ -240,28 +240,13 @@ def test_truncated_other_tool_file_is_still_rejected(tmp_path: Path) -> None:
 # -- verify ------------------------------------------------------------------------------------
 
 
-def _run_api_available() -> bool:
-    try:
-        from pschema.run.api import run_to_dir  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-@pytest.mark.skipif(_run_api_available(), reason="the run API exists")
-def test_verify_without_the_run_api_says_so(cli: Cli, log_path: Path) -> None:
-    code, _, err = cli("replay", log_path, "--verify")
-    assert code == 1
-    assert err == (
-        "Error: --verify needs pschema.run.api.run_to_dir, which this pschema does not have yet\n"
-    )
-
-
-@pytest.mark.xfail(strict=False, reason="needs pschema.run.api.run_to_dir and a real curriculum")
 def test_verify_reproduces_a_real_run(cli: Cli, tmp_path: Path) -> None:
+    from pschema.curriculum import load_curriculum, resolved_yaml
     from pschema.run.api import run_to_dir
 
-    config = Path("curricula/icub_stacking.yaml").read_text()
+    root = Path(__file__).resolve().parents[2]
+    config = resolved_yaml(load_curriculum(root / "curricula/icub_stacking.yaml"))
+    config = config.replace("perception: rendered", "perception: state")
     run_dir = run_to_dir(config, seed=3, out=tmp_path, quiet=True)
     code, out, err = cli("replay", Path(run_dir) / "log.mcap", "--verify")
     assert code == 0, err
