@@ -115,6 +115,8 @@ class Runner:
         planner = cur.agent.planner
         self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
         self.sink = sink or NullSink()
+        #: without a recorder no message is even built (so benchmarks measure the real cost)
+        self.recording = not isinstance(self.sink, NullSink)
         self.progress = progress
         self.state = RunState()
         self.used_locations: set[str] = set()
@@ -166,6 +168,8 @@ class Runner:
         self.sink.write(topic, msg, self.body.sim_time)
 
     def _emit_world(self, world: WorldState, phase: str) -> None:
+        if not self.recording:
+            return
         self._emit("/world/state", ev.WorldStateMsg(
             step=self.state.step, stage=self.state.stage, phase=phase,  # type: ignore[arg-type]
             sim_time=self.body.sim_time,
@@ -173,6 +177,8 @@ class Runner:
         ))
 
     def _emit_schema_events(self, events: Sequence[SchemaEvent]) -> None:
+        if not self.recording:
+            return
         for e in events:
             self._emit("/agent/schemas", ev.SchemaEventMsg(
                 step=self.state.step, stage=self.state.stage, kind=e.kind,  # type: ignore[arg-type]
@@ -190,7 +196,7 @@ class Runner:
             ))
 
     def _emit_excitation(self, ex: Excitation | None, world: WorldState) -> None:
-        if ex is None:
+        if ex is None or not self.recording:
             return
         cands = ex.candidates if len(ex) <= self.excitation_log_limit else ex.top(
             self.excitation_log_limit)
@@ -433,8 +439,10 @@ class Runner:
             end_reason=reason or "max_steps", thesis=self.thesis_rows.get(stage.name),
         )
         st.rows.append(row)
-        self._emit("/agent/schemas", ev.SchemaEventMsg(
-            step=st.step, stage=stage.name, kind="snapshot", memory=memory_to_json(self.memory)))
+        if self.recording:
+            self._emit("/agent/schemas", ev.SchemaEventMsg(
+                step=st.step, stage=stage.name, kind="snapshot",
+                memory=memory_to_json(self.memory)))
         self._emit("/curriculum/stage", ev.StageMsg(step=st.step, stage=stage.name, event="end",
                                                     index=index, summary=row))
         return row
