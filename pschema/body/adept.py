@@ -216,6 +216,12 @@ class Adept(MujocoEmbodiment):
         hits = self.physics.touching(self.finger_geom, self.present_objects())
         return hits[0] if hits else None
 
+    def cameras(self) -> list[Any]:
+        return [self.camera]
+
+    def end_effector(self) -> np.ndarray:
+        return np.asarray(self.data.geom_xpos[self.finger_geom]).copy()
+
     def pointed_at(self) -> str | None:
         if not self.config.pointing or self.touching() is not None:
             return None

@@ -62,6 +62,43 @@ class MujocoEmbodiment:
             self._renderer = Renderer(self.model, width, height)
         return self._renderer
 
+    # -- for looking (Foxglove): camera frames and a 3-D summary ---------------------------
+    def cameras(self) -> list[Any]:
+        """The perception cameras (overridden by each robot)."""
+        return []
+
+    def end_effector(self) -> np.ndarray:
+        """World position of the finger / hand (overridden by each robot)."""
+        return np.zeros(3)
+
+    def camera_images(self) -> dict[str, np.ndarray]:
+        """RGB frames of every perception camera, rendered now (needs headless GL)."""
+        out: dict[str, np.ndarray] = {}
+        for cam in self.cameras():
+            r = self.renderer(cam.width, cam.height)
+            out[cam.name] = r.render(self.data, cam.id)
+        return out
+
+    def camera_jpegs(self, quality: int = 80) -> dict[str, bytes]:
+        """The camera frames as JPEG bytes (for ``foxglove.CompressedImage``)."""
+        import cv2
+
+        out = {}
+        for name, img in self.camera_images().items():
+            ok, buf = cv2.imencode(".jpg", img[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, quality])
+            if ok:
+                out[name] = buf.tobytes()
+        return out
+
+    def scene_bodies(self) -> list[tuple[str, str, tuple[float, float, float]]]:
+        """(id, shape, position) of the end effector and each present block."""
+        e = self.end_effector()
+        out = [("effector", "sphere", (float(e[0]), float(e[1]), float(e[2])))]
+        for n in self.present_objects():
+            p = self.physics.object_pos(n)
+            out.append((n, "cube", (float(p[0]), float(p[1]), float(p[2]))))
+        return out
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()

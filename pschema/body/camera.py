@@ -21,7 +21,7 @@ class Camera:
     """One named MuJoCo camera of a given image size."""
 
     def __init__(self, model: mujoco.MjModel, name: str, width: int, height: int) -> None:
-        self.model, self.id = model, model.camera(name).id
+        self.model, self.id, self.name = model, model.camera(name).id, name
         self.width, self.height = width, height
         self.f = (height / 2) / np.tan(np.radians(model.cam_fovy[self.id]) / 2)
 

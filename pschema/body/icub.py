@@ -168,6 +168,12 @@ class ICub(MujocoEmbodiment):
     def held(self) -> str | None:
         return self._held
 
+    def cameras(self) -> list[Any]:
+        return list(self.eyes)
+
+    def end_effector(self) -> np.ndarray:
+        return np.asarray(self._hand()).copy()
+
     def touching(self) -> str | None:
         """The block the hand is touching (not the one it holds), without perceiving."""
         hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects())

@@ -124,7 +124,8 @@ def execute(
     }
     recorder = Recorder(run_dir / "log.mcap", metadata=meta,
                         attachments={"config.resolved.yaml": resolved.encode()})
-    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=progress)
+    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=progress,
+                    record_images=job.record_images)
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"

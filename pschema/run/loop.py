@@ -104,6 +104,7 @@ class Runner:
         sink: Sink | None = None,
         progress: Callable[[str, int, int], None] | None = None,
         excitation_log_limit: int = 200,
+        record_images: bool = False,
     ) -> None:
         self.cur = cur
         self.body = body
@@ -117,6 +118,7 @@ class Runner:
         self.sink = sink or NullSink()
         #: without a recorder no message is even built (so benchmarks measure the real cost)
         self.recording = not isinstance(self.sink, NullSink)
+        self.record_images = record_images and hasattr(self.sink, "write_image")
         self.progress = progress
         self.state = RunState()
         self.used_locations: set[str] = set()
@@ -175,6 +177,24 @@ class Runner:
             sim_time=self.body.sim_time,
             observations=[ev.ObservationModel(**o.to_json()) for o in world.sorted()],
         ))
+
+    def _emit_images(self) -> None:
+        """``--record-images``: camera frames and a 3-D scene for Foxglove (docs/FOXGLOVE.md)."""
+        from pschema.log.topics import SceneBody
+
+        t = self.body.sim_time
+        jpegs = getattr(self.body, "camera_jpegs", None)
+        if callable(jpegs):
+            for name, data in jpegs().items():
+                self.sink.write_image(name, data, t)  # type: ignore[attr-defined]
+        bodies = getattr(self.body, "scene_bodies", None)
+        if callable(bodies):
+            ents = [
+                SceneBody(id=i, shape=shape, position=pos,  # type: ignore[arg-type]
+                          size=(0.04, 0.04, 0.04) if shape == "cube" else (0.03, 0.03, 0.03))
+                for i, shape, pos in bodies()
+            ]
+            self.sink.write_scene(ents, t)  # type: ignore[attr-defined]
 
     def _emit_schema_events(self, events: Sequence[SchemaEvent]) -> None:
         if not self.recording:
@@ -287,6 +307,8 @@ class Runner:
         after = self.perceive(stage, care.take_words_now())
         self.last_after = after
         self._emit_world(after, "after")
+        if self.record_images:
+            self._emit_images()
         learn_inst = inst if inst is not None and decision.primitive is None else None
         if inst is not None and learn_inst is None:
             learn_inst = inst

@@ -136,3 +136,14 @@ def test_replay_verify_reproduces_a_recorded_run(tmp_path):
     r = pschema("replay", str(run.run_dir / "log.mcap"), "--verify", cwd=tmp_path)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "reproduced" in (r.stdout + r.stderr).lower()
+
+
+def test_record_images_writes_camera_frames_and_a_scene_for_foxglove(tmp_path):
+    good = _write(tmp_path, "img.yaml", GOOD.replace("perception: state", "perception: rendered"))
+    run = execute(prepare(good, record_images=True), tmp_path / "runs")
+    data = read_log(run.run_dir / "log.mcap")
+    counts = data.counts()
+    assert counts.get("/camera/left_eye", 0) == counts.get("/camera/right_eye", 0) > 10
+    assert counts.get("/scene", 0) > 10
+    frame = next(e for e in data.entries if e.topic == "/camera/left_eye").json()
+    assert frame["format"] == "jpeg" and len(frame["data"]) > 100
