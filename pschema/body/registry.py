@@ -7,7 +7,7 @@ from typing import Any
 
 from pschema.body.params import ADEPT_DEFAULTS, ICUB_DEFAULTS, resolve
 from pschema.body.protocol import Embodiment
-from pschema.errors import UnknownNameError
+from pschema.errors import RenderingUnavailableError, UnknownNameError
 
 #: scene id -> ("module:factory", default parameters). Modules import MuJoCo lazily.
 SCENES: dict[str, tuple[str, dict[str, Any]]] = {
@@ -23,5 +23,11 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
     entry, defaults = SCENES[scene]
     resolved = resolve(scene, defaults, params)
     module, factory = entry.split(":")
-    cls = getattr(importlib.import_module(module), factory)
+    try:
+        cls = getattr(importlib.import_module(module), factory)
+    except RuntimeError as exc:  # mujoco refuses a bad MUJOCO_GL at import time
+        raise RenderingUnavailableError(
+            f"{exc}; set MUJOCO_GL=egl (Mesa EGL: apt-get install libegl1 libgl1-mesa-dri) or "
+            "osmesa (libosmesa6), or use 'perception: state', which needs no GL"
+        ) from None
     return cls(resolved, perception, seed)  # type: ignore[no-any-return]

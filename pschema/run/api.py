@@ -101,6 +101,10 @@ def execute(
     cur = job.curriculum
     memory: SchemaMemory | None = None
     body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception, job.seed)
+    if job.perception == "rendered":
+        probe = getattr(body, "camera_images", None)
+        if callable(probe):
+            probe()  # no headless GL: RenderingUnavailableError now, before any run directory
     if job.from_memory is not None:
         memory = load_memory(job.from_memory)
     else:
