@@ -24,8 +24,7 @@ lint:
 	$(BIN)/mypy
 
 bench:
-	$(BIN)/python bench/bench_excitation.py
-	@if [ -f bench/bench_body.py ]; then $(BIN)/python bench/bench_body.py; fi
+	@for b in bench/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
 
 tables:
 	$(BIN)/python -m pschema.report.tables

@@ -18,7 +18,7 @@ TARGET = {"rendered": 25.0, "state": 80.0}
 def actions_per_second(scene: str, mode: str, repeats: int) -> float:
     e = make_embodiment(scene, {}, mode, 0)
     locs = e.locations("any")
-    for name, loc in zip(e.object_names(), [locs[0], locs[len(locs) // 2], locs[-1]]):
+    for name, loc in zip(e.object_names(), [locs[0], locs[len(locs) // 2], locs[-1]], strict=False):
         e.place(name, loc)
     acts = e.actions()
     rates = []

@@ -153,8 +153,9 @@ def main() -> None:
         goal_world = WorldState([hand(0.0, 0.0), obj(7, GRID[3], GRID[4], reachable=False)])
         plan = agent.plan(goal_world, [Observation("holding", id=7)])
         assert plan and len(plan.steps) == 3, plan
-        planning = timed(lambda a=agent: a.plan(goal_world, [Observation("holding", id=7)]),
-                         args.repeats)
+        planning = timed(
+            lambda a=agent, g=goal_world: a.plan(g, [Observation("holding", id=7)]), args.repeats
+        )
         rows.append((n, indexed, direct, decide, planning))
     print("Excitation, decision and planning (median of repeats, seconds → ms)")
     print(f"{'schemas':>8} | {'pass (indexed)':>14} | {'pass (direct Alg.1)':>19} | "

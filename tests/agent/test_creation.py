@@ -68,7 +68,7 @@ def test_alternative_outcomes_are_tracked_and_the_most_frequent_is_predicted():
     point = Action.of("move", j1=0.87, j2=2.26)
     before = WorldState([finger(1), obj(3, 87)])
     places = [54, 54, 33, 54, 33, 33, 33]
-    for i, p in enumerate(places):
+    for _i, p in enumerate(places):
         after = WorldState([finger(87), obj(3, p)])
         inst = m.schemas[0].instantiate() if m.schemas else None
         m.learn(before, after, inst, point)

@@ -1,9 +1,8 @@
 """Generalisation through parameterisation (§3.6, Alg. 3–7) against Fig. 5.3, 5.7, 5.10, 5.14."""
 
 from pschema.agent import Action, Observation, TargetAction, WorldState
-from pschema.agent.memory import SchemaMemory
 
-from .toyworld import TOUCH, ToyAdept, hand, iobj, new_agent, play_step, reach
+from .toyworld import ToyAdept, hand, iobj, new_agent, play_step, reach
 
 GRASP, PRESS, RELEASE = Action.of("grasp"), Action.of("press"), Action.of("release")
 

@@ -34,7 +34,7 @@ def _exp11():
     # touching is far more familiar than grasping (Exp. 11's premise)
     # ...at the very places the objects will be (per-instantiation counts, §3.6)
     for (oid, colour), pos in zip([(1, "red"), (3, "green")] * 3,
-                                  [(18.86, 78.79), (21.35, 75.94)] * 3):
+                                  [(18.86, 78.79), (21.35, 75.94)] * 3, strict=False):
         toy.objects, toy.colours[oid] = {oid: pos}, colour
         toy.words = ["touch"]
         toy.hand_at = (0.0, 0.0)

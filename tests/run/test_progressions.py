@@ -90,9 +90,11 @@ def test_icub_progression_stacks_after_hearing_drop_fig_5_44(icub_run):
     created_at = None
     for e in read_log(d / "log.mcap").entries:
         j = e.json()
-        if e.topic == "/world/state" and j["stage"] == "stacking objects" and j["phase"] == "before":
-            if any(o["type"] == "word" and o["props"]["word"] == "drop" for o in j["observations"]):
-                heard_drop_at = heard_drop_at or j["step"]
+        if (e.topic == "/world/state" and j["stage"] == "stacking objects"
+                and j["phase"] == "before"
+                and any(o["type"] == "word" and o["props"]["word"] == "drop"
+                        for o in j["observations"])):
+            heard_drop_at = heard_drop_at or j["step"]
         if e.topic == "/agent/schemas" and j["kind"] == "created" and j["schema_id"] == stacking[0].id:
             created_at = j["step"]
     assert heard_drop_at is not None and created_at is not None and created_at >= heard_drop_at
