@@ -11,9 +11,7 @@ import typer
 
 HELP = """Run a developmental curriculum (LCAS stages) on a simulated robot.
 
-Creates runs/<curriculum-id>/<UTC-timestamp>-<hash8>/ with config.resolved.yaml,
-manifest.json, memory.json, summary.json and log.mcap, and prints a per-stage table next
-to the thesis values.
+Creates runs/<curriculum-id>/<UTC-timestamp>-<hash8>/ with config.resolved.yaml, manifest.json, memory.json, summary.json and log.mcap, and prints a per-stage table next to the thesis values. Ctrl-C keeps what was recorded (exit 130).
 
 Example:
 
