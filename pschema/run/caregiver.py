@@ -79,6 +79,7 @@ class Caregiver:
         self.goal: list[Observation] | None = None
         self.observed: list[tuple[WorldState, WorldState, str]] = []
         self._interfere: tuple[int, Any] | None = None
+        self._during_acts: list[Act] = []  # interference carried out mid-motion, to report
         self.placements = 0
 
     # -- triggers --------------------------------------------------------------------------
@@ -159,7 +160,8 @@ class Caregiver:
         placements and removals triggered by the action wait for :meth:`between`, after the
         step has been perceived (§5.4.1: objects are moved while the robot is not acting).
         """
-        return self._fire(
+        done, self._during_acts = self._during_acts, []
+        return done + self._fire(
             lambda r, i: r.when.kind in ROBOT_TRIGGERS
             and not self._is_between_response(r)
             and self._robot_trigger_holds(r, i),
@@ -195,10 +197,13 @@ class Caregiver:
             return
         i, spec = self._interfere
         self._interfere = None
-        loc = self._choose(spec.at, str(spec.region), spec.object)
+        loc = self._choose(spec.at, str(getattr(spec.region, "value", spec.region)), spec.object)
         if loc is not None:
             self.body.place(spec.object, loc)
             self.placements += 1
+            self._during_acts.append(Act(i, "during", "interfere", {
+                "object": spec.object, "location": loc.name, "label": _label(loc)},
+                placement=True))
 
     def take_words_now(self) -> list[str]:
         w, self.words_now = self.words_now, []
@@ -251,9 +256,14 @@ class Caregiver:
             words = list(spec.tokens)
             if spec.noise is not None and float(self.rng.random()) < spec.noise.probability:
                 words = list(spec.noise.words) + words  # 'this is touch' (§5.10)
+            # One utterance is heard once: said during the robot's act it belongs to that step's
+            # outcome ('touch' while touching, §5.9); said between steps it is heard before the
+            # next decision ('drop' over the other block, §5.13). Hearing a during-act word again
+            # before the next step would associate it with whatever schema runs next.
             if phase == "post_motion":
                 self.words_now += words
-            self.words_next += words
+            else:
+                self.words_next += words
             return Act(i, trig, kind, {"words": words})
         if kind == "interfere":
             self._interfere = (i, spec)

@@ -367,6 +367,15 @@ class Runner:
         run.advance(inst)
         return info, created, False
 
+    def _observe_step(self, stage: Stage, words: list[str]) -> StepInfo:
+        """An observe-mode step: the robot does not act; it perceives the scene the caregiver
+        set (and the words it said) and counts word/observation co-occurrences (Exp. 10-11,
+        where the thesis feeds stimuli to the memory by hand)."""
+        world = self.perceive(stage, words)
+        self._emit_world(world, "before")
+        self._emit_schema_events(self.memory.hear(world))
+        return StepInfo(self._stage_step)
+
     def _observe(self, care: Caregiver) -> None:
         """§3.8: explain what the other agent did with one's own schemas; predict its goal."""
         while care.observed:
@@ -426,7 +435,7 @@ class Runner:
             st.step += 1
             self._stage_step += 1
             if mode == "observe":
-                info, created = StepInfo(self._stage_step), False
+                info, created = self._observe_step(stage, words), False
             elif goal_run is not None:
                 info, created, finished = self._goal_step(stage, care, goal_run, words)
                 if finished:
