@@ -26,6 +26,7 @@ stages:
       # armed before the first reach, carried out half-way through it (position (2), Fig. 5.29)
       - when: {stage_start: true}
         do: {interfere: {object: green, at: near-13}}
-    goals:
-      - [{type: holding, props: {id: 3}}]
+      # the caregiver asks for the target state (Fig. 5.26)
+      - when: {stage_start: true}
+        do: {request_goal: [{type: holding, props: {id: 3}}]}
     end: {max_steps: 10}

@@ -23,7 +23,7 @@ stages:
       - when: {stage_start: true}
         do: {place: {object: blue, at: random_unused, region: reachable}}
       # (a) the first reach towards the object
-      - when: {after_action: {schema: touching}}
+      - when: {robot_touches: blue}
         do: {say: {words: touch}}
         times: 1
       # (b) once the robot has turned to other schemas

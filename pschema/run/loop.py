@@ -347,13 +347,7 @@ class Runner:
         self._goal_logged = list(run.log)
         del had_plan
         if inst is None:
-            ok = run.finish(before)
-            self._emit("/agent/plan", ev.PlanMsg(
-                step=self.state.step, stage=self.state.stage,
-                event="achieved" if ok else "failed",
-                goal=[ev.ObservationModel(**g.to_json()) for g in run.goal],
-                plan=run.plan.to_json() if run.plan is not None else {},
-            ))
+            self._finish_goal(run, before)
             return StepInfo(self._stage_step), False, True
         res = self.agent.resolve(inst, before)
         if not res.ok:
@@ -365,7 +359,20 @@ class Runner:
             stage, care, before, decision, inst, [s.action for s in res.steps], "goal"  # type: ignore[misc]
         )
         run.advance(inst)
+        if run.achieved(self.last_after):
+            # achieved by this step's action: say so now rather than spend a step noticing it
+            self._finish_goal(run, self.last_after)
+            return info, created, True
         return info, created, False
+
+    def _finish_goal(self, run: GoalRun, world: WorldState) -> None:
+        ok = run.finish(world)
+        self._emit("/agent/plan", ev.PlanMsg(
+            step=self.state.step, stage=self.state.stage,
+            event="achieved" if ok else "failed",
+            goal=[ev.ObservationModel(**g.to_json()) for g in run.goal],
+            plan=run.plan.to_json() if run.plan is not None else {},
+        ))
 
     def _observe_step(self, stage: Stage, words: list[str]) -> StepInfo:
         """An observe-mode step: the robot does not act; it perceives the scene the caregiver

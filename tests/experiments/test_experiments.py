@@ -202,6 +202,10 @@ def check_exp05_target_states(run: Run) -> None:
         assert [p["event"] for p in plans] == ["plan", "achieved"], stage
         ids = [st["schema"] for st in plans[0]["plan"]["steps"]]
         assert ids == [first[0].id, second[0].id], stage
+        # achieved by the second action, noticed in that step (no extra idle step)
+        assert run.stage_rows()[stage]["steps"] == 2, stage
+        assert plans[1]["step"] == max(m["step"] for m in run.messages("/agent/action")
+                                       if m["stage"] == stage)
 
 
 def check_exp05_target_states_adept(run: Run) -> None:
