@@ -266,6 +266,15 @@ def check_exp09_noisy_verbs(run: Run) -> None:
         assert word_ratio(mem, s, word) > word_ratio(mem, s, "this") > 0
         assert word_ratio(mem, s, word) > word_ratio(mem, s, "is")
     assert word_ratio(mem, grasp, "touch") == 0.0
+    # Fig. 5.31: each sentence heard selects its action's schema, and its action word
+    # contributes more to that schema's excitation than 'this' and 'is'
+    kinds = {"touch": "touching", "grasp": "grasping", "drop": "releasing"}
+    for verb, kind in kinds.items():
+        (m,) = [m for m in run.messages("/agent/excitation")
+                if m["stage"] == "hearing the sentences" and set(m["words"]) == {"this", "is", verb}]
+        assert action_at(run, m["step"])["schema_kind"] == kind, verb
+        c = m["selected"]["contributions"]
+        assert c[f"word(word={verb})"] > c["word(word=this)"] == c["word(word=is)"] > 0, verb
 
 
 def check_exp10_nouns_adjectives(run: Run) -> None:
