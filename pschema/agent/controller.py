@@ -69,14 +69,16 @@ class Agent:
         repertoire: Sequence[Action],
         actions: Collection[str] | None = None,
     ) -> Decision:
-        """Pick the next schema: a never-tried primitive first, else the most excited one.
+        """Pick the next schema: a primitive never tried *in this context* first (no schema
+        with it applies here: "an action which would cause a new schema to be created would be
+        considered more exciting", 2010 paper), else the most excited one.
 
         When nothing is excited the agent is 'bored' (§3.4.1) and runs the least-executed
         applicable schema, so play never stalls.
         """
-        tried = self.memory.tried_actions
+        cond = world.conditions(self.memory.ontology)
         for a in repertoire:
-            if (actions is None or a.name in actions) and a not in tried:
+            if (actions is None or a.name in actions) and not self.memory.tried_in(a, cond):
                 return Decision(None, a, None, "untried")
         ex = self.excite(world, actions)
         if ex.selected is not None:

@@ -138,8 +138,9 @@ class SchemaMemory:
         self.step = 0
         self.useful_chains: list[tuple[int, ...]] = []
         self._by_key: dict[tuple[frozenset[Observation], AnyAction], int] = {}
-        #: primitive actions some schema already uses (never-tried ones are explored first)
+        #: primitive actions some schema already uses, and the specific schemas by action
         self.tried_actions: set[Action] = set()
+        self._by_action: dict[Action, list[Schema]] = {}
         self._index = SpecificIndex()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
@@ -166,12 +167,18 @@ class SchemaMemory:
         i = self._by_key.get((frozenset(pre), action))
         return None if i is None else self.schemas[i]
 
+    def tried_in(self, action: Action, cond: frozenset[Observation]) -> bool:
+        """Has ``action`` been tried in a context like ``cond`` (a schema with it applies)?"""
+        return any(s.pre_set <= cond for s in self._by_action.get(action, ()))
+
     def add(self, schema: Schema) -> Schema:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
         self.schemas.append(schema)
         if isinstance(schema.action, Action):
             self.tried_actions.add(schema.action)
+            if not schema.generalised:
+                self._by_action.setdefault(schema.action, []).append(schema)
         if not schema.generalised:
             self._by_key.setdefault((frozenset(schema.pre), schema.action), schema.id)
         self._index.dirty = True

@@ -169,8 +169,9 @@ class ToyICub:
             obs.append(Observation("holding", id=self.holding))
         elif t is not None:
             obs.append(Observation("touch", id=t))
-        if self.touching_hand:
+        if self.touching_hand:  # felt once as the empty grasp closes, like the MuJoCo iCub
             obs.append(Observation("touch", id="hand"))
+            self.touching_hand = False
         obs += [word(w) for w in self.words]
         return WorldState(obs)
 
