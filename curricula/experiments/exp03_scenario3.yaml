@@ -12,6 +12,9 @@ seed: 0
 robot:
   scene: adept
   perception: rendered
+  # the block is on the table - and seen - from the very first action, before the finger has
+  # mapped the visual fields: a field is made where it is seen (docs/BODY.md)
+  params: {object_fields: true}
   objects: [blue]
 thesis: {table: table_5_1}
 stages:

@@ -199,6 +199,8 @@ class Adept(MujocoEmbodiment):
         for n in self.present_objects():
             if n in px:
                 f = self.fields.lookup(px[n])
+                if f is None and self.params["object_fields"]:
+                    f = self.fields.finger(px[n])  # a new field where the block is seen
                 if f is not None:
                     obs.append(Observation("visual", id=self.ids[n], colour=n, field=f))
         if self.touching() is not None:

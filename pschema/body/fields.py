@@ -22,7 +22,8 @@ class VisualFields:
         return i, float(d[i])
 
     def finger(self, uv: tuple[float, float]) -> int:
-        """The field the finger is seen in, creating one if it is outside all fields."""
+        """The field the finger (or, with ``object_fields``, a block) is seen in, creating one
+        if it is outside all fields."""
         i, d = self._nearest(uv)
         if d <= self.radius:
             return self.ids[i]

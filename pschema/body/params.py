@@ -14,6 +14,7 @@ ADEPT_DEFAULTS: dict[str, Any] = {
     "lift_levels_deg": [10.0, 20.0],  # pointing plane: lift for j2 = -1, -2 grid steps (Fig. 4.4b)
     "workspace_min_y": 0.25,  # the finger stays this far in front of the back-plane (m)
     "field_radius_px": 10.0,  # §4.1.2: circular visual fields of 10 px radius
+    "object_fields": False,  # also create a visual field where an object is seen outside all fields
     "field_id_max": 999,  # visual field ids are drawn without replacement from 1..max (§5.3.1)
     "image_size": [320, 240],
     "table_size": [1.8, 1.4],  # width (x) and depth (y) in m, starting at the back-plane
