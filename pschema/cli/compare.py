@@ -10,22 +10,17 @@ import typer
 
 HELP = """Compare variants of a curriculum (the base and each ablation) over seeds.
 
-With a curriculum file: validates every variant x seed job before starting any, runs them
-(serially, on a process pool or on a Ray cluster) into <out>/<id>/<UTC-ts>/ (sweep.yaml and one
-run directory per job) and prints, per stage and variant, schemas, generalised schemas,
-actions and object placements as mean ± sd over seeds, with the thesis value where known.
+With a curriculum file: validates every variant x seed job before starting any, runs them (serially, on a process pool or on a Ray cluster) into <out>/<id>/<UTC-ts>/ (sweep.yaml and one run directory per job) and prints, per stage and variant, schemas, generalised schemas, actions and object placements as mean ± sd over seeds, with the thesis value where known.
 
-With run directories, sweep directories or .mcap logs: builds the same table from them
-without re-running.
+With run directories, sweep directories or .mcap logs: builds the same table from them without re-running.
 
 Exit codes: 0 ok, 2 invalid input, 3 some job failed (the others completed).
 
 Examples:
 
-    pschema compare curricula/adept_progression.yaml --ablate no_generalisation --seeds 3 \\
-        --perception state --executor process --jobs 2
+    pschema compare curricula/adept_progression.yaml --ablate no_generalisation --seeds 3 --perception state --executor process
 
-    pschema compare runs/adept_progression/20260101T000000Z-1a2b3c4d runs/other/log.mcap
+    pschema compare runs/adept_progression/20260101T000000Z --format csv
 """
 
 

@@ -125,6 +125,7 @@ def plot_fig_5_32(f32: list[dict[str, float]], path: Path) -> None:
     xs = [p["actions_with_this"] for p in f32]
     ax.plot(xs, [p["this"] for p in f32], "o-", label="'this'")
     ax.plot(xs, [p["grasp"] for p in f32], "s-", label="'grasp'")
+    ax.set_xticks(xs)
     ax.set_xlabel("actions 'this' has been heard with")
     ax.set_ylabel("contribution to grasping")
     ax.set_title("Fig. 5.32 (ours)")

@@ -70,7 +70,8 @@ def _load_run_dir(d: Path, variant: str = "") -> RunRecord:
     summary = d / "summary.json"
     if not summary.exists():
         if (d / "log.mcap").exists():
-            return _load_log(d / "log.mcap", variant)
+            raise UsageError(f"{d}: no summary.json; give {d / 'log.mcap'} to read the log "
+                             "instead")
         raise UsageError(f"{d}: no summary.json (not a pschema run directory, or a run still "
                          "going)")
     try:
