@@ -46,11 +46,6 @@ def test_table_5_1_scenario_1_lt_2_lt_3_in_schemas(scenarios):
     assert s1 < s2 < s3
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "our agent adds no schema when an action runs in a new object context without an "
-    "unexpected outcome (SchemaMemory.learn) and counts a primitive as tried in any context "
-    "(Agent.decide), so scenario 3 does not show the thesis's object-as-pre-condition "
-    "explosion (19,244 schemas); see results/table_5_1.md"))
 def test_table_5_1_scenario_3_has_at_least_20_times_the_schemas_of_scenario_1(scenarios):
     assert scenarios[2].schemas >= 20 * scenarios[0].schemas
 
