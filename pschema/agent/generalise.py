@@ -23,7 +23,6 @@ Reading of the algorithms (the decisions are listed in docs/ALGORITHMS.md):
 
 from __future__ import annotations
 
-from collections import Counter
 from typing import TYPE_CHECKING
 
 from pschema.agent.associate import _var_name
@@ -49,11 +48,7 @@ def _vkey(name: str, value: Scalar) -> VarKey:
 
 def similar(s1: Schema, s2: Schema) -> bool:
     """Alg. 4 (see module docstring for the reading of 'contained')."""
-    if len(s1.pre) != len(s2.pre) or len(s1.slots) != len(s2.slots):
-        return False
-    if s1.action_name != s2.action_name:
-        return False
-    return Counter(o.type for o in s1.pre) == Counter(o.type for o in s2.pre)
+    return s1.shape() == s2.shape()
 
 
 def satisfies(general: Schema, test: Schema) -> bool:
@@ -146,7 +141,8 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     """Alg. 3: try to generalise ``new`` over the similar schemas; return those added."""
     if not memory.config.generalisation or new.generalised:
         return []
-    similar_set = [s for s in memory.schemas if not s.generalised and similar(new, s)]
+    shape = new.shape()
+    similar_set = [s for s in memory.schemas if s.shape() == shape and not s.generalised]
     if len(similar_set) < memory.evidence_threshold():
         return []  # not enough evidence yet (eq. 3.1)
     target: tuple[Observation, ...] | None = None

@@ -95,6 +95,7 @@ class Schema:
         "repeats",
         "instance_repeats",
         "_plain",
+        "_shape",
         "pre_set",
         "_variables",
         "_ontology",
@@ -135,6 +136,7 @@ class Schema:
         # schema" once its variables are bound (§3.6): a new object in a new place is novel
         self.instance_repeats: dict[tuple[tuple[str, Scalar], ...], int] = {}
         self._plain: Instance | None = None  # cached instance of a specific schema
+        self._shape: tuple[Any, ...] | None = None
         post = list(post)
         if post:
             self.record(post)
@@ -186,6 +188,16 @@ class Schema:
     def generalised(self) -> bool:
         return bool(self._variables)
 
+    def shape(self) -> tuple[Any, ...]:
+        """What Alg. 4 compares: numbers of pre- and post-conditions, action kind and the
+        multiset of pre-condition types (cached; changes only when a slot is added)."""
+        if self._shape is None:
+            self._shape = (
+                len(self.pre), len(self.slots), self.action_name,
+                tuple(sorted(o.type for o in self.pre)),
+            )
+        return self._shape
+
     @property
     def action_name(self) -> str:
         """The primitive action's name, or ``target`` for a target action."""
@@ -211,6 +223,7 @@ class Schema:
             slot = self.slots.get(key)
             if slot is None:
                 slot = self.slots[key] = OutcomeSlot()
+                self._shape = None
             slot.add(o)
         if hasattr(self, "_variables"):
             self._variables = self._collect_variables()
