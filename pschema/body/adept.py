@@ -16,7 +16,7 @@ from pschema.body.camera import Camera, find_blobs
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
-from pschema.errors import EmbodimentError, UnknownNameError
+from pschema.errors import EmbodimentError
 
 FINGER_COLOUR = "magenta"  # rendered marker hue; reported as the thesis's "green" finger
 OTHER_COLOUR = "cyan"
@@ -120,13 +120,6 @@ class Adept(MujocoEmbodiment):
                 near.append(Location(f"near-{len(near) + 1}", _r3((pos[0], pos[1], BLOCK_HALF)), f, True))
         self.survey_fields = fields
         return {"reachable": near, "unreachable": far}
-
-    def locations(self, region: str) -> list[Location]:
-        if region == "any":
-            return self._locs["reachable"] + self._locs["unreachable"]
-        if region not in self._locs:
-            raise UnknownNameError("region", region, ["reachable", "unreachable", "any"])
-        return list(self._locs[region])
 
     # -- acting --------------------------------------------------------------------------------
     def reset(self, seed: int) -> None:

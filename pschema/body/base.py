@@ -154,6 +154,15 @@ class MujocoEmbodiment:
             self._clear_other()
         mujoco.mj_forward(self.model, self.data)
 
+    def locations(self, region: str) -> list[Location]:
+        """Placement spots in ``region`` (reachable | unreachable | any), in a fixed order."""
+        locs: dict[str, list[Location]] = self._locs  # type: ignore[attr-defined]
+        if region == "any":
+            return locs["reachable"] + locs["unreachable"]
+        if region not in locs:
+            raise UnknownNameError("region", region, ["reachable", "unreachable", "any"])
+        return list(locs[region])
+
     def location_of(self, name: str) -> Location | None:
         self._check_object(name)
         return self._where.get(name) if name in self._present else None

@@ -14,7 +14,7 @@ from pschema.body.camera import Camera, find_blobs
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
 from pschema.body.smc import SMC, learn, quantise
-from pschema.errors import EmbodimentError, UnknownNameError
+from pschema.errors import EmbodimentError
 
 HAND_R = 0.012
 HOVER = 2 * BLOCK_HALF + HAND_R + 0.003  # §4.2: the iCub reaches slightly above an object
@@ -130,13 +130,6 @@ class ICub(MujocoEmbodiment):
             lst = near if r.reachable else far
             lst.append(Location(f"{'near' if r.reachable else 'far'}-{len(lst) + 1}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF), r.gaze, r.reachable))
         return {"reachable": near, "unreachable": far}
-
-    def locations(self, region: str) -> list[Location]:
-        if region == "any":
-            return self._locs["reachable"] + self._locs["unreachable"]
-        if region not in self._locs:
-            raise UnknownNameError("region", region, ["reachable", "unreachable", "any"])
-        return list(self._locs[region])
 
     def place(self, name: str, location: Location) -> None:
         self._check_object(name)

@@ -25,12 +25,9 @@ def utc_now() -> str:
     return _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
-def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
-    """Create a new, never-used run directory (exclusive mkdir)."""
-    parent = root / curriculum_id
+def make_unique_dir(parent: Path, base: str) -> Path:
+    """``parent/base`` (or ``base-1``, ``base-2`` …): created with an exclusive mkdir."""
     parent.mkdir(parents=True, exist_ok=True)
-    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    base = f"{stamp}-{config_hash[:8]}"
     for i in range(1000):
         path = parent / (base if i == 0 else f"{base}-{i}")
         try:
@@ -38,7 +35,16 @@ def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
         except FileExistsError:
             continue
         return path
-    raise RuntimeError(f"could not create a run directory under {parent}")
+    raise RuntimeError(f"could not create a new directory under {parent}")
+
+
+def utc_stamp() -> str:
+    return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+
+
+def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
+    """Create a new, never-used run directory (exclusive mkdir)."""
+    return make_unique_dir(root / curriculum_id, f"{utc_stamp()}-{config_hash[:8]}")
 
 
 def git_info(cwd: Path | None = None) -> dict[str, Any]:

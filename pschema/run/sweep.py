@@ -9,7 +9,6 @@ editing the YAML mid-sweep cannot change later jobs. :func:`run_sweep` creates
 
 from __future__ import annotations
 
-import datetime as _dt
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -100,17 +99,9 @@ def plan_sweep(
 
 def make_sweep_dir(out: Path, curriculum_id: str) -> Path:
     """``<out>/<id>/<UTC-ts>/``, created exclusively (a suffix if the second is taken)."""
-    parent = Path(out) / curriculum_id
-    parent.mkdir(parents=True, exist_ok=True)
-    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    for i in range(1000):
-        p = parent / (stamp if i == 0 else f"{stamp}-{i}")
-        try:
-            p.mkdir()
-        except FileExistsError:
-            continue
-        return p
-    raise RuntimeError(f"could not create a sweep directory under {parent}")
+    from pschema.run.rundir import make_unique_dir, utc_stamp
+
+    return make_unique_dir(Path(out) / curriculum_id, utc_stamp())
 
 
 def run_sweep(
