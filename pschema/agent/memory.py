@@ -141,6 +141,7 @@ class SchemaMemory:
         #: primitive actions some schema already uses, and the specific schemas by action
         self.tried_actions: set[Action] = set()
         self._by_action: dict[Action, list[Schema]] = {}
+        self._general: list[Schema] = []  # generalised schemas, in creation order
         self._index = SpecificIndex()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
@@ -156,7 +157,7 @@ class SchemaMemory:
         return [s for s in self.schemas if not s.generalised]
 
     def generalised(self) -> list[Schema]:
-        return [s for s in self.schemas if s.generalised]
+        return list(self._general)
 
     def attention_of(self, obs: Observation) -> int:
         """N(o): how often ``obs`` was given attention (§3.4.1); starts at 1."""
@@ -175,6 +176,8 @@ class SchemaMemory:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
         self.schemas.append(schema)
+        if schema.generalised:
+            self._general.append(schema)
         if isinstance(schema.action, Action):
             self.tried_actions.add(schema.action)
             if not schema.generalised:
@@ -259,8 +262,8 @@ class SchemaMemory:
             exc = np.where(d > 0, raw_k / (execs[keep] * np.maximum(d, 1)), 0.0)
         extra: list[Candidate] = []
         excluded = set(exclude)
-        for s in self.schemas:
-            if not s.generalised or s.id in excluded:
+        for s in self._general:
+            if s.id in excluded:
                 continue
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
@@ -505,5 +508,5 @@ class SchemaMemory:
 
     # -- summaries -------------------------------------------------------------------------
     def counts(self) -> dict[str, int]:
-        gen = sum(1 for s in self.schemas if s.generalised)
+        gen = len(self._general)
         return {"schemas": len(self.schemas) - gen, "generalised": gen}
