@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from pschema.agent import Observation, TargetAction
+from pschema.agent import TargetAction
 from pschema.agent.persist import load_memory, memory_from_json
 from pschema.log import read_log
 from pschema.run.api import execute, prepare
@@ -130,5 +130,4 @@ def test_perception_modes_give_the_same_progression(adept_run, tmp_path):
     state = execute(job, tmp_path)
     a = json.loads((adept_run.run_dir / "memory.json").read_text())
     b = json.loads((state.run_dir / "memory.json").read_text())
-    assert a["schemas"] == b["schemas"]
-    assert Observation  # the vocabulary is the agent's; nothing robot-specific was needed
+    assert a["schemas"] == b["schemas"] and len(a["schemas"]) == 136
