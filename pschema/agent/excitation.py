@@ -28,7 +28,7 @@ from pschema.agent.observation import Observation, Scalar
 
 if TYPE_CHECKING:
     from pschema.agent.memory import SchemaMemory
-    from pschema.agent.schema import Instance, Schema
+    from pschema.agent.schema import Instance
 
 
 def similarity(
@@ -330,10 +330,3 @@ def no_chains(
     """The distance interface without a planner: nothing is reachable by chain (d = 0)."""
     return {}
 
-
-def top_candidates(cands: list[Candidate], k: int) -> list[Candidate]:
-    return sorted(cands, key=lambda c: (-c.excitation, c.schema_id, c.binding))[:k]
-
-
-def instances_for(s: Schema, state: frozenset[Observation]) -> list[Instance]:
-    return s.instances(state)

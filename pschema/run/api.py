@@ -17,7 +17,7 @@ from typing import Any
 
 from pschema import __version__
 from pschema.agent.memory import SchemaMemory
-from pschema.agent.persist import load_memory, memory_to_json, save_memory  # noqa: F401
+from pschema.agent.persist import load_memory, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import PschemaError
@@ -186,6 +186,3 @@ def run_to_dir(
     job = prepare_yaml(config_yaml, seed=seed, perception=perception)
     return execute(job, out).run_dir
 
-
-def memory_json(memory: SchemaMemory) -> dict[str, Any]:
-    return memory_to_json(memory)

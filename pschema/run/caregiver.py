@@ -229,8 +229,6 @@ class Caregiver:
         kind, spec = rule.do.kind, rule.do.spec
         trig = rule.when.kind
         if kind in ("place", "move"):
-            if str(getattr(spec.timing, "value", spec.timing)) == "during" and phase != "post_motion":
-                pass  # applied now anyway: between steps nothing is moving
             loc = self._choose(spec.at, str(getattr(spec.region, "value", spec.region)), spec.object)
             if loc is None:
                 return None

@@ -19,7 +19,7 @@ from typing import Any, Protocol
 import numpy as np
 from pydantic import BaseModel
 
-from pschema.agent import Action, Observation, TargetAction, WorldState
+from pschema.agent import Action, Observation, WorldState
 from pschema.agent.controller import Agent, Decision, GoalRun
 from pschema.agent.interpret import explain, predict_goal
 from pschema.agent.memory import Excitation, MemoryConfig, SchemaEvent, SchemaMemory
@@ -309,21 +309,14 @@ class Runner:
         self._emit_world(after, "after")
         if self.record_images:
             self._emit_images()
-        learn_inst = inst if inst is not None and decision.primitive is None else None
-        if inst is not None and learn_inst is None:
-            learn_inst = inst
-        events = self.memory.learn(before, after, learn_inst, prims[-1])
+        events = self.memory.learn(before, after, inst, prims[-1])
         created = any(e.kind in ("created", "generalised") for e in events)
         info.new_schema = created
-        executed_id = None
-        if inst is not None and isinstance(inst.action, TargetAction):
-            executed_id = None
         self._emit("/agent/action", ev.ActionMsg(
             step=self.state.step, stage=self.state.stage,
             action=ev.ActionModel(**prims[-1].to_json()),
             schema_id=None if inst is None else inst.schema.id,
             binding={} if inst is None else dict(inst.binding),
-            executed_schema_id=executed_id,
             reason=reason or decision.reason, schema_kind=info.schema_kind,
         ))
         self._emit_acts(acts)
@@ -336,7 +329,6 @@ class Runner:
         """One goal-mode step; returns (info, created, finished)."""
         before = self.perceive(stage, words)
         self._emit_world(before, "before")
-        had_plan = run.plan
         inst = run.next_step(before)
         for entry in run.log[len(getattr(self, "_goal_logged", [])):]:
             self._emit("/agent/plan", ev.PlanMsg(
@@ -345,7 +337,6 @@ class Runner:
                 plan=entry["plan"],
             ))
         self._goal_logged = list(run.log)
-        del had_plan
         if inst is None:
             self._finish_goal(run, before)
             return StepInfo(self._stage_step), False, True
