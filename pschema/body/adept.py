@@ -92,34 +92,66 @@ class Adept(MujocoEmbodiment):
 
     # -- the canonical field layout and placement spots ----------------------------------------
     def _survey(self) -> dict[str, list[Location]]:
-        """Where the finger is seen for each configuration, in initial-learning order."""
+        """Where the finger is seen for each configuration, in initial-learning order.
+
+        §5.2: a placed object must remind the robot of "seeing its own hand in the location the
+        object now occupies", so a reachable spot is one where the finger of the configuration
+        that made a field touches the block *and* the block is seen in that field. Directly under
+        the finger the block's centre can project nearer a neighbouring field (it sits lower
+        than the fingertip, and the camera looks obliquely): the spot is then nudged, by the
+        smallest offset on a 2 mm grid that keeps the touch, until the block is seen in the field.
+        """
         mujoco.mj_resetData(self.model, self.data)
         fields = VisualFields(float(self.params["field_radius_px"]), self.seed, int(self.params["field_id_max"]))
-        near: list[Location] = []
-        far: list[Location] = []
-        seen: set[int] = set()
+        made: list[tuple[JointConfig, int, np.ndarray, tuple[float, float]]] = []
         self.finger_uv: dict[Action, tuple[float, float]] = {}
         for c in self.configs:
             pos = self._finger_at(c.joints)
-            mujoco.mj_kinematics(self.model, self.data)
             mujoco.mj_camlight(self.model, self.data)
             uv = self.camera.project(self.data, pos)[0]
             if not self.camera.in_view(uv):
                 raise EmbodimentError(f"configuration {c.action} puts the finger outside the camera image")
             self.finger_uv[c.action] = (float(uv[0]), float(uv[1]))
+            n = len(fields.ids)
             f = fields.finger((float(uv[0]), float(uv[1])))
-            if f in seen:
-                continue
-            seen.add(f)
+            if len(fields.ids) > n:
+                made.append((c, f, pos, (float(uv[0]), float(uv[1]))))
+        near: list[Location] = []
+        far: list[Location] = []
+        self.field_config = {f: c.action for c, f, _, _ in made}  # the configuration that made each field
+        for c, f, pos, uv in made:
             if c.pointing:
-                o, d = self.camera.ray(self.data, uv)
+                o, d = self.camera.ray(self.data, np.asarray(uv))
                 t = (BLOCK_HALF - o[2]) / d[2]
                 xyz = o + t * d
                 far.append(Location(f"far-{len(far) + 1}", _r3(xyz), f, False))
             else:
-                near.append(Location(f"near-{len(near) + 1}", _r3((pos[0], pos[1], BLOCK_HALF)), f, True))
+                spot = self._touch_spot(c, f, pos, fields)
+                if spot is not None:
+                    near.append(Location(f"near-{len(near) + 1}", spot, f, True))
+        self.physics.reset()
         self.survey_fields = fields
         return {"reachable": near, "unreachable": far}
+
+    def _touch_spot(
+        self, c: JointConfig, field: int, pos: np.ndarray, fields: VisualFields
+    ) -> tuple[float, float, float] | None:
+        """The spot nearest the finger where configuration ``c`` touches a block seen in ``field``."""
+        probe = self.physics.objects[0]
+        self._finger_at(c.joints)
+        step, k = 0.002, 8
+        offsets = sorted(((i * step, j * step) for i in range(-k, k + 1) for j in range(-k, k + 1)),
+                         key=lambda o: (o[0] ** 2 + o[1] ** 2, o))
+        for dx, dy in offsets:
+            xyz = _r3((pos[0] + dx, pos[1] + dy, BLOCK_HALF))
+            self.physics.set_object(probe, xyz)
+            mujoco.mj_kinematics(self.model, self.data)
+            uv = self.camera.project(self.data, np.asarray(xyz))[0]
+            if fields.lookup((float(uv[0]), float(uv[1]))) != field:
+                continue
+            if self.physics.touching(self.finger_geom, [probe]):
+                return xyz
+        return None
 
     # -- acting --------------------------------------------------------------------------------
     def reset(self, seed: int) -> None:

@@ -46,10 +46,8 @@ def _learn(e):
 def test_block_at_reachable_location_is_touched_by_the_configuration_of_its_field(mode, adept_state, adept_rendered):
     e = adept_state if mode == "state" else adept_rendered
     _learn(e)
-    by_field = {}
-    for a in e.actions():
-        by_field.setdefault(e.fields.finger(e.finger_uv[a]), a)
-    for loc in e.locations("reachable")[::5]:
+    by_field = e.field_config  # the configuration whose finger made the field (initial learning)
+    for loc in e.locations("reachable"):  # every spot: a block there is seen in its field (§5.2)
         e.place("blue", loc)
         obj = next(o for o in e.perceive().of_type("visual") if o.get("id") == 1)
         assert obj.get("field") == loc.label
