@@ -1,7 +1,6 @@
 # iCub, Exp. 4 (§5.5): an object in a place never used before; the robot plays (touching, then
 # grasping when the touching schema's excitation has dropped) until it holds it, then a second
-# object elsewhere, until the generalised grasping schema (Fig. 5.14) exists. The two places
-# differ in both gaze coordinates so the grasp generalises over any location.
+# object in another new place, until the generalised grasping schema (Fig. 5.14) exists.
 name: learning to grasp
 mode: play
 constraints:
@@ -9,12 +8,12 @@ constraints:
   objects: [blue, green]
 caregiver:
   - when: {stage_start: true}
-    do: {place: {object: blue, at: near-11, region: reachable}}
+    do: {place: {object: blue, at: random_unused, region: reachable}}
   - when: {after_action: {schema: grasping, new_schema: true}}
     do: {remove: {object: blue}}
     times: 1
   - when: {after_action: {schema: grasping, new_schema: true}}
-    do: {place: {object: green, at: near-16, region: reachable}}
+    do: {place: {object: green, at: random_unused, region: reachable}}
     times: 1
 end:
   condition: {generalised_schema: {action: grasp, count: 1}}

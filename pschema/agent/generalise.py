@@ -10,11 +10,12 @@ Reading of the algorithms (the decisions are listed in docs/ALGORITHMS.md):
   are among the new schema's. Actions without parameters are kept (Fig. 5.14).
 * Alg. 6 *findVariables*, with respect to one other similar schema: a pre-condition value
   becomes a variable when it reappears in a same-named property of the post-conditions or
-  target and either the same property of an observation of the same type *differs* in the
-  other schema's pre-conditions, or the value is one the target action is expressed in (the
-  place the hand must go). Other constant properties stay concrete, which is why the iCub's
-  touching schema keeps ``reachable=True`` (Fig. 5.7) and the pointing schema keeps its
-  arrival place (Fig. 5.10).
+  target and the property exists in an observation of the same type in the other schema's
+  pre-conditions — whether or not the two examples share the value (two grasps at the same
+  ``x`` still give Fig. 5.14's ``$x``). A value found only in the post-conditions stays
+  concrete: the pointing schema keeps its arrival place (Fig. 5.10, "this can not be
+  predicted from any of the other values"). Binary flags are qualifiers, not slots: the
+  iCub's touching schema keeps ``reachable=True`` (Fig. 5.7).
 * Alg. 5 *generaliseState*: a property is replaced by the variable when its name and value
   both match (matching by name keeps ``x=14`` and ``y=14`` apart).
 * Alg. 7 *satisfies*: the trial, instantiated from the test schema's pre-conditions, has the
@@ -33,6 +34,7 @@ from pschema.agent.observation import (
     Observation,
     Scalar,
     TargetAction,
+    is_variable,
 )
 
 if TYPE_CHECKING:
@@ -97,7 +99,6 @@ def find_variables(
     for o in list(new.predicted()) + list(target or ()):
         for k, v in o.props:
             post_values.add(_vkey(k, v))
-    target_values = {_vkey(k, v) for o in (target or ()) for k, v in o.props}
     other_by_type: dict[str, list[Observation]] = {}
     for o in other.pre:
         other_by_type.setdefault(o.type, []).append(o)
@@ -108,17 +109,17 @@ def find_variables(
             key = _vkey(k, v)
             if key in variables or key not in post_values:
                 continue
-            varies = any(
-                k in o2.properties and _vkey(k, o2.properties[k]) != key  # type: ignore[arg-type]
-                for o2 in other_by_type.get(o1.type, ())
-            )
-            # a value the (target) action is expressed in is a parameter of the action even if
-            # the examples happened to share it (Fig. 3.11: the object's place is the reach's)
-            in_action = key in target_values and any(
-                k in o2.properties for o2 in other_by_type.get(o1.type, ())
-            )
-            if varies or in_action:
-                variables[key] = _var_name(k, used)
+            # Alg. 6: "if property1 doesn't exist in another schema's pre-conditions within
+            # similarSchemas then continue" — the property, not its value: examples that share
+            # a value by chance (two grasps at the same x) still lift it (Fig. 5.14)
+            if not any(k in o2.properties for o2 in other_by_type.get(o1.type, ())):
+                continue
+            # a binary flag is a qualifier of what is seen ("Reachable obj.", Fig. 5.7, 5.9,
+            # 5.10), not a slot: the touching schema "is only successful if an object is within
+            # its reachable work area" (§5.3.2)
+            if isinstance(v, bool):
+                continue
+            variables[key] = _var_name(k, used)
     return variables
 
 
@@ -130,6 +131,39 @@ def generalise_state(
     for o in obs:
         vals = {k: variables.get(_vkey(k, v), v) for k, v in o.props}
         out.append(Observation(o.type, vals))
+    return out
+
+
+def keep_relations(
+    post: list[Observation], concrete: tuple[Observation, ...], pre: list[Observation],
+    other: Schema,
+) -> list[Observation]:
+    """§3.6: generalisation "attempts to find generalisable relationships between the
+    preconditions, the action and the post-conditions". A post-condition property that Alg. 5
+    replaced only because its value happens to equal a pre-condition's (the arrival place of a
+    fetched object sharing a gaze coordinate with the place it was fetched from) is no such
+    relationship when the other example does not show it: it is put back to its concrete value
+    (Fig. 5.10: the arrival place "remains specific as this can not be predicted from any of
+    the other values")."""
+    binds = bind_all(pre, frozenset(other.pre))
+    if not binds:
+        return post
+    b = binds[0]
+    seen = frozenset(other.predicted())
+    out: list[Observation] = []
+    for og, oc in zip(post, concrete, strict=True):
+        if not og.generalised or og.bind(b) in seen:
+            out.append(og)
+            continue
+        fixed = og
+        for k, v in og.props:
+            if not is_variable(v):
+                continue
+            cand = og.replace(**{k: oc.properties[k]})
+            if cand.bind(b) in seen:
+                fixed = cand
+                break
+        out.append(fixed)
     return out
 
 
@@ -168,7 +202,8 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
             action = TargetAction(tuple(generalise_state(target, variables)))
         else:
             action = new.action
-        post = generalise_state(new.predicted(), variables)
+        post = keep_relations(generalise_state(new.predicted(), variables), new.predicted(),
+                              pre, other)
         sig = _signature(pre, action, post)
         if sig in existing:
             continue

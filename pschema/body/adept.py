@@ -171,15 +171,21 @@ class Adept(MujocoEmbodiment):
         self._step_motion(self.qadr, start, np.array(c.joints), int(self.params["motion_steps"]), during)
         self.config = c
 
-    def place(self, name: str, location: Location) -> None:
-        self._check_object(name)
+    def place_problem(self, name: str, location: Location) -> str | None:
         x, y, _ = location.xyz
         xyz = (float(x), float(y), BLOCK_HALF)
         if y < 0.03 or math.hypot(x - self.shoulder[0], y - self.shoulder[1]) < 0.06:
-            raise EmbodimentError(f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its base or back-plane)")
-        self._check_table(name, xyz)
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its base or back-plane)"
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            return problem
         if self._finger_over(xyz):
-            raise EmbodimentError(f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (under its finger)")
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (under its finger)"
+        return None
+
+    def _do_place(self, name: str, location: Location) -> None:
+        x, y, _ = location.xyz
+        xyz = (float(x), float(y), BLOCK_HALF)
         self._put(name, Location(location.name, xyz, location.label, self._reachable(xyz)))
 
     def _finger_over(self, xyz: tuple[float, float, float]) -> bool:

@@ -129,10 +129,15 @@ class MujocoEmbodiment:
             raise UnknownNameError("object", name, self.physics.objects)
 
     def _check_table(self, name: str, xyz: tuple[float, float, float]) -> None:
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            raise EmbodimentError(problem)
+
+    def _table_problem(self, name: str, xyz: tuple[float, float, float]) -> str | None:
         x0, x1, y0, y1 = self.table
         x, y = xyz[0], xyz[1]
         if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
-            raise EmbodimentError(
+            return (
                 f"cannot place {name} at ({x:.3f}, {y:.3f}): off the table "
                 f"(x {x0:.2f}..{x1:.2f}, y {y0:.2f}..{y1:.2f})"
             )
@@ -141,7 +146,23 @@ class MujocoEmbodiment:
                 continue
             p = self.physics.object_pos(other)
             if abs(p[0] - x) < 2 * BLOCK_HALF + 0.002 and abs(p[1] - y) < 2 * BLOCK_HALF + 0.002 and abs(p[2] - xyz[2]) < 2 * BLOCK_HALF:
-                raise EmbodimentError(f"cannot place {name} at ({x:.3f}, {y:.3f}): {other} is there")
+                return f"cannot place {name} at ({x:.3f}, {y:.3f}): {other} is there"
+        return None
+
+    def place_problem(self, name: str, location: Location) -> str | None:
+        """Why ``name`` cannot be put at ``location`` now (an object or the robot is there), or
+        None. A caregiver choosing a free spot at random skips such places."""
+        raise NotImplementedError
+
+    def place(self, name: str, location: Location) -> None:
+        self._check_object(name)
+        problem = self.place_problem(name, location)
+        if problem is not None:
+            raise EmbodimentError(problem)
+        self._do_place(name, location)
+
+    def _do_place(self, name: str, location: Location) -> None:
+        raise NotImplementedError
 
     def remove(self, name: str) -> None:
         """Take an object off the table, out of every camera's view."""

@@ -97,10 +97,30 @@ class ICub(MujocoEmbodiment):
             self._step_motion(self.arm_q, start, start, steps, during)
 
     def _lifted(self, r: Any) -> np.ndarray:
+        """The reach to ``r`` while holding a block: raised to clear the blocks on the table.
+
+        §4.2.3: a reach goes "as close as possible to an object along a given gaze direction".
+        Straight up from ``r``'s hand position can leave the gaze cell it reaches to (the eyes
+        look down obliquely), so the raised hand goes to the point at the clearance height that
+        is still in ``r``'s gaze cell and nearest the point straight above: moving towards the
+        eye along the line of sight until the cell is reached. The hand over the lower block is
+        then seen at its gaze, as in Fig. 5.44.
+        """
         from pschema.body.smc import Learner
 
+        lift = 2 * BLOCK_HALF + 0.003
+        hand = np.asarray(r.hand, dtype=float)
+        up = hand + np.array([0.0, 0.0, lift])
+        eye = self.data.cam_xpos[self.eyes[0].id]
+        along = hand + (eye - hand) * (lift / float(eye[2] - hand[2]))  # same line of sight
+        target = along
+        for s in np.linspace(0.0, 1.0, 21):
+            p = up + (along - up) * s
+            if self._gaze_of_point(p) == r.gaze:
+                target = p
+                break
         ln = Learner(self.model, self.params, 0, HOVER, BLOCK_HALF)
-        q, _ = ln.ik(r.q, r.hand + np.array([0.0, 0.0, 2 * BLOCK_HALF + 0.003]))
+        q, _ = ln.ik(r.q, target)
         return q
 
     def _hand(self) -> np.ndarray:
@@ -131,16 +151,22 @@ class ICub(MujocoEmbodiment):
             lst.append(Location(f"{'near' if r.reachable else 'far'}-{len(lst) + 1}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF), r.gaze, r.reachable))
         return {"reachable": near, "unreachable": far}
 
-    def place(self, name: str, location: Location) -> None:
-        self._check_object(name)
+    def place_problem(self, name: str, location: Location) -> str | None:
         x, y, z = (float(v) for v in location.xyz)
         xyz = (x, y, max(z, BLOCK_HALF))
         if y < 0.06 or (abs(x) < 0.12 and y < 0.1):
-            raise EmbodimentError(f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its torso)")
-        self._check_table(name, xyz)
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its torso)"
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            return problem
         h = self._hand()
         if abs(h[0] - x) < BLOCK_HALF + HAND_R and abs(h[1] - y) < BLOCK_HALF + HAND_R and h[2] - HAND_R < xyz[2] + BLOCK_HALF:
-            raise EmbodimentError(f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its hand is there)")
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its hand is there)"
+        return None
+
+    def _do_place(self, name: str, location: Location) -> None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
         if self._held == name:
             self._held = None
             self._collide(name, True)

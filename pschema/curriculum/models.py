@@ -388,6 +388,9 @@ class Fetch(StrictModel):
 
     to: Location = RANDOM_UNUSED
     region: RegionField = Region.reachable
+    #: the first fetch of this rule chooses the place by ``to``; later ones bring the object
+    #: back to it (§5.3.2, Fig. 5.9/5.10: the assistant moves it to the same place each time)
+    same_place: bool = False
 
 
 class Noise(StrictModel):

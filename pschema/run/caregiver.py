@@ -72,6 +72,7 @@ class Caregiver:
         self.rules: Sequence[Rule] = stage.caregiver
         self.rng = rng
         self.fired = [0] * len(self.rules)
+        self.fetched: dict[int, Location] = {}  # rule -> where its first fetch put the object
         self.used = used  # location names used for placements so far (across stages)
         self.exhausted = False
         self.words_now: list[str] = []  # heard during this step (after-state)
@@ -243,9 +244,12 @@ class Caregiver:
             name = self.body.pointed_at()
             if name is None:
                 return None
-            loc = self._choose(spec.to, str(getattr(spec.region, "value", spec.region)), name)
+            loc = self.fetched.get(i) if spec.same_place else None
+            if loc is None or self.body.place_problem(name, loc) is not None:
+                loc = self._choose(spec.to, str(getattr(spec.region, "value", spec.region)), name)
             if loc is None:
                 return None
+            self.fetched[i] = loc
             self.body.place(name, loc)
             self.placements += 1
             return Act(i, trig, kind, {"object": name, "location": loc.name,
@@ -286,6 +290,10 @@ class Caregiver:
             if o != obj and self.body.location_of(o) is not None
         }
         free = [loc for loc in locs if loc.name not in occupied]
+        if at == RANDOM_UNUSED or at == "random":
+            # a person puts the object down where there is room: not on another block, not
+            # under the hand or inside the robot (Exp. 12: the held block may hover there)
+            free = [loc for loc in free if self.body.place_problem(obj, loc) is None]
         if isinstance(at, Weighted):
             names = sorted(at.weighted)
             by_name = {loc.name: loc for loc in self.body.locations("any")}

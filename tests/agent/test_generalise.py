@@ -67,7 +67,9 @@ def test_fig_5_3_adept_field_form_generalises_after_two_placements():
     }
 
 
-def test_same_block_moved_keeps_its_identity_concrete():
+def test_same_block_moved_still_lifts_its_identity_fig_5_3():
+    # Alg. 6 lifts a pre-condition value that reappears in the post-conditions whether or not
+    # the examples share it: the Adept's block moved between places gives Fig. 5.3's "Object $a"
     toy = ToyAdept(fields=[4, 9, 12])
     agent = new_agent()
     for _ in range(3):
@@ -76,7 +78,7 @@ def test_same_block_moved_keeps_its_identity_concrete():
         toy.objects = {1: f}
         play_step(agent, toy)
     (g,) = agent.memory.generalised()
-    assert [str(o) for o in g.pre] == ["visual(colour=blue, field=$x, id=1)"]
+    assert [str(o) for o in g.pre] == ["visual(colour=$c, field=$x, id=$a)"]
 
 
 def test_fig_5_7_reachability_stays_concrete_in_the_touching_schema():
@@ -145,6 +147,41 @@ def test_fig_5_14_grasping_generalises_and_keeps_its_parameterless_action():
         "visual(colour=$c, id=$a, x=$x, y=$y)",
         "visual(colour=yellow, id=hand, x=$x, y=$y)",
         "holding(id=$a)",
+    }
+
+
+def test_fig_5_14_grasps_sharing_a_coordinate_by_chance_still_lift_it():
+    # Alg. 6 needs the value in the pre- and post-conditions, not a difference between the
+    # examples: two grasps at the same x still give Fig. 5.14's "$x"
+    spots = [(-32.0, -64.0), (-32.0, -48.0)]
+    agent, here = icub_memory(spots)
+    m = agent.memory
+    for oid, colour, (x, y) in [(1, "blue", spots[0]), (3, "green", spots[1])]:
+        o = iobj(oid, x, y, colour, True)
+        before = WorldState([hand(x, y), o, Observation("touch", id=oid)])
+        inst = m.find((), GRASP).instantiate()
+        m.learn(before, WorldState([hand(x, y), o, Observation("holding", id=oid)]), inst, GRASP)
+    (g,) = [s for s in m.generalised() if s.action == GRASP]
+    assert {str(o) for o in g.pre} == {
+        "visual(colour=$c, id=$a, reachable=True, x=$x, y=$y)", "touch(id=$a)"}
+    assert "visual(colour=yellow, id=hand, x=$x, y=$y)" in {str(o) for o in g.predicted()}
+
+
+def test_fig_5_10_arrival_sharing_a_coordinate_with_one_far_place_stays_concrete():
+    # the second far place shares x with the arrival place: the relation pre.x == arrival.x
+    # does not hold in the first example, so the arrival keeps its concrete place (§3.6)
+    spots = [(35.0, -66.0), (10.0, 20.0), (48.52, 16.03), (14.0, 55.62), (14.0, 76.12)]
+    agent, here = icub_memory(spots)
+    m = agent.memory
+    _, here = touch_at(m, here, iobj(1, 35.0, -66.0, "red", True), 35.0, -66.0)
+    _, here = touch_at(m, here, iobj(3, 10.0, 20.0, "green", True), 10.0, 20.0)
+    here, _ = _point(m, here, iobj(3, 48.52, 16.03, "green", False), 48.52, 16.03, (14.0, 76.12))
+    here, _ = _point(m, here, iobj(1, 14.0, 55.62, "red", False), 14.0, 55.62, (14.0, 76.12))
+    point = m.generalised()[-1]
+    assert [str(o) for o in point.pre] == ["visual(colour=$c, id=$a, reachable=False, x=$x, y=$y)"]
+    assert {str(o) for o in point.predicted()} == {
+        "visual(colour=$c, id=$a, reachable=True, x=14.0, y=76.12)",
+        "visual(colour=yellow, id=hand, x=$x, y=$y)",
     }
 
 
