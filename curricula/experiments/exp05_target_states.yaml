@@ -25,9 +25,11 @@ stages:
       objects: [green]
     caregiver:
       - when: {stage_start: true}
-        do: {place: {object: green, at: far-19, region: unreachable}}
+        # §5.6.3: the plan holds "were the object to be placed in some unknown out of reach
+        # location in which an object had never previously been encountered"
+        do: {place: {object: green, at: random_unused, region: unreachable}}
       - when: {robot_points_at_unreachable: true}
-        do: {fetch: {to: near-10}}
+        do: {fetch: {to: random_unused, region: reachable}}
     goals:
       - [{type: touch, props: {id: 3}}]
     end: {max_steps: 10}
@@ -38,7 +40,8 @@ stages:
       objects: [blue]
     caregiver:
       - when: {stage_start: true}
-        do: {place: {object: blue, at: near-14, region: reachable}}
+        # §5.6.4: "We place an object at a previously unseen location on the table"
+        do: {place: {object: blue, at: random_unused, region: reachable}}
     goals:
       - [{type: holding, props: {id: 1}}]
     end: {max_steps: 10}

@@ -22,7 +22,8 @@ stages:
       objects: [blue]
     caregiver:
       - when: {stage_start: true}
-        do: {place: {object: blue, at: far-3, region: unreachable}}
+        # §5.6.2: "One of these previously learned positions is chosen as the starting point"
+        do: {place: {object: blue, at: random_used, region: unreachable}}
       - when: {robot_points_at_unreachable: true}
         do: {fetch: {to: random, region: reachable}}
     goals:

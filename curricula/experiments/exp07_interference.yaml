@@ -22,10 +22,10 @@ stages:
       objects: [green]
     caregiver:
       - when: {stage_start: true}
-        do: {place: {object: green, at: near-14, region: reachable}}
+        do: {place: {object: green, at: random_unused, region: reachable}}
       # armed before the first reach, carried out half-way through it (position (2), Fig. 5.29)
       - when: {stage_start: true}
-        do: {interfere: {object: green, at: near-13}}
+        do: {interfere: {object: green, at: random_unused, region: reachable}}
       # the caregiver asks for the target state (Fig. 5.26)
       - when: {stage_start: true}
         do: {request_goal: [{type: holding, props: {id: 3}}]}

@@ -22,7 +22,7 @@ stages:
       objects: [green]
     caregiver:
       - when: {stage_start: true}
-        do: {place: {object: green, at: near-14, region: reachable}}
+        do: {place: {object: green, at: random_unused, region: reachable}}
     goals:
       - [{type: holding, props: {id: 3}}]
     end: {max_steps: 10}

@@ -71,6 +71,7 @@ KNOWN_OBSERVATION_TYPES: frozenset[str] = frozenset(
 
 #: Special location names understood by every scene.
 RANDOM_UNUSED = "random_unused"
+RANDOM_USED = "random_used"
 RANDOM = "random"
 
 
@@ -356,7 +357,7 @@ def _location_tag(value: Any) -> str:
     return "location-name"
 
 
-#: ``random_unused`` | ``random`` | a scene location name | ``{weighted: {loc: w}}``.
+#: ``random_unused`` | ``random_used`` | ``random`` | a scene location name | ``{weighted: {loc: w}}``.
 Location = Annotated[
     Annotated[Name, Tag("location-name")] | Annotated[Weighted, Tag("weighted-location")],
     _Discriminator(_location_tag),

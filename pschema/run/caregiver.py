@@ -26,7 +26,7 @@ import numpy as np
 
 from pschema.agent import Observation, WorldState
 from pschema.body.protocol import Embodiment, Location
-from pschema.curriculum.models import RANDOM_UNUSED, Rule, Stage, Weighted
+from pschema.curriculum.models import RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
 from pschema.errors import UsageError
 
 #: triggers about what the robot just did: its responses happen during the step
@@ -290,7 +290,7 @@ class Caregiver:
             if o != obj and self.body.location_of(o) is not None
         }
         free = [loc for loc in locs if loc.name not in occupied]
-        if at == RANDOM_UNUSED or at == "random":
+        if at in (RANDOM_UNUSED, RANDOM_USED, "random"):
             # a person puts the object down where there is room: not on another block, not
             # under the hand or inside the robot (Exp. 12: the held block may hover there)
             free = [loc for loc in free if self.body.place_problem(obj, loc) is None]
@@ -311,6 +311,9 @@ class Caregiver:
             loc = unused[int(self.rng.integers(len(unused)))]
             self.used.add(loc.name)
             return loc
+        if at == RANDOM_USED:  # §5.6.2: "one of these previously learned positions"
+            used = [loc for loc in free if loc.name in self.used]
+            return used[int(self.rng.integers(len(used)))] if used else None
         if at == "random":
             return free[int(self.rng.integers(len(free)))] if free else None
         for loc in self.body.locations("any"):

@@ -240,7 +240,8 @@ def check_exp07_interference(run: Run) -> None:
     assert len(moved) == 1
     acts = [m for m in run.messages("/agent/action") if m["stage"] == stage]
     assert acts[-1]["schema_kind"] == "grasping"
-    assert acts[-2]["binding"]["$y"] != acts[0]["binding"]["$y"]  # reached again, elsewhere
+    first, again = acts[0]["binding"], acts[-2]["binding"]
+    assert (again["$x"], again["$y"]) != (first["$x"], first["$y"])  # reached again, elsewhere
 
 
 def check_exp08_verbs(run: Run) -> None:
