@@ -51,6 +51,7 @@ class Adept(MujocoEmbodiment):
         self.shoulder = self.model.body("shoulder").pos.copy()
         self.reach = float(self.model.body("forearm").pos[0] + self.model.body("finger").pos[0])
         self.configs = self._grid()
+        self.rest = JointConfig(-90.0, 0.0, (math.radians(-90.0), 0.0, 0.0), False)
         self._by_action = {c.action: c for c in self.configs}
         if len(self._by_action) != len(self.configs):
             raise EmbodimentError("joint grid rounds two configurations to the same action")
@@ -158,7 +159,11 @@ class Adept(MujocoEmbodiment):
         self.seed = seed
         self.fields = VisualFields(float(self.params["field_radius_px"]), seed, int(self.params["field_id_max"]))
         self._reset_world()
-        self.config = self.configs[0]
+        # the arm starts pointing back behind the back-plane, out of the camera's view, so the
+        # first move of initial learning is seen to put the finger in a field like every other
+        # (§4.1.2: a field is formed "whenever it sees its end effector outside of any existing
+        # fields"); starting on the first grid configuration would leave that field unlearnt
+        self.config = self.rest
         self.data.qpos[self.qadr] = self.config.joints
         mujoco.mj_forward(self.model, self.data)
 

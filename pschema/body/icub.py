@@ -14,7 +14,6 @@ from pschema.body.camera import Camera, find_blobs
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
 from pschema.body.smc import SMC, learn, quantise
-from pschema.errors import EmbodimentError
 
 HAND_R = 0.012
 HOVER = 2 * BLOCK_HALF + HAND_R + 0.003  # §4.2: the iCub reaches slightly above an object

@@ -1,136 +1,213 @@
-"""``make tables``: rerun the thesis's curricula and write results/ (ours vs the thesis).
+"""``make tables``: rerun the thesis's curricula over seeds and write results/ (ours vs thesis).
 
-Runs ``adept_progression`` (Table 5.3), ``icub_stacking`` (Table 5.4) and the three Exp. 3
-scenarios (Tables 5.1, 5.2) with state perception, seed 0, on a process pool; then writes
-``results/table_5_{1,2,3,4}.md`` and the figure files ``fig_5_31.md``, ``fig_5_32.md``,
-``fig_5_38_41.md`` (+ PNGs) from :mod:`pschema.report.figures`. Every file is regenerated
-from the runs it names; nothing is copied from the thesis except the thesis columns.
+A result that holds for one seed is an anecdote, so every table and experiment is run over
+seeds 0-19 (Exp. 3 scenario 3, a minute a run, over seeds 0-2) with state perception through
+the sweep executors (:func:`pschema.run.launchers.run_jobs`), and each cell reports seed 0's
+value, the mode, mean ± sd and how many seeds equal the thesis. The files are
+byte-deterministic — no timings, timestamps or machine paths — so CI regenerates them and
+fails if they differ from the committed ``results/`` (``tests/reproduction``).
 
-Usage: ``python -m pschema.report.tables [--out results] [--runs runs/tables]
-[--executor process] [--jobs N] [--no-figures]``
+Writes ``results/table_5_{1,2,3,4}.md``, ``results/experiments.md`` (each experiment's thesis
+check, :mod:`pschema.report.checks`, per seed) and ``results/summary.json``.
+
+Usage: ``python -m pschema.report.tables [--out results] [--seeds 20] [--seeds-long 3]
+[--executor process] [--jobs N]``
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
+import statistics
 import sys
-import time
-from collections.abc import Sequence
-from dataclasses import dataclass
+import tempfile
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pschema.curriculum.thesis import load_thesis_results
+from pschema.report import checks
 from pschema.run.launchers import JobOutcome, JobSpec, run_jobs
 
 ROOT = Path(__file__).resolve().parents[2]
+EXP_DIR = ROOT / "curricula" / "experiments"
 CURRICULA = {
     "table_5_3": ROOT / "curricula" / "adept_progression.yaml",
     "table_5_4": ROOT / "curricula" / "icub_stacking.yaml",
-    "scenario_1": ROOT / "curricula" / "experiments" / "exp03_scenario1.yaml",
-    "scenario_2": ROOT / "curricula" / "experiments" / "exp03_scenario2.yaml",
-    "scenario_3": ROOT / "curricula" / "experiments" / "exp03_scenario3.yaml",
+    "scenario_1": EXP_DIR / "exp03_scenario1.yaml",
+    "scenario_2": EXP_DIR / "exp03_scenario2.yaml",
+    "scenario_3": EXP_DIR / "exp03_scenario3.yaml",
 }
-PLACING = ("place", "move", "fetch")
+#: the curricula whose runs take minutes (Exp. 3 scenario 3: thousands of actions)
+LONG = {"scenario_3"}
+PLACING = ("place", "move")
+METRICS = ("schemas", "generalised", "actions")
+
+
+def experiment_curricula() -> dict[str, Path]:
+    """Every experiment curriculum with a thesis check (Exp. 3 is Tables 5.1/5.2)."""
+    return {p.stem: p for p in sorted(EXP_DIR.glob("exp*.yaml")) if p.stem in checks.CHECKS}
+
+
+# ---------------------------------------------------------------------------- running
 
 
 @dataclass
-class ScenarioResult:
-    """One Exp. 3 scenario: final counts and the placements its representation needed."""
+class Sweep:
+    """The runs of one curriculum over seeds, analysed as they finish."""
 
-    scenario: int
-    schemas: int
-    generalised: int
-    actions: int
-    placements_needed: int
-    placements_total: int
-    reachable_fields: int
-    seconds: float
-    run_dir: str
+    key: str
+    seeds: list[int]
+    outcomes: list[JobOutcome] = field(default_factory=list)
+    #: per seed: whatever the analysis of that run produced
+    facts: dict[int, dict[str, Any]] = field(default_factory=dict)
 
 
-def plan_jobs(out: Path, keys: Sequence[str] = tuple(CURRICULA)) -> list[JobSpec]:
-    """One state-perception, seed-0 job per curriculum (all validated before any runs)."""
+def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]]) -> list[JobSpec]:
+    """State-perception jobs for seeds 0..n-1 of each curriculum (all validated first)."""
     from pschema.run.sweep import plan_sweep
 
     specs = []
-    for key in keys:
-        plan = plan_sweep(CURRICULA[key], seeds=1, perception="state")
-        s = plan.specs[0]
-        specs.append(JobSpec(key, key, s.config_yaml, s.source, s.seed, s.perception,
-                             str(out / key)))
+    for key, (path, n) in keys.items():
+        for s in plan_sweep(path, seeds=n, perception="state").specs:
+            specs.append(JobSpec(f"{key}/seed-{s.seed}", key, s.config_yaml, s.source, s.seed,
+                                 s.perception, str(out / key)))
     return specs
 
 
+def analyse(key: str, run_dir: Path) -> dict[str, Any]:
+    """What the tables need from one finished run (read from its directory)."""
+    run = checks.Run(run_dir)
+    facts: dict[str, Any] = {"rows": run.summary["stages"]}
+    cid = run.summary["curriculum"]
+    if cid in checks.FORMS:
+        facts["forms"] = {name: checks.outcome(f, run) for name, f in checks.FORMS[cid].items()}
+    if key.startswith("scenario_"):
+        facts["placements"] = placements_needed(run)
+    if key in checks.CHECKS:
+        facts["check"] = checks.outcome(checks.CHECKS[key], run)
+    return facts
+
+
 def run_all(
-    out: Path, *, executor: str = "process", jobs: int | None = None,
-    keys: Sequence[str] = tuple(CURRICULA),
-) -> dict[str, JobOutcome]:
-    specs = plan_jobs(out, keys)
-    # the longest job first, so a pool of 2 is not left waiting on it at the end
-    specs.sort(key=lambda s: s.key != "scenario_3")
-
-    def progress(o: JobOutcome, done: int, total: int) -> None:
-        print(f"[{done}/{total}] {o.key} {o.status} {o.seconds:.1f} s"
-              + (f": {o.error}" if o.error else ""), file=sys.stderr)
-
-    outs = run_jobs(specs, executor, jobs=jobs, progress=progress)
-    failed = [o for o in outs if o.status != "COMPLETED"]
-    if failed:
-        raise RuntimeError("; ".join(f"{o.key}: {o.error}" for o in failed))
-    return {o.key: o for o in outs}
-
-
-def placements_needed(run_dir: Path, scenario: int) -> tuple[int, int]:
-    """(placements needed, all placements) for an Exp. 3 run, read from its log.
-
-    Scenario 1 (§5.4.1): the placements made before the generalised touching schema existed -
-    once it does, touching anywhere is represented. Scenarios 2 and 3: the placements into
-    reachable fields (every reachable field must be experienced; the stage ends when none is
-    left). Fetches and far-field offers of the pointing stage are not counted, as in Table 5.2.
-    """
-    from pschema.log.reader import read_log
-    from pschema.run.events import CaregiverMsg, SchemaEventMsg
-
-    log = read_log(run_dir / "log.mcap", topics=["/caregiver/event", "/agent/schemas"])
-    acts = [m for m in log.messages("/caregiver/event", CaregiverMsg) if m.response in PLACING]
-    total = len(acts)
-    if scenario == 1:
-        gen = [m.step for m in log.messages("/agent/schemas", SchemaEventMsg)
-               if m.kind == "generalised"]
-        first = min(gen) if gen else None
-        needed = [a for a in acts if first is None or a.step < first]
-        return len(needed), total
-    touch = [a for a in acts if a.response in ("place", "move") and not a.stage.endswith("point")]
-    return len(touch), total
-
-
-def scenario_results(outs: dict[str, JobOutcome], reachable: int) -> list[ScenarioResult]:
-    res = []
-    for n in (1, 2, 3):
-        o = outs[f"scenario_{n}"]
-        last = o.rows[-1]
-        needed, total = placements_needed(Path(str(o.run_dir)), n)
-        res.append(ScenarioResult(n, int(last["schemas"]), int(last["generalised"]),
-                                  int(last["actions"]), needed, total, reachable, o.seconds,
-                                  str(o.run_dir)))
-    return res
-
-
-def reachable_fields() -> int:
-    from pschema.body.registry import make_embodiment
-
-    body = make_embodiment("adept", {}, "state", 0)
+    seeds: int = 20, seeds_long: int = 3, *, executor: str = "process", jobs: int | None = None,
+    keys: Sequence[str] | None = None, runs_dir: Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> dict[str, Sweep]:
+    """Run every table's and experiment's curriculum over its seeds; analyse each run."""
+    todo = {k: (p, seeds_long if k in LONG else seeds) for k, p in CURRICULA.items()}
+    todo.update({k: (p, seeds) for k, p in experiment_curricula().items()})
+    if keys is not None:
+        todo = {k: v for k, v in todo.items() if k in keys}
+    tmp = None if runs_dir is not None else tempfile.mkdtemp(prefix="pschema-tables-")
+    out = runs_dir if runs_dir is not None else Path(str(tmp))
     try:
-        return len(body.locations("reachable"))
+        specs = plan_jobs(out, todo)
+        # the longest jobs first, so a pool is not left waiting on one at the end
+        specs.sort(key=lambda s: s.variant not in LONG)
+        sweeps = {k: Sweep(k, list(range(n))) for k, (_, n) in todo.items()}
+
+        def done(o: JobOutcome, n: int, total: int) -> None:
+            if progress is not None:
+                progress(f"[{n}/{total}] {o.key} {o.status}" + (f": {o.error}" if o.error else ""))
+
+        outcomes = run_jobs(specs, executor, jobs=jobs, progress=done)
+        ok = [o for o in outcomes if o.status == "COMPLETED" and o.run_dir is not None]
+        # reading logs and memories is a few hundred ms a run: spread it like the runs
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=jobs or 2) as pool:
+            facts = dict(zip((o.key for o in ok), pool.map(
+                analyse, [o.variant for o in ok], [Path(str(o.run_dir)) for o in ok],
+                chunksize=4), strict=True))
+        for o in outcomes:
+            sw = sweeps[o.variant]
+            sw.outcomes.append(o)
+            sw.facts[o.seed] = facts.get(o.key) or {"failed": o.error or o.status}
+        return sweeps
     finally:
-        close = getattr(body, "close", None)
-        if callable(close):
-            close()
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
-# ---------------------------------------------------------------------------- writers
+# ---------------------------------------------------------------------------- measures
+
+
+def placements_needed(run: checks.Run) -> dict[str, Any]:
+    """Table 5.2, measured from the memory: the placements made up to the one after which
+    every reachable field is covered by a touching schema — a specific one for that field, or
+    the generalised one, whose instances cover every field the finger has been seen in.
+
+    Returns ``{"needed": n | None, "total": placements, "covered": k, "fields": m}``; ``needed``
+    is None when the run ends with a field still uncovered.
+    """
+    mem = run.memory
+    created: dict[int, int] = {}
+    for m in run.messages("/agent/schemas"):
+        if m["kind"] in ("created", "generalised", "counter_example") and m.get("schema_id") is not None:
+            created.setdefault(int(m["schema_id"]), int(m["step"]))
+    acts = [m for m in run.messages("/caregiver/event") if m["response"] in PLACING
+            and m["detail"].get("location", "").startswith("near-")]
+    steps = sorted({int(m["step"]) for m in run.messages("/world/state")})
+    fields = set(_reachable_fields(run, acts))
+    finger = {o.get("field") for s in mem.schemas for o in s.predicted()
+              if o.type == "visual" and o.get("id") == "finger"}
+    events: list[tuple[int, set[Any]]] = []
+    for s in checks.touching_schemas(mem) + _specific_touching(mem):
+        objs = checks._objects(s.pre)
+        if not objs:
+            continue
+        f = objs[0].get("field")
+        cover = (fields & finger) if isinstance(f, str) and f.startswith("$") else {f}
+        events.append((created.get(s.id, steps[-1] if steps else 0), cover))
+    events.sort(key=lambda e: e[0])
+    covered: set[Any] = set()
+    when = None
+    for step, cover in events:
+        covered |= cover & fields
+        if covered >= fields:
+            when = step
+            break
+    # a caregiver event is logged with the step of the action it followed: those before the
+    # covering action (step < when) are the placements it took
+    needed = None if when is None else sum(1 for a in acts if int(a["step"]) < when)
+    return {"needed": needed, "total": len(acts), "covered": len(covered), "fields": len(fields)}
+
+
+def _specific_touching(mem: Any) -> list[Any]:
+    return [s for s in mem.specific() if any(o.type == "touch" for o in s.predicted())]
+
+
+def _reachable_fields(run: checks.Run, acts: list[dict[str, Any]]) -> list[Any]:
+    """The fields of every reachable place of the run's scene, as the run perceives them."""
+    params = run.config.get("robot", {}).get("params", {}) or {}
+    if not params.get("object_fields"):
+        from pschema.body.registry import make_embodiment
+
+        body = make_embodiment("adept", dict(params), "state", int(run.summary["seed"]))
+        try:
+            return [loc.label for loc in body.locations("reachable")]
+        finally:
+            close = getattr(body, "close", None)
+            if callable(close):
+                close()
+    # fields made where the block is seen: the field it is seen in after each placement
+    out = []
+    by_step = {m["step"]: m for m in run.messages("/world/state") if m["phase"] == "before"}
+    for a in acts:
+        ws = by_step.get(int(a["step"]) + 1)
+        if ws is None:
+            continue
+        for o in ws["observations"]:
+            if o["type"] == "visual" and o["props"].get("id") not in ("finger", None):
+                out.append(o["props"].get("field"))
+    return out
+
+
+# ---------------------------------------------------------------------------- formatting
 
 
 def _md(cols: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -139,149 +216,239 @@ def _md(cols: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _rel(p: str) -> str:
-    try:
-        return str(Path(p).resolve().relative_to(ROOT))
-    except ValueError:
-        return p
+def dist(values: Sequence[float]) -> str:
+    """``mean ± sd`` (population sd; one value: ± 0)."""
+    if not values:
+        return "-"
+    m = statistics.fmean(values)
+    sd = statistics.pstdev(values) if len(values) > 1 else 0.0
+    return f"{m:.1f} ± {sd:.1f}"
 
 
-def write_progression(path: Path, table: str, o: JobOutcome, note: str) -> None:
+def mode(values: Sequence[Any]) -> Any:
+    """The most common value (the smallest of those tied)."""
+    if not values:
+        return "-"
+    c = Counter(values)
+    top = max(c.values())
+    return min(v for v, n in c.items() if n == top)
+
+
+def cell_stats(values: dict[int, Any], thesis: Any | None) -> list[str]:
+    """[seed 0, mode, mean ± sd, seeds equal to the thesis] for one table cell."""
+    vals = [values[s] for s in sorted(values)]
+    nums = [float(v) for v in vals if isinstance(v, (int, float))]
+    same = "-" if thesis is None else f"{sum(1 for v in vals if v == thesis)}/{len(vals)}"
+    return [str(values.get(0, "-")), str(mode(vals)), dist(nums), same]
+
+
+def _completed(sw: Sweep) -> dict[int, dict[str, Any]]:
+    return {s: f for s, f in sorted(sw.facts.items()) if "failed" not in f}
+
+
+def _failed_note(sw: Sweep) -> str:
+    bad = {s: f["failed"] for s, f in sorted(sw.facts.items()) if "failed" in f}
+    return "" if not bad else "\nRuns that failed: " + "; ".join(
+        f"seed {s}: {why}" for s, why in bad.items()) + "\n"
+
+
+def _header(sw: Sweep) -> str:
+    n = len(sw.seeds)
+    return (f"Seeds 0-{n - 1} ({n} runs), state perception. Each cell: seed 0's value, the mode, "
+            "mean ± sd over the seeds, and how many seeds equal the thesis.\n\n")
+
+
+# ---------------------------------------------------------------------------- tables
+
+
+def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
     thesis = load_thesis_results()[table]
-    by_stage = {r["stage"]: r for r in thesis["rows"]}
-    rows = []
-    for r in o.rows:
-        t = by_stage.get(r["stage"], {})
+    trows = thesis["rows"]
+    runs = _completed(sw)
+    parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n", _header(sw),
+             "Cumulative totals per stage; 'schemas' excludes generalised schemas (as in the "
+             "thesis).\n\n"]
+    for metric in METRICS:
+        rows = []
+        for i, t in enumerate(trows):
+            vals = {s: f["rows"][i][metric] for s, f in runs.items() if i < len(f["rows"])}
+            rows.append([t["stage"], t[metric], *cell_stats(vals, t[metric])])
+        parts.append(f"**{metric}**\n\n" + _md(
+            ["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"], rows) + "\n")
 
-        def pair(k: str, r: dict[str, Any] = r, t: dict[str, Any] = t) -> str:
-            if k not in t:
-                return f"{r[k]} | -"
-            return f"{r[k]} | {t[k]}" + ("" if r[k] == t[k] else " **(differs)**")
+    def exact(f: dict[str, Any]) -> bool:
+        return len(f["rows"]) == len(trows) and all(
+            (r["schemas"], r["generalised"]) == (t["schemas"], t["generalised"])
+            for r, t in zip(f["rows"], trows, strict=True))
 
-        rows.append([r["stage"], pair("schemas"), pair("generalised"), pair("actions"),
-                     r["placements"]])
-    cols = ["stage", "schemas (ours)", "schemas (thesis)", "generalised (ours)",
-            "generalised (thesis)", "actions (ours)", "actions (thesis)", "placements (ours)"]
-    body = _md(cols, rows)
-    diff = sorted({k for r in o.rows for k in ("schemas", "generalised", "actions")
-                   if k in by_stage.get(r["stage"], {}) and r[k] != by_stage[r["stage"]][k]})
-    verdict = ("Every value equals the thesis's." if not diff else
-               f"Differs from the thesis in: {', '.join(diff)} (see docs/REPRODUCTION.md).")
-    path.write_text(
-        f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n"
-        "Cumulative totals per stage; 'schemas' excludes generalised schemas (as in the "
-        "thesis).\n\n" + body + f"\n{verdict} {note}\n\n"
-        f"Run: `{_rel(str(o.run_dir))}` (state perception, seed 0, {o.seconds:.1f} s). "
-        "Regenerate with `make tables`.\n"
-    )
+    n = len(sw.seeds)
+    n_exact = sum(1 for f in runs.values() if exact(f))
+    summary: dict[str, Any] = {"seeds": n, "schemas_and_generalised_exact": n_exact}
+    lines = [f"- Schemas and generalised schemas equal the thesis in every stage: "
+             f"**{n_exact}/{n}** seeds."]
+    forms: dict[str, list[int]] = {}
+    for s, f in runs.items():
+        for name, why in f.get("forms", {}).items():
+            forms.setdefault(name, [])
+            if why is None:
+                forms[name].append(s)
+    for name, ok in forms.items():
+        fails = {s: runs[s]["forms"][name] for s in runs if s not in ok}
+        lines.append(f"- Generalised {name} in the thesis's form: **{len(ok)}/{n}** seeds"
+                     + ("" if not fails else " (misses: " + "; ".join(
+                         f"seed {s}: {w}" for s, w in fails.items()) + ")") + ".")
+        summary[f"form {name}"] = len(ok)
+    if table == "table_5_4":
+        stacked = [s for s, f in runs.items() if f["rows"][-1]["end_reason"] == "condition"]
+        both = [s for s in stacked if exact(runs[s])]
+        lines.append(f"- A stack formed (the stacking stage ended on 'stacked'): "
+                     f"**{len(stacked)}/{n}** seeds; exact counts and a stack: "
+                     f"**{len(both)}/{n}**.")
+        summary["stack_formed"] = len(stacked)
+        summary["exact_and_stacked"] = len(both)
+    parts.append("\n".join(lines) + "\n" + _failed_note(sw)
+                 + "\nWhere and why the actions differ: `docs/REPRODUCTION.md`. "
+                 "Regenerate with `make tables`.\n")
+    return "".join(parts), summary
 
 
-def write_table_5_1(path: Path, res: list[ScenarioResult]) -> None:
+def table_5_1(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
     thesis = {(r["scenario"], r["platform"]): r for r in load_thesis_results()["table_5_1"]["rows"]}
-    rows = [["1 (physical robot)", "-", "-", "-", thesis[(1, "physical")]["schemas"]]]
-    for r in res:
-        rows.append([f"{r.scenario} (simulated robot)", r.schemas, r.generalised, r.actions,
-                     thesis[(r.scenario, "simulated")]["schemas"]])
-    s1, s2, s3 = (r.schemas for r in res)
-    path.write_text(
+    rows = [["1 (physical robot)", thesis[(1, "physical")]["schemas"], "-", "-", "-", "-", "-"]]
+    means: dict[int, float] = {}
+    summary: dict[str, Any] = {}
+    for n in (1, 2, 3):
+        sw = sweeps[f"scenario_{n}"]
+        runs = _completed(sw)
+        last = {s: f["rows"][-1] for s, f in runs.items()}
+        sch = {s: r["schemas"] for s, r in last.items()}
+        gen = {s: r["generalised"] for s, r in last.items()}
+        act = {s: r["actions"] for s, r in last.items()}
+        means[n] = statistics.fmean(sch.values()) if sch else 0.0
+        rows.append([f"{n} (simulated robot, {len(sw.seeds)} seeds)",
+                     thesis[(n, "simulated")]["schemas"], sch.get(0, "-"), dist(list(sch.values())),
+                     dist(list(gen.values())), mode(list(gen.values())),
+                     dist(list(act.values()))])
+        summary[f"scenario_{n}"] = {"schemas_mean": round(means[n], 1), "seeds": len(sw.seeds)}
+    order = means[1] < means[2] < means[3]
+    ratio = means[3] / means[1] if means[1] else 0.0
+    t1, t3 = thesis[(1, "simulated")]["schemas"], thesis[(3, "simulated")]["schemas"]
+    text = (
         "# Table 5.1: The number of schemas produced in each Exp. 3 scenario\n\n"
-        + _md(["scenario", "schemas (ours)", "generalised (ours)", "actions (ours)",
-               "schemas (thesis)"], rows)
-        + f"\nOrdering: scenario 1 < 2 < 3: **{s1 < s2 < s3}** (ours {s1} < {s2} < {s3}); "
-        f"scenario 3 / scenario 1 = {s3 / s1:.1f} (thesis {19244 / 227:.1f}).\n\n"
-        "Differences from the thesis:\n\n"
-        "- Scenario 1 is the Table 5.3 progression (our Adept scene has 111 joint "
-        "configurations, 52 reachable and 22 far fields); the thesis's simulator had a wider "
-        "field of view and more fields (227 schemas).\n"
-        f"- Scenario 3: the block is on the table from the first action, so its field is a "
-        "pre-condition of every schema (§5.4.4) and each movement is re-explored with the block "
-        f"in each new field: {s3} schemas in {res[2].actions} actions over "
-        f"{res[2].placements_needed} reachable fields (the thesis's simulator had 100 fields, "
-        "19,244 schemas). The curriculum holds no counts: the block is moved to an unused "
-        "reachable field after each babbling round of 111 steps (one per joint "
-        "configuration).\n\n"
-        + "".join(f"Scenario {r.scenario} run: `{_rel(r.run_dir)}` ({r.seconds:.1f} s).\n"
-                  for r in res)
-        + "\nState perception, seed 0. Regenerate with `make tables`.\n"
-    )
+        "State perception; scenarios 1 and 2 over seeds 0-19, scenario 3 (thousands of "
+        "actions a run) over the seeds given.\n\n"
+        + _md(["scenario", "schemas (thesis)", "schemas seed 0", "schemas mean ± sd",
+               "generalised mean ± sd", "generalised mode", "actions mean ± sd"], rows)
+        + f"\nOrdering scenario 1 < 2 < 3 (means): **{order}**; scenario 3 / scenario 1 = "
+        f"{ratio:.1f} (thesis {t3 / t1:.1f}).\n\n"
+        "Our Adept scene has 111 joint configurations, 52 reachable and 22 far fields; the "
+        "thesis's simulator had about 100 fields, hence its larger counts "
+        "(`docs/REPRODUCTION.md`). Regenerate with `make tables`.\n")
+    summary["ordering"] = order
+    return text, summary
 
 
-def write_table_5_2(path: Path, res: list[ScenarioResult]) -> None:
+def table_5_2(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
     thesis = {(r["scenario"], r["platform"]): r for r in load_thesis_results()["table_5_2"]["rows"]}
-    rows = [["1 (physical robot)", "-", "-", thesis[(1, "physical")]["placements"]]]
-    for r in res:
-        rows.append([f"{r.scenario} (simulated robot)", r.placements_needed, r.placements_total,
-                     thesis[(r.scenario, "simulated")]["placements"]])
-    path.write_text(
+    rows = [["1 (physical robot)", thesis[(1, "physical")]["placements"], "-", "-", "-", "-", "-"]]
+    summary: dict[str, Any] = {}
+    for n in (1, 2, 3):
+        sw = sweeps[f"scenario_{n}"]
+        runs = _completed(sw)
+        pl = {s: f["placements"] for s, f in runs.items()}
+        needed = {s: p["needed"] for s, p in pl.items() if p["needed"] is not None}
+        complete = f"{len(needed)}/{len(sw.seeds)}"
+        fields = mode([p["fields"] for p in pl.values()])
+        rows.append([f"{n} (simulated robot)", thesis[(n, "simulated")]["placements"],
+                     pl[0]["needed"] if 0 in pl else "-", mode(list(needed.values())),
+                     dist(list(needed.values())), complete, fields])
+        summary[f"scenario_{n}"] = {"needed_mode": mode(list(needed.values())),
+                                    "complete": len(needed)}
+    text = (
         "# Table 5.2: Object placements needed before a complete representation\n\n"
-        + _md(["scenario", "placements needed (ours)", "all placements incl. pointing (ours)",
-               "placements (thesis)"], rows)
-        + "\n'Needed' (from each run's log): scenario 1, the placements made before the "
-        "generalised touching schema was formed; scenarios 2 and 3, the placements into "
-        f"reachable fields - one per reachable field ({res[0].reachable_fields} in our Adept "
-        "scene; the thesis's simulator had 100 fields). The pointing stage's far-field offers "
-        "and fetches are listed separately, as the thesis does not count them.\n\n"
-        "State perception, seed 0. Regenerate with `make tables`.\n"
-    )
+        + _md(["scenario", "placements (thesis)", "needed seed 0", "needed mode",
+               "needed mean ± sd", "seeds complete", "reachable fields"], rows)
+        + "\n'Needed' is measured from each run's memory: the number of placements made up to "
+        "the one after which every reachable field is covered by a touching schema (a specific "
+        "schema for that field, or the generalised one, whose instances cover every field the "
+        "finger has been seen in); 'complete' counts the runs in which that happens. Our Adept "
+        "scene has 52 reachable fields, the thesis's simulator about 100. Regenerate with "
+        "`make tables`.\n")
+    return text, summary
 
 
-def write_figures(out: Path) -> dict[str, bool]:
-    from pschema.report import figures as f
+def experiments_table(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
+    rows = []
+    summary: dict[str, Any] = {}
+    for key in experiment_curricula():
+        if key not in sweeps:
+            continue
+        sw = sweeps[key]
+        fails = {s: f.get("failed") or f.get("check") for s, f in sorted(sw.facts.items())
+                 if f.get("failed") or f.get("check")}
+        ok = len(sw.seeds) - len(fails)
+        doc = (checks.CHECKS[key].__doc__ or "").strip() or _first_comment(checks.CHECKS[key])
+        first = next(iter(fails.items()), None)
+        rows.append([key, doc, f"{ok}/{len(sw.seeds)}",
+                     "-" if first is None else f"seed {first[0]}: {first[1]}"
+                     + (f" (+{len(fails) - 1} more)" if len(fails) > 1 else "")])
+        summary[key] = ok
+    text = ("# Experiments 1-13: the thesis's statement checked on every seed\n\n"
+            "Each experiment's curriculum over seeds 0-19 (state perception); the check is the "
+            "one in `pschema/report/checks.py`, also run by the test suite on seeds 0-4.\n\n"
+            + _md(["curriculum", "what the thesis states (the check)", "seeds passing",
+                   "first miss"], rows)
+            + "\nRegenerate with `make tables`.\n")
+    return text, summary
 
-    f31, f32, f38 = f.fig_5_31(), f.fig_5_32(), f.fig_5_38_41()
-    ok = f.orderings(f31, f32, f38)
-    q = load_thesis_results()["qualitative"]
-    f.plot_fig_5_31(f31, out / "fig_5_31.png")
-    f.plot_fig_5_32(f32, out / "fig_5_32.png")
-    rows = [[s, *(f"{c.get(w, 0.0):.3f}" for w in ("this", "is", s.split()[-1]))]
-            for s, c in f31.items()]
-    (out / "fig_5_31.md").write_text(
-        "# Fig. 5.31: word contributions to the selected schema\n\n"
-        f"Thesis: {q['fig_5_31']}.\n\n"
-        + _md(["sentence", "'this'", "'is'", "action word"], rows)
-        + f"\nOrdering holds: **{ok['fig_5_31']}**. Plot: `fig_5_31.png`.\n\n{f.SOURCE_NOTE}\n")
-    rows = [[str(p["actions_with_this"]), f"{p['this']:.3f}", f"{p['grasp']:.3f}"] for p in f32]
-    (out / "fig_5_32.md").write_text(
-        "# Fig. 5.32: contribution of 'this' and 'grasp' to the grasping schema\n\n"
-        f"Thesis: {q['fig_5_32']}.\n\n"
-        + _md(["actions 'this' heard with", "'this'", "'grasp'"], rows)
-        + f"\nOrdering holds: **{ok['fig_5_32']}**. Plot: `fig_5_32.png`.\n\n{f.SOURCE_NOTE}\n")
-    inst = ["touch red", "touch green", "grasp red", "grasp green"]
-    rows = [[f"'{u}'", *(f"{s[i]:.3f}" for i in inst)] for u, s in f38.items()]
-    claims = "\n".join(f"- Fig. {k[4:].replace('_', '.')}: {q[k]} - holds: **{ok[k]}**"
-                       for k in ("fig_5_38", "fig_5_39", "fig_5_40", "fig_5_41"))
-    (out / "fig_5_38_41.md").write_text(
-        "# Fig. 5.38-5.41: excitation of the touch/grasp instantiations per utterance\n\n"
-        + _md(["heard", *inst], rows) + f"\n{claims}\n\n{f.SOURCE_NOTE}\n")
-    return ok
+
+def _first_comment(f: Callable[..., Any]) -> str:
+    import inspect
+
+    said: list[str] = []
+    for line in inspect.getsource(f).splitlines()[1:]:
+        s = line.strip()
+        if not s.startswith("#"):
+            break
+        said.append(s.lstrip("# "))
+    return " ".join(said).replace("|", "/")
+
+
+def write_all(sweeps: dict[str, Sweep], out: Path) -> dict[str, Any]:
+    """Write every results file from the sweeps; return the summary written to summary.json."""
+    out.mkdir(parents=True, exist_ok=True)
+    summary: dict[str, Any] = {}
+    for table, key in (("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")):
+        if key in sweeps:
+            text, summary[table] = progression_table(sweeps[key], table)
+            (out / f"{table}.md").write_text(text)
+    if all(f"scenario_{n}" in sweeps for n in (1, 2, 3)):
+        text, summary["table_5_1"] = table_5_1(sweeps)
+        (out / "table_5_1.md").write_text(text)
+        text, summary["table_5_2"] = table_5_2(sweeps)
+        (out / "table_5_2.md").write_text(text)
+    text, summary["experiments"] = experiments_table(sweeps)
+    (out / "experiments.md").write_text(text)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    return summary
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.tables", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=ROOT / "results")
-    ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "tables")
+    ap.add_argument("--seeds", type=int, default=20, help="seeds per curriculum (default 20)")
+    ap.add_argument("--seeds-long", type=int, default=3,
+                    help="seeds for Exp. 3 scenario 3 (default 3: about a minute a run)")
+    ap.add_argument("--runs", type=Path, default=None,
+                    help="keep the run directories here (default: a temporary folder)")
     ap.add_argument("--executor", default="process", choices=("serial", "process", "ray"))
     ap.add_argument("--jobs", type=int, default=None)
-    ap.add_argument("--no-figures", action="store_true")
     a = ap.parse_args(argv)
-    t0 = time.perf_counter()
-    a.out.mkdir(parents=True, exist_ok=True)
-    runs = a.runs / time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
-    outs = run_all(runs, executor=a.executor, jobs=a.jobs)
-    write_progression(a.out / "table_5_3.md", "table_5_3", outs["table_5_3"],
-                      "The Adept learns one specific pointing schema per far field (22), as in "
-                      "§5.15.")
-    write_progression(a.out / "table_5_4.md", "table_5_4", outs["table_5_4"],
-                      "Learning to touch, point, grasp, then stacking via 'drop' (§5.13).")
-    res = scenario_results(outs, reachable_fields())
-    write_table_5_1(a.out / "table_5_1.md", res)
-    write_table_5_2(a.out / "table_5_2.md", res)
-    ok = {} if a.no_figures else write_figures(a.out)
-    summary = {"seconds": round(time.perf_counter() - t0, 1), "runs": str(runs),
-               "scenarios": [r.__dict__ for r in res], "orderings": ok}
-    (a.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    print(f"wrote {a.out} in {summary['seconds']} s (runs in {runs})", file=sys.stderr)
+    sweeps = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs, runs_dir=a.runs,
+                     progress=lambda line: print(line, file=sys.stderr))
+    write_all(sweeps, a.out)
+    print(f"wrote {a.out}", file=sys.stderr)
     return 0
 
 

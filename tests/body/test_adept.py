@@ -63,7 +63,7 @@ def test_block_beyond_the_envelope_is_not_touched_but_shares_the_raised_fingers_
     e = adept_rendered
     _learn(e)
     pointing = [a for a in e.actions() if e._by_action[a].pointing]
-    for a, loc in zip(pointing[::3], e.locations("unreachable")[::3]):
+    for loc in e.locations("unreachable")[::3]:
         e.place("green", loc)
         e.execute(next(p for p in pointing if e.fields.finger(e.finger_uv[p]) == loc.label))
         ws = e.perceive()
@@ -89,7 +89,7 @@ def test_rendered_and_state_perception_agree_on_layouts(adept_state, adept_rende
         for e in (adept_state, adept_rendered):
             for o in e.present_objects():
                 e.remove(o)
-            for name, i in zip(["blue", "red", "green"], picks):
+            for name, i in zip(["blue", "red", "green"], picks, strict=False):
                 e.place(name, locs[int(i)])
             states.append(e.perceive())
             e.execute(a)

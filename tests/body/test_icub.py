@@ -80,7 +80,7 @@ def test_rendered_and_state_perception_agree(icubs):
         got = []
         for e in icubs.values():
             e.reset(0)
-            for name, i in zip(["blue", "red", "green"], picks):
+            for name, i in zip(["blue", "red", "green"], picks, strict=False):
                 e.place(name, locs[int(i)])
             got.append(e.perceive())
             e.execute(a)

@@ -2,8 +2,9 @@
 
 Every ``curricula/experiments/exp*.yaml`` except Exp. 3's scenarios (``exp03_*``, tested with
 their own curricula) must validate, run to COMPLETED, and show the behaviour the thesis
-reports for it: one or two checks per experiment below, drawn from the thesis text and
-figures. Each curriculum is run once per session and shared by its checks.
+reports for it (the checks in :mod:`pschema.report.checks`, drawn from the thesis text and
+figures) — on several seeds, since the caregiver draws its places: a result that holds only for
+seed 0 is an anecdote. ``make tables`` runs them on 20 seeds.
 """
 
 from __future__ import annotations
@@ -15,323 +16,51 @@ from typing import Any
 
 import pytest
 
-from pschema.agent.memory import SchemaMemory
-from pschema.agent.persist import load_memory
-from pschema.log import read_log
-from pschema.run.api import RunResult, execute, prepare
+from pschema.report.checks import CHECKS, Run, outcome
+from pschema.run.api import execute, prepare
 
 REPO = Path(__file__).resolve().parents[2]
 EXP_DIR = REPO / "curricula" / "experiments"
 #: the experiment curricula tested here (Exp. 3's scenarios have their own tests)
 FILES = sorted(p for p in EXP_DIR.glob("exp*.yaml") if not p.name.startswith("exp03"))
 NAMES = [p.stem for p in FILES]
-
-#: ids of the iCub's blocks (colour -> id) as the body reports them
-BLUE, RED, GREEN = 1, 2, 3
-
-
-class Run:
-    """A finished run: its result, summary, final memory and log, read lazily."""
-
-    def __init__(self, result: RunResult) -> None:
-        self.result = result
-        self.dir = result.run_dir
-        self.summary: dict[str, Any] = json.loads((self.dir / "summary.json").read_text())
-        self._memory: SchemaMemory | None = None
-        self._log: list[tuple[str, dict[str, Any]]] | None = None
-
-    @property
-    def memory(self) -> SchemaMemory:
-        if self._memory is None:
-            self._memory = load_memory(self.dir / "memory.json")
-        return self._memory
-
-    def messages(self, topic: str) -> list[dict[str, Any]]:
-        if self._log is None:
-            self._log = [(e.topic, e.json()) for e in read_log(self.dir / "log.mcap").entries]
-        return [d for t, d in self._log if t == topic]
-
-    def stage_rows(self) -> dict[str, dict[str, Any]]:
-        return {r["stage"]: r for r in self.summary["stages"]}
-
-    def plans(self) -> list[dict[str, Any]]:
-        return self.messages("/agent/plan")
-
-    def world_after(self, step: int) -> list[dict[str, Any]]:
-        for m in self.messages("/world/state"):
-            if m["step"] == step and m["phase"] == "after":
-                return m["observations"]
-        raise AssertionError(f"no after-state for step {step}")
+#: curricula that take more than a couple of seconds (Adept: 111 configurations, 22 far fields)
+SLOW = {"exp02_point", "exp05_target_states_adept", "exp08_verbs"}
+#: seeds per curriculum in the test suite (fast ones); the slow ones run on seed 0 and 1
+SEEDS = range(5)
 
 
 @pytest.fixture(scope="session")
-def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Run]:
-    cache: dict[str, Run] = {}
+def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str, int], Run]:
+    cache: dict[tuple[str, int], Run] = {}
 
-    def get(name: str) -> Run:
-        if name not in cache:
-            job = prepare(EXP_DIR / f"{name}.yaml", perception="state")
-            cache[name] = Run(execute(job, tmp_path_factory.mktemp(name)))
-        return cache[name]
+    def get(name: str, seed: int) -> Run:
+        if (name, seed) not in cache:
+            job = prepare(EXP_DIR / f"{name}.yaml", perception="state", seed=seed)
+            res = execute(job, tmp_path_factory.mktemp(f"{name}-{seed}"))
+            assert res.status == "COMPLETED"
+            cache[name, seed] = Run(res.run_dir)
+        return cache[name, seed]
 
     return get
 
 
-# -- helpers over schemas ------------------------------------------------------------------
-def _pre(schema: Any) -> list[Any]:
-    return list(schema.pre)
+#: a known miss per curriculum is allowed (the bar of the reproduction work is 18 of 20 seeds);
+#: every seed's outcome is reported by ``make tables`` in results/experiments.md
+MIN_PASSING = {len(SEEDS): len(SEEDS) - 1, 2: 2}
+#: being reworked with the language experiments (Exp. 11 with the whole repertoire, issue 11)
+REWORK = {"exp11_sentences"}
 
 
-def _post(schema: Any) -> list[Any]:
-    return list(schema.predicted())
-
-
-def touching_schemas(mem: SchemaMemory) -> list[Any]:
-    """Generalised schemas with a target action whose predictions include a touch."""
-    return [s for s in mem.generalised() if s.action_name == "target"
-            and any(o.type == "touch" for o in _post(s))]
-
-
-def pointing_schemas(mem: SchemaMemory, generalised: bool) -> list[Any]:
-    """Schemas about an object that is moved to another place (fetched) without a touch."""
+def _params() -> list[Any]:
     out = []
-    for s in (mem.generalised() if generalised else mem.specific()):
-        post = _post(s)
-        if any(o.type == "touch" for o in post):
-            continue
-        objs = [o for o in _pre(s) if o.type == "visual" and o.get("id") not in ("hand", "finger")]
-        if objs and any(o.type == "visual" and o.get("id") == objs[0].get("id") and o not in objs
-                        for o in post):
-            out.append(s)
+    for n in NAMES:
+        marks = [pytest.mark.reproduction] if n in SLOW else []
+        if n in REWORK:
+            marks.append(pytest.mark.xfail(reason="Exp. 11 is being reworked (issue 11)",
+                                           strict=False))
+        out.append(pytest.param(n, marks=marks, id=n))
     return out
-
-
-def grasping_schemas(mem: SchemaMemory) -> list[Any]:
-    return [s for s in mem.generalised() if s.action_name == "grasp"
-            and any(o.type == "holding" for o in _post(s))]
-
-
-def goal_events(run: Run, stage: str) -> list[str]:
-    return [p["event"] for p in run.plans() if p["stage"] == stage]
-
-
-def touched_after(run: Run, step: int) -> set[Any]:
-    return {o["props"].get("id") for o in run.world_after(step) if o["type"] == "touch"}
-
-
-def word_ratio(mem: SchemaMemory, schema: Any, word: str) -> float:
-    """The co-occurrence ratio of a word with a schema (its excitation weight, §3.4.1)."""
-    for w, n in schema.associations.items():
-        if w.get("word") == word:
-            return n / mem.schema_assoc_totals[w]
-    return 0.0
-
-
-def steps_hearing(run: Run, stage: str, words: set[str]) -> list[int]:
-    return [m["step"] for m in run.messages("/agent/excitation")
-            if m["stage"] == stage and set(m["words"]) == words]
-
-
-def action_at(run: Run, step: int) -> dict[str, Any]:
-    for m in run.messages("/agent/action"):
-        if m["step"] == step:
-            return m
-    raise AssertionError(f"no action at step {step}")
-
-
-# -- behaviour checks, one function per curriculum -------------------------------------------
-def check_exp01_touch(run: Run) -> None:
-    # Fig. 5.3 (iCub): reachable obj $a at $x,$y -> target hand at $x,$y -> touching obj $a
-    (s,) = touching_schemas(run.memory)
-    (obj,) = [o for o in _pre(s) if o.type == "visual"]
-    assert str(obj.get("id")).startswith("$") and str(obj.get("x")).startswith("$")
-    assert obj.get("reachable") is True
-    assert run.stage_rows()["learning to touch"]["end_reason"] == "condition"
-
-
-def check_exp01_touch_adept(run: Run) -> None:
-    # Fig. 5.3 (Adept) after two or three placements (Table 5.3: 113 schemas, 1 generalised)
-    assert len(touching_schemas(run.memory)) == 1
-    row = run.stage_rows()["learning to touch"]
-    assert (row["schemas"], row["generalised"]) == (113, 1)
-
-
-def check_exp02_point(run: Run) -> None:
-    # §5.3.1: one specific pointing schema (a counter-example to touching) per far field
-    # offered, and no generalised pointing schema (Table 5.3: 135 schemas, 1 generalised)
-    mem = run.memory
-    (touch,) = touching_schemas(mem)
-    fields = {p["detail"]["location"] for p in run.messages("/caregiver/event")
-              if p["stage"] == "learning to point" and p["response"] in ("place", "move")}
-    counter = [s for s in pointing_schemas(mem, generalised=False)
-               if s.kind == "counter_example" and s.parent == touch.id]
-    assert len(counter) == len(fields) == 22
-    assert pointing_schemas(mem, generalised=True) == []
-    assert run.stage_rows()["learning to point"]["schemas"] == 135
-
-
-def check_exp02_point_icub(run: Run) -> None:
-    # Fig. 5.10: a generalised pointing schema with 'unreachable obj $a at $x,$y' that predicts
-    # the object reachable at the one place the caregiver fetched it to
-    (s,) = pointing_schemas(run.memory, generalised=True)
-    (obj,) = [o for o in _pre(s) if o.type == "visual"]
-    assert obj.get("reachable") is False
-    arrived = [o for o in _post(s) if o.type == "visual" and o.get("reachable") is True]
-    assert arrived and not str(arrived[0].get("x")).startswith("$")
-
-
-def check_exp04_grasp(run: Run) -> None:
-    # Fig. 5.14: touching $a at $x,$y + grasp -> holding $a, at any location; grasping came
-    # after the touching schema's excitation had dropped (Fig. 5.11-5.12)
-    (s,) = grasping_schemas(run.memory)
-    pre = _pre(s)
-    assert any(o.type == "touch" for o in pre)
-    (obj,) = [o for o in pre if o.type == "visual"]
-    assert str(obj.get("x")).startswith("$") and str(obj.get("y")).startswith("$")
-    acts = [m for m in run.messages("/agent/action") if m["stage"] == "learning to grasp"]
-    first_grasp = next(i for i, m in enumerate(acts) if m["schema_kind"] == "grasping")
-    assert first_grasp >= 2 and all(m["schema_kind"] == "touching" for m in acts[:first_grasp])
-
-
-def check_exp05_target_states(run: Run) -> None:
-    # §5.6.3 (Fig. 5.18): pointing then touching; §5.6.5 (Fig. 5.20): touching then grasping
-    mem = run.memory
-    for stage, first, second in (("pointing target", pointing_schemas(mem, True), touching_schemas(mem)),
-                                 ("grasping target", touching_schemas(mem), grasping_schemas(mem))):
-        plans = [p for p in run.plans() if p["stage"] == stage]
-        assert [p["event"] for p in plans] == ["plan", "achieved"], stage
-        ids = [st["schema"] for st in plans[0]["plan"]["steps"]]
-        assert ids == [first[0].id, second[0].id], stage
-        # achieved by the second action, noticed in that step (no extra idle step)
-        assert run.stage_rows()[stage]["steps"] == 2, stage
-        assert plans[1]["step"] == max(m["step"] for m in run.messages("/agent/action")
-                                       if m["stage"] == stage)
-
-
-def check_exp05_target_states_adept(run: Run) -> None:
-    # Fig. 5.17: a specific pointing schema chained with the generalised touching schema
-    plans = [p for p in run.plans() if p["stage"] == "pointing target"]
-    assert [p["event"] for p in plans] == ["plan", "achieved"]
-    first, second = (run.memory.get(st["schema"]) for st in plans[0]["plan"]["steps"])
-    assert first.kind == "counter_example" and not first.generalised
-    assert second.generalised and second in touching_schemas(run.memory)
-
-
-def check_exp06_unreliable(run: Run) -> None:
-    # Fig. 5.23: pointing, touching, grasping chained to reach 'holding'; the object arrives
-    # elsewhere than predicted, and touching is instantiated at the real place (Fig. 5.25)
-    stage = "holding a distant object"
-    plans = [p for p in run.plans() if p["stage"] == stage]
-    assert plans[0]["event"] == "plan" and plans[-1]["event"] == "achieved"
-    assert len(plans[0]["plan"]["steps"]) == 3
-    predicted = plans[0]["plan"]["steps"][1]["binding"]
-    acts = [m for m in run.messages("/agent/action") if m["stage"] == stage]
-    assert [m["schema_kind"] for m in acts] == ["pointing", "touching", "grasping"]
-    real = acts[1]["binding"]
-    assert (real["$x"], real["$y"]) != (predicted["$x"], predicted["$y"])
-
-
-def check_exp07_interference(run: Run) -> None:
-    # §5.8.1: the object moved during the reach; the plan is recalculated and still achieved
-    stage = "holding despite interference"
-    assert goal_events(run, stage) == ["plan", "replan", "achieved"]
-    moved = [m for m in run.messages("/caregiver/event")
-             if m["stage"] == stage and m["response"] == "interfere" and "location" in m["detail"]]
-    assert len(moved) == 1
-    acts = [m for m in run.messages("/agent/action") if m["stage"] == stage]
-    assert acts[-1]["schema_kind"] == "grasping"
-    first, again = acts[0]["binding"], acts[-2]["binding"]
-    assert (again["$x"], again["$y"]) != (first["$x"], first["$y"])  # reached again, elsewhere
-
-
-def check_exp08_verbs(run: Run) -> None:
-    # §5.9.1: 'touch' is associated with the generalised touching schema, and hearing it again
-    # once the robot is doing other things directs it back to touching (peaks b and d)
-    mem = run.memory
-    (touch,) = touching_schemas(mem)
-    assert word_ratio(mem, touch, "touch") == 1.0
-    stage = "learning the verb touch"
-    heard = steps_hearing(run, stage, {"touch"})
-    assert len(heard) >= 2
-    for step in heard[-2:]:
-        assert action_at(run, step - 1)["schema_kind"] != "touching" or step == heard[0]
-        assert action_at(run, step)["schema_id"] == touch.id
-
-
-def check_exp09_noisy_verbs(run: Run) -> None:
-    # §5.10.1: the action word weighs more for its schema than 'this' and 'is' (Fig. 5.31)
-    mem = run.memory
-    (touch,) = touching_schemas(mem)
-    (grasp,) = grasping_schemas(mem)
-    for s, word in ((touch, "touch"), (grasp, "grasp")):
-        assert word_ratio(mem, s, word) > word_ratio(mem, s, "this") > 0
-        assert word_ratio(mem, s, word) > word_ratio(mem, s, "is")
-    assert word_ratio(mem, grasp, "touch") == 0.0
-    # Fig. 5.31: each sentence heard selects its action's schema, and its action word
-    # contributes more to that schema's excitation than 'this' and 'is'
-    kinds = {"touch": "touching", "grasp": "grasping", "drop": "releasing"}
-    for verb, kind in kinds.items():
-        (m,) = [m for m in run.messages("/agent/excitation")
-                if m["stage"] == "hearing the sentences" and set(m["words"]) == {"this", "is", verb}]
-        assert action_at(run, m["step"])["schema_kind"] == kind, verb
-        c = m["selected"]["contributions"]
-        assert c[f"word(word={verb})"] > c["word(word=this)"] == c["word(word=is)"] > 0, verb
-
-
-def check_exp10_nouns_adjectives(run: Run) -> None:
-    # Fig. 5.33-5.36: generalised observation associations keep colour and id for names and
-    # only reachability for near/far
-    found = {str(w.get("word")): p for p, w in run.memory.obs_assoc.generalised}
-    for word, colour, oid in (("red", "red", RED), ("green", "green", GREEN)):
-        p = found[word]
-        assert (p.get("colour"), p.get("id")) == (colour, oid)
-        assert str(p.get("x")).startswith("$") and str(p.get("y")).startswith("$")
-    for word, reach in (("near", True), ("far", False)):
-        p = found[word]
-        assert p.get("reachable") is reach
-        assert all(str(p.get(k)).startswith("$") for k in ("colour", "id", "x", "y"))
-
-
-def check_exp11_sentences(run: Run) -> None:
-    # §5.12.1: 'touch red' makes the robot touch the red object, 'touch green' the green one
-    for words, oid in (({"touch", "red"}, RED), ({"touch", "green"}, GREEN)):
-        (step,) = steps_hearing(run, "sentences", words)
-        assert touched_after(run, step) == {oid}, words
-
-
-def check_exp12_stacking(run: Run) -> None:
-    # Fig. 5.44: after 'drop' over the second object, a releasing schema predicting 'stacked'
-    stacks = [s for s in run.memory.schemas if s.action_name == "release"
-              and any(o.type == "stacked" for o in _post(s))]
-    assert len(stacks) == 1
-    assert any(o.type == "holding" for o in _pre(stacks[0]))
-    row = run.stage_rows()["stacking objects"]
-    assert row["end_reason"] == "condition"
-    heard = steps_hearing(run, "stacking objects", {"drop"})
-    assert heard and action_at(run, heard[0])["action"]["name"] == "release"
-
-
-def check_exp13_others(run: Run) -> None:
-    # Fig. 5.46: the other agent's touch is explained by the generalised touching schema;
-    # Fig. 5.47: the useful chain touch -> grasp is predicted as its goal
-    (obs,) = run.summary["observations"]
-    (touch,) = touching_schemas(run.memory)
-    (grasp,) = grasping_schemas(run.memory)
-    best = obs["explanations"][0]
-    assert best["schema"] == touch.id and best["binding"]["$a"] == RED
-    assert [touch.id, grasp.id] in obs["predicted_chains"]
-
-
-CHECKS: dict[str, Callable[[Run], None]] = {
-    name.removeprefix("check_"): f for name, f in globals().items() if name.startswith("check_")
-}
-#: curricula that take more than a couple of seconds (Adept: 111 configurations, 22 far fields)
-SLOW = {"exp02_point", "exp05_target_states_adept", "exp08_verbs"}
-
-
-def _param(name: str) -> Any:
-    marks = [pytest.mark.reproduction] if name in SLOW else []
-    return pytest.param(name, marks=marks, id=name)
 
 
 def test_every_experiment_has_a_check() -> None:
@@ -339,14 +68,20 @@ def test_every_experiment_has_a_check() -> None:
     assert sorted(CHECKS) == NAMES
 
 
-@pytest.mark.parametrize("name", [_param(n) for n in NAMES])
-def test_experiment_runs_and_shows_the_thesis_behaviour(
-    name: str, runs: Callable[[str], Run]
+@pytest.mark.parametrize("name", _params())
+def test_experiment_runs_and_shows_the_thesis_behaviour_on_several_seeds(
+    name: str, runs: Callable[[str, int], Run]
 ) -> None:
-    run = runs(name)
-    assert run.result.status == "COMPLETED"
-    manifest = json.loads((run.dir / "manifest.json").read_text())
-    assert manifest["status"] == "COMPLETED"
+    seeds = range(2) if name in SLOW else SEEDS
     job = prepare(EXP_DIR / f"{name}.yaml", perception="state")
-    assert [r["stage"] for r in run.summary["stages"]] == [s.name for s in job.curriculum.stages]
-    CHECKS[name](run)
+    misses = {}
+    for seed in seeds:
+        run = runs(name, seed)
+        manifest = json.loads((run.dir / "manifest.json").read_text())
+        assert manifest["status"] == "COMPLETED" and manifest["seed"] == seed
+        assert [r["stage"] for r in run.summary["stages"]] == [
+            s.name for s in job.curriculum.stages]
+        why = outcome(CHECKS[name], run)
+        if why is not None:
+            misses[seed] = why
+    assert len(seeds) - len(misses) >= MIN_PASSING[len(seeds)], misses

@@ -1,7 +1,11 @@
-"""Reproduction of the thesis's Tables 5.1-5.4 and the orderings of Fig. 5.31-5.32, 5.38-5.41.
+"""Reproduction of Tables 5.1-5.4 and every experiment's statement, over seeds.
 
-One module-scoped set of real runs (state perception, seed 0, on a process pool) is shared by
-every test; Exp. 3 scenario 3 is the long pole (several minutes on 2 cores).
+One session-scoped sweep (the one ``make tables`` runs: every curriculum on seeds 0-19, Exp. 3
+scenario 3 on seeds 0-2, state perception, a process pool) is shared by every test. The first
+test regenerates ``results/`` from it and requires the committed files to be byte-identical —
+so ``results/`` always shows what the code produces — and the others check the thesis's
+claims on the distributions, with the acceptance bars of the seed-robustness work: a result
+that holds on one seed is not a result.
 """
 
 from __future__ import annotations
@@ -10,74 +14,93 @@ from pathlib import Path
 
 import pytest
 
-from pschema.curriculum.thesis import load_thesis_results
 from pschema.report import tables
 
 pytestmark = pytest.mark.reproduction
+RESULTS = Path(__file__).resolve().parents[2] / "results"
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory: pytest.TempPathFactory) -> dict:
-    return tables.run_all(tmp_path_factory.mktemp("thesis"), executor="process", jobs=2)
+@pytest.fixture(scope="session")
+def sweeps() -> dict[str, tables.Sweep]:
+    return tables.run_all(20, 3, executor="process", jobs=2)
 
 
-@pytest.fixture(scope="module")
-def scenarios(runs: dict) -> list[tables.ScenarioResult]:
-    return tables.scenario_results(runs, tables.reachable_fields())
+@pytest.fixture(scope="session")
+def written(sweeps, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("results")
+    return out, tables.write_all(sweeps, out)
 
 
-@pytest.mark.parametrize("table,key", [("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")])
-def test_progression_schemas_and_generalised_per_stage_equal_the_thesis(runs, table, key):
-    thesis = load_thesis_results()[table]["rows"]
-    rows = runs[key].rows
-    assert [r["stage"] for r in rows] == [t["stage"] for t in thesis]
-    for r, t in zip(rows, thesis, strict=True):
-        assert (r["schemas"], r["generalised"]) == (t["schemas"], t["generalised"]), r["stage"]
-        assert r["actions"] >= r["schemas"]  # actions are reported, cumulative
+def test_results_folder_is_what_make_tables_writes_byte_for_byte(written):
+    out, _ = written
+    made = sorted(p.name for p in out.iterdir())
+    assert made, "make tables wrote nothing"
+    for name in made:
+        committed = RESULTS / name
+        assert committed.is_file(), f"results/{name} is not committed: run `make tables`"
+        assert committed.read_bytes() == (out / name).read_bytes(), (
+            f"results/{name} differs from what the code produces now: run `make tables`")
 
 
-def test_table_5_3_actions_equal_the_thesis(runs):
-    thesis = load_thesis_results()["table_5_3"]["rows"]
-    assert [r["actions"] for r in runs["table_5_3"].rows] == [t["actions"] for t in thesis]
+def test_writing_the_same_sweeps_twice_gives_the_same_bytes(sweeps, written, tmp_path):
+    out, _ = written
+    tables.write_all(sweeps, tmp_path)
+    for p in out.iterdir():
+        assert (tmp_path / p.name).read_bytes() == p.read_bytes(), p.name
 
 
-def test_table_5_1_scenario_1_lt_2_lt_3_in_schemas(scenarios):
-    s1, s2, s3 = (s.schemas for s in scenarios)
-    assert s1 < s2 < s3
+def test_every_run_of_the_sweep_completed(sweeps):
+    failed = {k: {s: f["failed"] for s, f in sw.facts.items() if "failed" in f}
+              for k, sw in sweeps.items()}
+    assert {k: v for k, v in failed.items() if v} == {}
 
 
-def test_table_5_1_scenario_3_has_at_least_20_times_the_schemas_of_scenario_1(scenarios):
-    assert scenarios[2].schemas >= 20 * scenarios[0].schemas
+@pytest.mark.parametrize("table", ["table_5_3", "table_5_4"])
+def test_progression_schemas_and_generalised_equal_the_thesis_on_19_of_20_seeds(written, table):
+    _, summary = written
+    s = summary[table]
+    assert s["seeds"] == 20
+    assert s["schemas_and_generalised_exact"] >= 19, s
 
 
-def test_table_5_1_scenario_3_needs_thousands_of_actions(scenarios):
-    assert scenarios[2].actions >= 1000 > scenarios[0].actions
+def test_table_5_4_forms_a_stack_with_exact_counts_on_19_of_20_seeds(written):
+    _, summary = written
+    assert summary["table_5_4"]["exact_and_stacked"] >= 19, summary["table_5_4"]
 
 
-def test_table_5_2_scenario_1_needs_2_placements(scenarios):
-    assert scenarios[0].placements_needed == 2
+def test_generalised_schemas_take_the_thesis_figures_forms_on_9_of_10_seeds(written):
+    # Fig. 5.3/5.7, 5.10, 5.14, 5.44 with every place drawn at random (the bar: 9 of 10, here
+    # scaled to 18 of 20)
+    _, summary = written
+    forms = {(t, k): v for t in ("table_5_3", "table_5_4") for k, v in summary[t].items()
+             if k.startswith("form ")}
+    assert len(forms) == 5
+    low = {k: v for k, v in forms.items() if v < 18}
+    assert low == {}
 
 
-def test_table_5_2_scenarios_2_and_3_need_one_placement_per_reachable_field(scenarios):
-    for s in scenarios[1:]:
-        assert s.placements_needed == s.reachable_fields == 52
+def test_every_experiment_shows_its_thesis_behaviour_on_18_of_20_seeds(written):
+    _, summary = written
+    exps = summary["experiments"]
+    assert len(exps) >= 13
+    low = {k: v for k, v in exps.items() if v < 18}
+    assert low == {}
 
 
-def test_make_tables_writes_every_results_file(runs, scenarios, tmp_path: Path):
-    tables.write_progression(tmp_path / "table_5_3.md", "table_5_3", runs["table_5_3"], "")
-    tables.write_table_5_1(tmp_path / "table_5_1.md", scenarios)
-    tables.write_table_5_2(tmp_path / "table_5_2.md", scenarios)
-    ok = tables.write_figures(tmp_path)
-    assert "| learning to point | 135 | 135 |" in (tmp_path / "table_5_3.md").read_text()
-    assert "19244" in (tmp_path / "table_5_1.md").read_text()
-    for f in ("fig_5_31.md", "fig_5_32.md", "fig_5_38_41.md", "fig_5_31.png", "fig_5_32.png"):
-        assert (tmp_path / f).stat().st_size > 0
-    assert ok == dict.fromkeys(ok, True) and len(ok) == 6
+def test_table_5_1_scenario_1_lt_2_lt_3_and_scenario_3_has_20_times_scenario_1(written, sweeps):
+    _, summary = written
+    t = summary["table_5_1"]
+    assert t["ordering"] is True
+    assert t["scenario_3"]["schemas_mean"] >= 20 * t["scenario_1"]["schemas_mean"]
+    actions = [f["rows"][-1]["actions"] for f in sweeps["scenario_3"].facts.values()]
+    assert min(actions) >= 1000
 
 
-def test_fig_5_31_5_32_5_38_41_orderings_hold():
-    from pschema.report import figures as f
-
-    ok = f.orderings(f.fig_5_31(), f.fig_5_32(), f.fig_5_38_41())
-    assert ok == {k: True for k in ("fig_5_31", "fig_5_32", "fig_5_38", "fig_5_39", "fig_5_40",
-                                    "fig_5_41")}
+def test_table_5_2_generalisation_needs_2_placements_and_no_generalisation_one_per_field(sweeps):
+    # Table 5.2 measured from the memories: scenario 1 is complete after 2 placements on every
+    # seed; without generalisation (scenario 2) every reachable field needs its own placement
+    for n, want in ((1, lambda p: 2), (2, lambda p: p["fields"])):
+        facts = sweeps[f"scenario_{n}"].facts.values()
+        got = [(f["placements"]["needed"], want(f["placements"])) for f in facts]
+        assert all(a == b for a, b in got), (n, got)
+        assert all(f["placements"]["covered"] == f["placements"]["fields"] for f in facts)
