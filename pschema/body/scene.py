@@ -9,9 +9,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from pschema import library
 from pschema.errors import EmbodimentError, UsageError
 
-SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
+#: The shipped scenes (inside the installed package, or the checkout's ``scenes/``).
+SCENES_DIR = library.root("scenes")
 #: The blocks defined in scenes/common/blocks.xml, in id order (object ids are stable per colour).
 BLOCK_COLOURS = ("blue", "red", "green", "orange", "purple")
 BLOCK_HALF = 0.02
@@ -23,7 +25,8 @@ class MJCFError(UsageError):
 
 
 def scene_path(name: str) -> Path:
-    return SCENES_DIR / name / "scene.xml"
+    """``<dir>/<name>/scene.xml`` from ``$PSCHEMA_SCENES`` first, then the shipped scenes."""
+    return library.scene_file(name)
 
 
 def load_spec(path: Path) -> mujoco.MjSpec:

@@ -18,6 +18,7 @@ from typing import Any
 import yaml
 from pydantic import Field, ValidationError
 
+from pschema import library
 from pschema.curriculum.models import (
     KNOWN_OBSERVATION_TYPES,
     Curriculum,
@@ -59,7 +60,8 @@ __all__ = [
     "resolved_yaml",
 ]
 
-#: The checkout (or install prefix) holding ``curricula/`` and ``scenes/``.
+#: The checkout holding ``curricula/`` and ``scenes/`` (an installed package has no checkout:
+#: use :mod:`pschema.library` for the shipped files).
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 #: Keys of an ablation file that are directives, not deltas on the curriculum.
@@ -94,17 +96,18 @@ def load_curriculum(
     """Load, compose and validate a curriculum file.
 
     Args:
-        path: the curriculum YAML.
+        path: the curriculum YAML, or a shipped curriculum's name (``icub_stacking``,
+            ``pschema:experiments/exp01_touch``; see :func:`pschema.library.find_curriculum`).
         ablations: ablation names (``no_generalisation``) or paths, applied in order.
         overrides: ``dotted.key=value`` strings (value parsed as YAML), applied last.
         known_scenes: scene names to accept for ``robot.scene``; ``None`` skips the check.
         ablation_dir: where ablation names are looked up (default: ``<curriculum dir>/ablations``,
-            its parent's ``ablations``, then the repository's ``curricula/ablations``).
+            its parent's ``ablations``, then the shipped ``curricula/ablations``).
 
     Raises:
         CurriculumError: with a ``file:line:col: dotted.path: message`` line.
     """
-    path = Path(path)
+    path = library.find_curriculum(path)
     root = read_yaml(path)
     root = _expand_includes(root, path, (path.resolve(),))
     directives = AblationDirectives()
@@ -131,8 +134,11 @@ def config_hash(cur: Curriculum) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def discover_scenes(root: Path = REPO_ROOT) -> list[str] | None:
-    """Scene names with a ``scenes/<name>/scene.xml``; ``None`` when there is no scenes dir."""
+def discover_scenes(root: Path | None = None) -> list[str] | None:
+    """Scene names with a ``<name>/scene.xml`` (in ``root/scenes``, default: every scene
+    directory of :func:`pschema.library.scene_dirs`); ``None`` when there are none."""
+    if root is None:
+        return library.scenes() or None
     scenes = root / "scenes"
     if not scenes.is_dir():
         return None
@@ -143,6 +149,13 @@ def discover_scenes(root: Path = REPO_ROOT) -> list[str] | None:
 def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None = None) -> Path:
     """The file of an ablation given by name (``no_stages``) or by path."""
     text = str(name)
+    if library.is_shipped_ref(text):  # pschema:no_stages or pschema:ablations/no_stages.yaml
+        rel = library.strip_prefix(text)
+        hit = library.shipped_file(rel if "/" in rel else f"ablations/{rel}")
+        if hit is None:
+            raise CurriculumError(f"--ablate {text}: no shipped ablation of that name"
+                                  f"{suggest(Path(rel).stem, library.ablations())}")
+        return hit
     if text.endswith((".yaml", ".yml")) or "/" in text:
         p = Path(text)
         if not p.is_file():
@@ -155,7 +168,7 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
         dirs = [
             here / "ablations",
             here.parent / "ablations",
-            REPO_ROOT / "curricula" / "ablations",
+            library.root("curricula") / "ablations",
         ]
     seen: list[str] = []
     for d in dirs:
@@ -193,18 +206,42 @@ def _include(item: Node, path: Path, where: Path_, stack: tuple[Path, ...]) -> N
     ipath = (*where, "include")
     if not isinstance(ref.value, str):
         raise fail(ref.src, ipath, "expected the path of a stage fragment (a string)")
-    file = (path.parent / ref.value).resolve()
+    file = _include_file(ref.value, path, ref.src, ipath)
     if file in stack:
         raise fail(ref.src, ipath, f"include cycle: {ref.value} includes itself")
-    if not file.is_file():
-        near = [str(p.relative_to(path.parent)) for p in path.parent.glob("**/*.yaml")]
-        raise fail(ref.src, ipath, f"no such file {ref.value!r}{suggest(ref.value, near)}")
     fragment = read_yaml(file, cited_at=ref.src, cited_path=ipath)
     if "include" in fragment.value:  # a fragment may build on another one
         fragment = _include(fragment, file, where, (*stack, file))
     rest = copy_tree(item)
     del rest.value["include"], rest.key_src["include"]
     return overlay(fragment, rest)
+
+
+def _include_file(ref: str, path: Path, src: Src, ipath: Path_) -> Path:
+    """An include's file: next to ``path`` first, then the shipped library.
+
+    ``pschema:stages/icub_touch.yaml`` names the shipped fragment only; a plain relative name
+    (``stages/icub_touch.yaml``) is the user's file when it exists next to theirs, else the
+    shipped one, so a curriculum kept outside the checkout can build on the library.
+    """
+    if library.is_shipped_ref(ref):
+        hit = library.shipped_file(ref)
+        if hit is None:
+            close = suggest(ref, [f"{library.PREFIX}{s}.yaml" for s in library.stages()])
+            raise fail(src, ipath, f"no shipped fragment {ref!r}{close} "
+                                   "(see: pschema list stages)")
+        return hit.resolve()
+    local = (path.parent / ref).resolve()
+    if local.is_file():
+        return local
+    hit = library.shipped_file(ref)
+    if hit is not None and not Path(ref).is_absolute():
+        return hit.resolve()
+    near = [str(p.relative_to(path.parent)) for p in path.parent.glob("**/*.yaml")]
+    near += [f"{s}.yaml" for s in library.stages()]
+    hint = suggest(ref, near) or " next to the curriculum nor in the shipped library (see: " \
+        "pschema list stages)"
+    raise fail(src, ipath, f"no such file {ref!r}{hint}")
 
 
 # --------------------------------------------------------------------------- ablations

@@ -63,12 +63,15 @@ def fail(src: Src, path: Path_, message: str) -> CurriculumError:
 
 
 def display_path(path: Path) -> str:
-    """A path as the user would type it: relative to the working directory when inside it."""
+    """A path as the user would type it: relative to the working directory when inside it,
+    ``pschema:stages/x.yaml`` for a shipped file elsewhere (an installed package)."""
+    from pschema.library import display
+
     try:
         rel = os.path.relpath(path)
     except ValueError:  # another drive (Windows)
-        return str(path)
-    return str(path) if rel.startswith("..") else rel
+        return display(path)
+    return display(path) if rel.startswith("..") else rel
 
 
 _scalars = yaml.SafeLoader("")  # only its scalar constructor is used

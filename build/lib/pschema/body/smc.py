@@ -1,0 +1,268 @@
+"""The iCub sensorimotor controller (thesis §4.2.2, appendix A.3).
+
+Maps are learnt by babbling with constraints lifted in turn, eye -> head -> arm (cephalocaudal):
+nearest-neighbour fields in an input space, each linked to a motor value, looked up with linear
+piecewise interpolation (a local affine fit over the nearest fields) and corrected on error.
+The arm stage yields the *reach fields*: gaze-grid cells in which the hand was seen, each linked
+to the arm configuration that places the hand there (touching height over the table, or as far
+as the arm allows along the gaze direction when the table there is out of reach, §4.2.3).
+Learning runs on a private MjData with kinematics only, so it is cheap; results are cached
+per parameters and seed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from pschema.body.camera import Camera
+
+
+class FieldMap:
+    """Nearest-neighbour fields of ``radius`` in input space linked to motor outputs."""
+
+    def __init__(self, radius: float, k: int = 6) -> None:
+        self.radius, self.k = radius, k
+        self.inputs: list[np.ndarray] = []
+        self.outputs: list[np.ndarray] = []
+
+    def __len__(self) -> int:
+        return len(self.inputs)
+
+    def add(self, x: np.ndarray, y: np.ndarray) -> bool:
+        """Create a field at ``x`` if it lies outside every existing field."""
+        if self.inputs:
+            d = np.linalg.norm(np.asarray(self.inputs) - x, axis=1)
+            if d.min() <= self.radius:
+                return False
+        self.inputs.append(np.asarray(x, float))
+        self.outputs.append(np.asarray(y, float))
+        return True
+
+    def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        xs, ys = np.asarray(self.inputs), np.asarray(self.outputs)
+        idx = np.argsort(np.linalg.norm(xs - x, axis=1))[: self.k]
+        a = np.hstack([xs[idx], np.ones((len(idx), 1))])
+        coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
+        return coef, idx, xs[idx]
+
+    def lookup(self, x: np.ndarray) -> np.ndarray:
+        """Linear piecewise interpolation: an affine fit over the nearest fields."""
+        coef, _, _ = self._local(np.asarray(x, float))
+        return np.append(x, 1.0) @ coef
+
+    def correct(self, x: np.ndarray, residual_in: np.ndarray, gain: float = 0.8) -> None:
+        """Correction on error: shift the nearest field's output by the mapped residual."""
+        coef, idx, _ = self._local(np.asarray(x, float))
+        jac = coef[:-1]  # d output / d input
+        self.outputs[int(idx[0])] = self.outputs[int(idx[0])] + gain * (residual_in @ jac)
+
+
+@dataclass
+class ReachField:
+    """A reach in gaze coordinates and the arm configuration that performs it."""
+
+    gaze: tuple[float, float]
+    q: np.ndarray
+    hand: np.ndarray  # hand position after the reach
+    table_spot: np.ndarray  # where the gaze direction meets the table (block centre height)
+    reachable: bool  # False: a pointing reach along a gaze beyond the arm's reach
+
+
+@dataclass
+class SMC:
+    """Learnt maps of the sensorimotor controller."""
+
+    eye: FieldMap
+    head: FieldMap
+    rest: np.ndarray  # gaze (deg) of the rest pose: head + eye pan/tilt
+    reaches: list[ReachField] = field(default_factory=list)
+    stats: dict[str, int] = field(default_factory=dict)
+
+
+class Learner:
+    table: tuple[float, float, float, float]
+    """Runs the babbling stages on the model's kinematics."""
+
+    HEAD_REST_DEG = (0.0, -45.0)
+
+    def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float) -> None:
+        self.m, self.d = model, mujoco.MjData(model)
+        self.p, self.rng = params, np.random.default_rng(seed)
+        self.hover, self.block_half = hover, block_half
+        w, h = params["image_size"]
+        self.cam = Camera(model, "left_eye", int(w), int(h))
+        self.centre = np.array([w / 2 - 0.5, h / 2 - 0.5])
+        j = lambda n: int(model.joint(n).qposadr[0])  # noqa: E731
+        self.head_q = [j("head_pan"), j("head_tilt")]
+        self.eye_q = [j("eye_pan"), j("eye_tilt")]
+        self.arm_q = [j("shoulder_yaw"), j("shoulder_pitch"), j("elbow")]
+        self.arm_lo = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 0]
+        self.arm_hi = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 1]
+        self.hand_body = model.body("hand").id
+        self.shoulder = model.body("upper_arm").pos.copy()
+        self.reach_len = float(model.body("forearm").pos[1] + model.body("hand").pos[1])
+
+    # -- kinematics helpers -------------------------------------------------------------------
+    def pose(self, head_deg=HEAD_REST_DEG, eye_deg=(0.0, 0.0), arm=None) -> None:
+        self.d.qpos[self.head_q] = np.radians(head_deg)
+        self.d.qpos[self.eye_q] = np.radians(eye_deg)
+        if arm is not None:
+            self.d.qpos[self.arm_q] = arm
+        mujoco.mj_kinematics(self.m, self.d)
+        mujoco.mj_camlight(self.m, self.d)
+
+    def fovea_point(self) -> np.ndarray:
+        o, d = self.cam.ray(self.d, self.centre)
+        if d[2] < -1e-3:
+            t = (self.block_half - o[2]) / d[2]
+            if t < 3.0:
+                return o + t * d
+        return o + 1.5 * d
+
+    def hand_at(self, q: np.ndarray) -> np.ndarray:
+        self.d.qpos[self.arm_q] = q
+        mujoco.mj_kinematics(self.m, self.d)
+        return self.d.xpos[self.hand_body].copy()
+
+    # -- stage 1 and 2: eye then head saccade maps --------------------------------------------
+    def learn_saccades(self, joints: str, n: int, span: tuple[float, float]) -> FieldMap:
+        fm = FieldMap(radius=5.0)
+        samples = []
+        for _ in range(n):
+            m = self.rng.uniform(-1, 1, 2) * np.array(span)
+            head = np.add(self.HEAD_REST_DEG, m) if joints == "head" else self.HEAD_REST_DEG
+            eye = m if joints == "eye" else (0.0, 0.0)
+            self.pose(head, eye)
+            x = self.fovea_point()
+            self.pose()
+            p = self.cam.project(self.d, x)[0]
+            if self.cam.in_view(p):
+                fm.add(p, m)
+                samples.append((p, x))
+        # correction on error: saccade with the map, measure where the stimulus lands
+        for p, x in samples[: n // 2]:
+            if len(fm) < fm.k:
+                break
+            m = fm.lookup(p)
+            self.pose(np.add(self.HEAD_REST_DEG, m) if joints == "head" else self.HEAD_REST_DEG, m if joints == "eye" else (0, 0))
+            landed = self.cam.project(self.d, x)[0]
+            fm.correct(p, self.centre - landed, gain=-0.8)
+        self.pose()
+        return fm
+
+    # -- stage 3: arm, reach fields in gaze space ---------------------------------------------
+    def gaze_of(self, eye: FieldMap, rest: np.ndarray, point: np.ndarray) -> np.ndarray | None:
+        p = self.cam.project(self.d, point)[0]
+        if not self.cam.in_view(p):
+            return None
+        return rest + eye.lookup(p)
+
+    def ik(self, q0: np.ndarray, target: np.ndarray, iters: int = 30) -> tuple[np.ndarray, float]:
+        """Correction on error: Gauss-Newton on a numerically estimated local linear map."""
+        q = q0.copy()
+        for _ in range(iters):
+            h = self.hand_at(q)
+            e = target - h
+            if np.linalg.norm(e) < 1e-4:
+                break
+            jac = np.empty((3, 3))
+            for i in range(3):
+                dq = q.copy()
+                dq[i] += 1e-4
+                jac[:, i] = (self.hand_at(dq) - h) / 1e-4
+            q = np.clip(q + np.linalg.lstsq(jac, e, rcond=None)[0], self.arm_lo, self.arm_hi)
+        err = float(np.linalg.norm(target - self.hand_at(q)))
+        return q, err
+
+    def gaze_ray(self, gaze: np.ndarray, rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The left eye's optical axis when fixating ``gaze`` with the eyes alone."""
+        self.pose(eye_deg=tuple(gaze - rest))
+        o, d = self.cam.ray(self.d, self.centre)
+        self.pose()
+        return o, d
+
+    def learn_reaches(self, eye: FieldMap, rest: np.ndarray) -> tuple[list[ReachField], int]:
+        p = self.p
+        step = float(p["gaze_step_deg"])
+        lo_az, hi_az = p["gaze_az_limits_deg"]
+        lo_el, hi_el = p["gaze_el_limits_deg"]
+        # babble the arm: which gaze cells is the hand seen in, and from which configurations
+        seen: dict[tuple[float, float], list[np.ndarray]] = {}
+        for _ in range(int(p["babble_samples"])):
+            q = self.rng.uniform(self.arm_lo, self.arm_hi)
+            h = self.hand_at(q)
+            if h[2] < self.hover - 1e-3:
+                continue  # the hand would be inside the table
+            g = self.gaze_of(eye, rest, h)
+            if g is None:
+                continue
+            cell = quantise(g, step, (lo_az, hi_az), (lo_el, hi_el))
+            if cell is not None:
+                seen.setdefault(cell, []).append(q)
+        reaches = []
+        x0, x1, y0, y1 = self.table
+        for cell in sorted(seen):
+            g = np.array(cell)
+            o, d = self.gaze_ray(g, rest)
+            if d[2] >= -1e-3:
+                continue
+            spot = o + (self.block_half - o[2]) / d[2] * d
+            if not (x0 + 0.03 <= spot[0] <= x1 - 0.03 and y0 + 0.05 <= spot[1] <= y1 - 0.03):
+                continue
+            over = spot + np.array([0.0, 0.0, self.hover - self.block_half])
+            reachable = np.linalg.norm(over - self.shoulder) <= 0.97 * self.reach_len
+            if reachable:
+                target = over
+            else:  # §4.2.3: as far as the arm allows along the gaze direction (pointing)
+                rel = o - self.shoulder
+                b = rel @ d
+                disc = b * b - (rel @ rel - (0.97 * self.reach_len) ** 2)
+                if disc <= 0:
+                    continue
+                target = o + (-b + math.sqrt(disc)) * d
+                if target[2] < self.hover + 0.02:
+                    continue
+            q0 = min(seen[cell], key=lambda q: float(np.linalg.norm(self.hand_at(q) - target)))
+            q, err = self.ik(q0, target)
+            if err > 2e-3:
+                continue
+            hand = self.hand_at(q)
+            hg = self.gaze_of(eye, rest, hand)
+            if hg is None or quantise(hg, step, (lo_az, hi_az), (lo_el, hi_el)) != cell:
+                continue
+            reaches.append(ReachField(cell, q, hand, spot, bool(reachable)))
+        return reaches, len(seen)
+
+
+def quantise(g: np.ndarray, step: float, az: tuple[float, float], el: tuple[float, float]) -> tuple[float, float] | None:
+    """The gaze-grid cell centre of ``g`` (deg), or None outside the grid (§4.2.2)."""
+    out = []
+    for v, (lo, hi) in zip(g, (az, el), strict=False):
+        c = lo + round((float(v) - lo) / step) * step
+        if c < lo - 1e-9 or c > hi + 1e-9:
+            return None
+        out.append(round(c, 2))
+    return (out[0], out[1])
+
+
+_CACHE: dict[tuple, SMC] = {}
+
+
+def learn(model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float, table: tuple[float, float, float, float]) -> SMC:
+    """Babble eye -> head -> arm (constraints lifted in turn) and return the learnt maps."""
+    key = (repr(sorted((k, repr(v)) for k, v in params.items() if k not in ("depth", "forget_after", "objects", "start_poses", "motion_steps"))), seed)
+    if key in _CACHE:
+        return _CACHE[key]
+    ln = Learner(model, params, seed, hover, block_half)
+    ln.table = table
+    eye = ln.learn_saccades("eye", 900, (45.0, 38.0))
+    head = ln.learn_saccades("head", 300, (45.0, 38.0))
+    rest = np.array(Learner.HEAD_REST_DEG)
+    reaches, seen = ln.learn_reaches(eye, rest)
+    smc = SMC(eye, head, rest, reaches, {"eye_fields": len(eye), "head_fields": len(head), "hand_cells": seen})
+    _CACHE[key] = smc
+    return smc

@@ -1,0 +1,96 @@
+"""The ``pschema`` command line: one typer sub-app per command module."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import typer
+
+from pschema import __version__
+from pschema.errors import PschemaError
+
+app = typer.Typer(
+    name="pschema",
+    help=(
+        "Developmental-robotics experiment runner (PSchema, Sheldon's thesis).\n\n"
+        "Exit codes: 0 ok, 1 runtime failure, 2 invalid input, 3 partial result, "
+        "130 interrupted."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"pschema {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """pschema: run, compare and replay developmental curricula."""
+
+
+def _register() -> None:
+    """Attach the command modules (imported lazily so ``--help`` stays fast)."""
+    from importlib import import_module
+
+    for mod in ("validate", "run", "replay", "compare", "inspect"):
+        try:
+            m = import_module(f"pschema.cli.{mod}")
+        except ModuleNotFoundError as exc:  # a command module not written yet
+            if exc.name != f"pschema.cli.{mod}":
+                raise
+            continue
+        m.register(app)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
+    _register()
+    try:
+        rv = app(args=argv, standalone_mode=False)
+        # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
+        if isinstance(rv, int) and not isinstance(rv, bool) and rv:
+            if rv == 130:
+                print("Error: interrupted", file=sys.stderr)
+            sys.exit(rv)
+    except PschemaError as exc:
+        if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
+            raise
+        print(f"Error: {exc}", file=sys.stderr)
+        sys.exit(exc.exit_code)
+    except KeyboardInterrupt:
+        print("Error: interrupted", file=sys.stderr)
+        sys.exit(130)
+    except SystemExit:
+        raise
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except typer.Abort:
+        print("Error: interrupted", file=sys.stderr)
+        sys.exit(130)
+    except Exception as exc:  # click usage errors arrive here in non-standalone mode
+        if _is_click_exception(exc):
+            exc.show()  # type: ignore[attr-defined]
+            sys.exit(2)
+        raise
+
+
+def _is_click_exception(exc: BaseException) -> bool:
+    """typer may vendor click (``typer._click``) or use the real one."""
+    for modname in ("click.exceptions", "typer._click.exceptions"):
+        try:
+            mod = __import__(modname, fromlist=["ClickException"])
+        except ImportError:
+            continue
+        if isinstance(exc, mod.ClickException):
+            return True
+    return False

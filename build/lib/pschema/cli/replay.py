@@ -1,0 +1,328 @@
+"""``pschema replay``: look back at a recorded run (docs/LOG_FORMAT.md)."""
+
+from __future__ import annotations
+
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from pschema.errors import PschemaError, TruncatedLogError, UsageError
+
+if TYPE_CHECKING:
+    from pschema.log.reader import LogData
+    from pschema.log.timeline import StepRange, StepRow
+
+
+class Format(StrEnum):
+    table = "table"
+    json = "json"
+    ndjson = "ndjson"
+
+
+class Plot(StrEnum):
+    excitation = "excitation"
+    words = "words"
+
+
+def _console() -> Any:
+    from rich.console import Console
+
+    out = sys.stdout
+    # piped: wide enough that rows stay on one line (rich assumes 80 columns otherwise)
+    return Console(file=out, width=None if out.isatty() else 200, highlight=False)
+
+
+def _fmt_exc(v: float | None) -> str:
+    return "" if v is None else f"{v:.3f}"
+
+
+_TIMELINE_COLUMNS = (
+    ("step", ">"),
+    ("stage", "<"),
+    ("action", "<"),
+    ("schema", "<"),
+    ("excitation", ">"),
+    ("created", "<"),
+    ("caregiver", "<"),
+    ("words", "<"),
+)
+_MAX_CELL = 48
+
+
+def _clip(text: str) -> str:
+    return text if len(text) <= _MAX_CELL else text[: _MAX_CELL - 1] + "…"
+
+
+def _timeline_cells(r: StepRow) -> list[str]:
+    schema = f"#{r.schema_id}" if r.schema_id is not None else f"({r.reason})"
+    if r.schema_id is not None and r.schema_kind and r.schema_kind != "other":
+        schema += f" {r.schema_kind}"
+    return [
+        str(r.step),
+        r.stage,
+        r.action,
+        schema,
+        _fmt_exc(r.excitation),
+        " ".join(r.created),
+        "; ".join(r.caregiver),
+        " ".join(r.words),
+    ]
+
+
+def _timeline_lines(rows: list[StepRow]) -> list[str]:
+    """The timeline as aligned text columns with a rule between stages.
+
+    Formatted directly rather than with a rich Table: rich measures every cell and takes
+    seconds on a 10,000-step run (the target is the whole replay in <= 5 s).
+    """
+    cells = [[_clip(c) for c in _timeline_cells(r)] for r in rows]
+    heads = [name for name, _ in _TIMELINE_COLUMNS]
+    widths = [len(h) for h in heads]
+    for row in cells:
+        for i, c in enumerate(row):
+            if len(c) > widths[i]:
+                widths[i] = len(c)
+
+    def line(row: list[str]) -> str:
+        parts = [
+            c.rjust(w) if just == ">" else c.ljust(w)
+            for c, w, (_, just) in zip(row, widths, _TIMELINE_COLUMNS, strict=True)
+        ]
+        return "   ".join(parts).rstrip()
+
+    rule = "─" * (sum(widths) + 3 * (len(widths) - 1))
+    out = [line(heads), rule]
+    stage = None
+    for r, row in zip(rows, cells, strict=True):
+        if stage is not None and r.stage != stage:
+            out.append(rule)
+        stage = r.stage
+        out.append(line(row))
+    return out
+
+
+def _schema_table(s: dict[str, Any]) -> Any:
+    from rich import box
+    from rich.table import Table
+
+    from pschema.log.memory import action_text, obs_text, post_lines
+
+    title = f"#{s['id']} {s.get('kind', '')}"
+    if s.get("parent") is not None:
+        title += f" (from #{s['parent']})"
+    caption = (
+        f"trials {s.get('trials', 0)} · executions {s.get('executions', 0)} · "
+        f"successes {s.get('successes', 0)}"
+    )
+    if s.get("conditions"):
+        caption += " · conditions " + ", ".join(
+            f"{k} {op} {v}" for k, (op, v) in s["conditions"].items()
+        )
+    t = Table(title=title, caption=caption, box=box.SQUARE, title_justify="left")
+    t.add_column("Pre-conditions")
+    t.add_column("Action")
+    t.add_column("Post-conditions")
+    t.add_row(
+        "\n".join(obs_text(o) for o in s.get("pre", [])) or "-",
+        action_text(s.get("action", {})),
+        "\n".join(post_lines(s)) or "-",
+    )
+    return t
+
+
+def _echo_json(doc: Any) -> None:
+    from pschema.log.timeline import dumps
+
+    typer.echo(dumps(doc))
+
+
+def _echo_ndjson(docs: Any) -> None:
+    import json
+
+    write = sys.stdout.write
+    for d in docs:
+        write(json.dumps(d, ensure_ascii=False, separators=(",", ":")) + "\n")
+
+
+def _show_topics(log: LogData, fmt: Format) -> None:
+    from pschema.log.timeline import dump
+
+    topics = dump(log, None)["topics"] if fmt is not Format.table else None
+    if fmt is Format.json:
+        _echo_json(topics)
+        return
+    if fmt is Format.ndjson:
+        assert topics is not None
+        _echo_ndjson({"topic": k, **v} for k, v in topics.items())
+        return
+    from rich import box
+    from rich.table import Table
+
+    t = Table(box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)
+    for c in ("topic", "schema", "encoding", "messages"):
+        t.add_column(c, justify="right" if c == "messages" else "left")
+    counts = log.counts()
+    for topic, ch in sorted(log.channels.items()):
+        enc = f"{ch.schema_encoding}/{ch.message_encoding}"
+        t.add_row(topic, ch.schema_name, enc, str(counts.get(topic, 0)))
+    _console().print(t)
+
+
+def _show_memory(log: LogData, step: int, fmt: Format) -> None:
+    from pschema.log.memory import memory_at
+
+    memory = memory_at(log, step)
+    if fmt is Format.json:
+        _echo_json({"step": step, "schemas": list(memory.values())})
+        return
+    if fmt is Format.ndjson:
+        _echo_ndjson(memory.values())
+        return
+    console = _console()
+    for s in memory.values():
+        console.print(_schema_table(s))
+    print(f"{len(memory)} schemas after step {step}", file=sys.stderr)
+
+
+def _steps_in(log: LogData, rng: StepRange | None) -> set[int] | None:
+    if rng is None:
+        return None
+    from pschema.log.timeline import timeline
+
+    return {r.step for r in timeline(log, rng)}
+
+
+def replay(
+    log_path: Annotated[
+        Path,
+        typer.Argument(
+            metavar="LOG", help="A run's log.mcap (or its run directory).", show_default=False
+        ),
+    ],
+    at: Annotated[
+        int | None,
+        typer.Option("--at", metavar="STEP", help="Print the schema memory as it was after STEP."),
+    ] = None,
+    topics: Annotated[
+        bool, typer.Option("--topics", help="List topics with schema names and message counts.")
+    ] = False,
+    from_: Annotated[
+        str | None,
+        typer.Option("--from", metavar="STEP|SECs", help="First step (or sim time, e.g. 12.5s)."),
+    ] = None,
+    to: Annotated[
+        str | None,
+        typer.Option("--to", metavar="STEP|SECs", help="Last step (or sim time, e.g. 30s)."),
+    ] = None,
+    fmt: Annotated[
+        Format,
+        typer.Option("--format", help="table (for people), json or ndjson (messages, for piping)."),
+    ] = Format.table,
+    plot: Annotated[
+        Plot | None,
+        typer.Option("--plot", help="Draw Fig. 5.30 (excitation) or Fig. 5.31 (words) to -o."),
+    ] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", metavar="FILE.png", help="Plot file.")
+    ] = None,
+    verify: Annotated[
+        bool,
+        typer.Option(
+            "--verify", help="Re-run the attached curriculum with the recorded seed and compare."
+        ),
+    ] = False,
+) -> None:
+    """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a reproduction check.
+
+    The timeline shows per step: stage, action, selected schema, its excitation, schemas created (g = generalised, c = counter-example), caregiver acts and words heard.
+
+    Exit codes: 0 ok, 1 --verify found a difference, 2 not a pschema log or a step beyond the end, 3 truncated log (what could be read is shown).
+
+    Example:
+
+        pschema replay runs/icub/log.mcap --at 120
+
+        pschema replay runs/icub/log.mcap --from 100 --to 150 --format ndjson | jq .topic
+    """
+    from pschema.log.reader import read_log
+    from pschema.log.timeline import TIMELINE_TOPICS, Bound, StepRange
+
+    modes = [
+        n
+        for n, on in (
+            ("--at", at is not None),
+            ("--topics", topics),
+            ("--plot", plot is not None),
+            ("--verify", verify),
+        )
+        if on
+    ]
+    if len(modes) > 1:
+        raise UsageError(f"use only one of {', '.join(modes)}")
+    if plot is not None and output is None:
+        raise UsageError("--plot needs -o FILE.png")
+    if output is not None and plot is None:
+        raise UsageError("-o is only used with --plot")
+    rng = None
+    if from_ is not None or to is not None:
+        rng = StepRange(
+            Bound.parse(from_, "--from") if from_ is not None else None,
+            Bound.parse(to, "--to") if to is not None else None,
+        )
+
+    wanted: tuple[str, ...] | None = None
+    if at is not None:
+        wanted = ("/agent/schemas", "/agent/action", "/agent/excitation", "/world/state")
+    elif plot is not None:
+        wanted = ("/agent/excitation", "/agent/action")
+    elif not (topics or verify) and fmt is Format.table:
+        wanted = TIMELINE_TOPICS
+    log = read_log(log_path, topics=wanted)
+
+    if topics:
+        _show_topics(log, fmt)
+    elif at is not None:
+        _show_memory(log, at, fmt)
+    elif plot is not None:
+        from pschema.log.plots import plot_excitation, plot_words
+
+        assert output is not None
+        draw = plot_excitation if plot is Plot.excitation else plot_words
+        n = draw(log, output, _steps_in(log, rng))
+        print(f"wrote {output} ({n} steps)", file=sys.stderr)
+    elif verify:
+        from pschema.log.verify import verify as run_verify
+
+        diff, n = run_verify(log)
+        if diff is not None:
+            raise PschemaError(f"not reproduced: first difference at {diff}")
+        typer.echo(f"reproduced: {n} messages identical")
+    elif fmt is Format.json:
+        from pschema.log.timeline import dump
+
+        _echo_json(dump(log, rng))
+    elif fmt is Format.ndjson:
+        from pschema.log.timeline import entry_json, iter_entries
+
+        epoch = log.epoch_ns
+        _echo_ndjson(entry_json(e, d, epoch) for e, d in iter_entries(log, rng))
+    else:
+        from pschema.log.timeline import timeline
+
+        rows = timeline(log, rng)
+        sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
+        print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
+
+    if log.truncated:
+        raise TruncatedLogError(
+            f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
+            f"{log.recovered} messages; the rest is lost"
+        )
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``replay`` command to the ``pschema`` app."""
+    app.command("replay", no_args_is_help=True)(replay)

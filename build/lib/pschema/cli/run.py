@@ -1,0 +1,97 @@
+"""``pschema run``: one developmental run of a curriculum into a run directory."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+HELP = """Run a developmental curriculum (LCAS stages) on a simulated robot.
+
+Creates runs/<curriculum-id>/<UTC-timestamp>-<hash8>/ with config.resolved.yaml, manifest.json, memory.json, summary.json and log.mcap, and prints a per-stage table next to the thesis values. Ctrl-C keeps what was recorded (exit 130).
+
+Example:
+
+    pschema run curricula/icub_stacking.yaml --perception state --seed 1
+"""
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("run", help=HELP, no_args_is_help=True)
+    def run_cmd(
+        file: Annotated[Path, typer.Argument(help="Curriculum YAML file.")],
+        seed: Annotated[int | None, typer.Option(help="Seed (default: the curriculum's).")] = None,
+        set_: Annotated[list[str], typer.Option("--set", help="Override: dotted.key=value.")] = [],  # noqa: B006
+        ablate: Annotated[list[str], typer.Option(help="Ablation name or file (repeatable).")] = [],  # noqa: B006
+        perception: Annotated[str | None, typer.Option(help="rendered | state")] = None,
+        from_memory: Annotated[Path | None, typer.Option(help="Start from a saved memory.json.")] = None,
+        out: Annotated[Path, typer.Option(help="Root of the run directories.")] = Path("runs"),
+        print_config: Annotated[bool, typer.Option(help="Print the resolved curriculum and exit.")] = False,
+        record_images: Annotated[bool, typer.Option(help="Also log camera frames (JPEG).")] = False,
+        quiet: Annotated[bool, typer.Option(help="No progress bars.")] = False,
+    ) -> None:
+        from pschema.curriculum import resolved_yaml
+        from pschema.errors import UsageError
+        from pschema.run.api import execute, prepare
+
+        if perception is not None and perception not in ("rendered", "state"):
+            raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
+        job = prepare(file, ablations=ablate, overrides=set_, seed=seed, perception=perception,
+                      from_memory=from_memory, record_images=record_images)
+        if print_config:
+            typer.echo(resolved_yaml(job.curriculum), nl=False)
+            return
+        show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+        result = _run_with_progress(job, out, show, execute)
+        _print_summary(result)
+
+
+def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    if not show:
+        return execute(job, out)
+    console = Console(stderr=True)
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TimeElapsedColumn(), console=console, transient=False) as prog:
+        tasks: dict[str, int] = {}
+
+        def progress(stage: str, step: int, budget: int) -> None:
+            if stage not in tasks:
+                for t in tasks.values():
+                    prog.update(t, total=prog.tasks[t].completed)  # type: ignore[index]
+                tasks[stage] = prog.add_task(stage, total=budget)
+            prog.update(tasks[stage], completed=step)
+
+        result = execute(job, out, progress=progress)
+        for t in tasks.values():
+            prog.update(t, total=prog.tasks[t].completed)  # type: ignore[index]
+        return result
+
+
+def _print_summary(result) -> None:  # type: ignore[no-untyped-def]
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{result.run_dir}  ({result.status}, {result.seconds:.1f} s)")
+    for col in ("stage", "schemas", "generalised", "actions", "placements", "steps", "ended by"):
+        table.add_column(col, justify="left" if col in ("stage", "ended by") else "right")
+
+    def cell(ours: int, thesis: dict | None, key: str) -> str:
+        if thesis and key in thesis:
+            mark = "" if thesis[key] == ours else " *"
+            return f"{ours} ({thesis[key]}){mark}"
+        return str(ours)
+
+    for r in result.rows:
+        t = r.get("thesis")
+        table.add_row(r["stage"], cell(r["schemas"], t, "schemas"),
+                      cell(r["generalised"], t, "generalised"), cell(r["actions"], t, "actions"),
+                      cell(r["placements"], t, "placements"), str(r["steps"]), r["end_reason"])
+    Console().print(table)
+    if any(r.get("thesis") for r in result.rows):
+        Console().print("(thesis value in brackets; * marks a difference, see docs/REPRODUCTION.md)")

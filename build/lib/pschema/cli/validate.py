@@ -1,0 +1,64 @@
+"""``pschema validate``: check a curriculum (with ablations and overrides) before running it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+
+def validate(
+    file: Annotated[Path, typer.Argument(help="The curriculum YAML file.", show_default=False)],
+    ablate: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--ablate",
+            metavar="NAME",
+            help="Apply curricula/ablations/NAME.yaml (or a path); repeatable, in order.",
+        ),
+    ] = None,
+    set_: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--set",
+            metavar="KEY=VALUE",
+            help="Override a dotted key, e.g. agent.generalisation=false or "
+            "'stages.learning to touch.end.max_steps=50'; repeatable.",
+        ),
+    ] = None,
+    print_: Annotated[
+        bool, typer.Option("--print", help="Print the fully resolved curriculum YAML on stdout.")
+    ] = False,
+) -> None:
+    """Validate a curriculum: includes, ablations and overrides applied, references checked.
+
+    Prints ``ok: <id> (N stages, hash <8 hex>)``; an invalid file gives one
+    ``Error: file:line:col: path: message`` line on stderr and exit code 2.
+
+    Example:
+
+        pschema validate curricula/icub_stacking.yaml --ablate no_generalisation --print
+    """
+    from pschema.curriculum.loader import (
+        config_hash,
+        discover_scenes,
+        load_curriculum,
+        resolved_yaml,
+    )
+
+    cur = load_curriculum(
+        file, ablations=ablate or (), overrides=set_ or (), known_scenes=discover_scenes()
+    )
+    if print_:
+        typer.echo(resolved_yaml(cur), nl=False)
+    n = len(cur.stages)
+    typer.echo(
+        f"ok: {cur.id} ({n} stage{'s' if n != 1 else ''}, hash {config_hash(cur)[:8]})",
+        err=print_,  # keep stdout pure YAML when printing it
+    )
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``validate`` command to the ``pschema`` app."""
+    app.command("validate", no_args_is_help=True)(validate)

@@ -1,0 +1,48 @@
+# The Adept arm's developmental progression from a 'new born' state to pointing (thesis
+# §5.15, Table 5.3): initial learning of 111 joint configurations (§5.1.1), touching (Exp. 1)
+# and pointing, learnt field by field as counter-examples to touching (Exp. 2, §5.3.1).
+id: adept_progression
+description: "Adept: initial learning -> touch -> point (Table 5.3)"
+seed: 0
+robot:
+  scene: adept
+  perception: rendered
+  objects: [blue, red]
+thesis: {table: table_5_3}
+stages:
+  - include: stages/initial_learning.yaml
+    constraints:
+      senses: [vision, touch, proprioception]
+      objects: []
+    end: {all_actions_tried: true, max_steps: 200}
+
+  - name: learning to touch
+    constraints:
+      senses: [vision, touch, proprioception]
+      objects: [blue]
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_unused, region: reachable}}
+      # §5.4.1: "the object will then be moved into two or three further positions"
+      - when: {after_action: {schema: touching}}
+        do: {move: {object: blue, at: random_unused, region: reachable}}
+    end:
+      condition: {generalised_schema: {action: target, count: 1}}
+      max_steps: 30
+
+  - name: learning to point
+    constraints:
+      senses: [vision, touch, proprioception]
+      objects: [blue]
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_unused, region: unreachable}}
+      # §5.3: a parent fetches the distant object the child reaches towards...
+      - when: {robot_points_at_unreachable: true}
+        do: {fetch: {to: random, region: reachable}}
+      # ...and the experimenter offers it at the next far field, between actions
+      - when: {after_action: {schema: pointing}}
+        do: {move: {object: blue, at: random_unused, region: unreachable}}
+    end:
+      caregiver_exhausted: true   # every far field has been offered
+      max_steps: 60

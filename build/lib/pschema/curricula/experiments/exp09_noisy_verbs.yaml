@@ -1,0 +1,58 @@
+# Experiment 9 (§5.10), iCub: learning verbs in a noisy environment. As in Exp. 8 a verb is
+# spoken with each act, but often inside a sentence: 'this is touch' while touching, 'this is
+# grasp' while grasping, 'this is drop' while releasing. 'touch' is only ever heard with touching,
+# 'this' and 'is' with everything, so the co-occurrence ratios make the action word contribute
+# more excitation to its schema than the general words do (Fig. 5.31, 5.32). A last stage
+# says the three sentences before the decisions they should sway and logs each word's share.
+id: exp09_noisy_verbs
+description: "Exp. 9: learning verbs in a noisy environment (iCub)"
+seed: 0
+robot:
+  scene: icub
+  perception: rendered
+  params: {depth: true, forget_after: 0.0}
+  objects: [blue, red, green]
+stages:
+  - include: ../stages/icub_initial_learning.yaml
+  - include: ../stages/icub_touch.yaml
+  - include: ../stages/icub_grasp.yaml
+  - name: noisy verbs
+    mode: play
+    constraints:
+      senses: [vision, touch, audio, depth, proprioception]
+      objects: [red]
+      words: [this, is, touch, grasp, drop]
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: red, at: random_unused, region: reachable}}
+      - when: {after_action: {schema: touching}}
+        do: {say: {words: touch, noise: {words: [this, is], probability: 0.75}}}
+      - when: {after_action: {schema: grasping}}
+        do: {say: {words: grasp, noise: {words: [this, is], probability: 0.75}}}
+      # once holding has gone stale, 'drop' (learnt with releasing in initial learning, §5.13)
+      # is said between steps; the robot releases, hearing it in a sentence
+      - when: {every: 6}
+        do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}}}
+      # a released object falls where it is; put it somewhere new to play with again
+      - when: {after_action: {kind: release}}
+        do: {move: {object: red, at: random_unused, region: reachable}}
+    end: {max_steps: 40}
+  # Fig. 5.31: with a new object, the three sentences are heard between steps, each just
+  # before the decision it should sway (object on the table; touching it; holding it), and the
+  # contribution of every word to the selected schema is logged (`pschema replay --plot words`)
+  - name: hearing the sentences
+    mode: play
+    constraints:
+      senses: [vision, touch, audio, depth, proprioception]
+      objects: [red]
+      words: [this, is, touch, grasp, drop]
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: red, at: random_unused, region: reachable}}
+      - when: {stage_start: true}
+        do: {say: {words: this is touch}}
+      - when: {step: 2}
+        do: {say: {words: this is grasp}}
+      - when: {step: 3}
+        do: {say: {words: this is drop}}
+    end: {max_steps: 5}

@@ -1,0 +1,530 @@
+"""Pydantic models of a curriculum file: LCAS stages (§2.2) and the scripted caregiver.
+
+Every model forbids unknown keys (with a did-you-mean suggestion), closed sets are str-Enums
+and names/words are strings: a YAML boolean (``no``, ``yes``, ``on``, ``off``) where a word is
+expected is rejected with a hint to quote it. The models only check shape; references between
+parts (objects named in rules, scenes, observation types) are checked by the loader.
+"""
+
+from __future__ import annotations
+
+import difflib
+from enum import Enum, StrEnum
+from typing import Annotated, Any, ClassVar, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    Tag,
+    model_serializer,
+    model_validator,
+)
+from pydantic import Discriminator as _Discriminator
+from pydantic_core import PydanticCustomError
+
+from pschema.errors import suggest
+
+__all__ = [
+    "KNOWN_OBSERVATION_TYPES",
+    "ActionTrigger",
+    "Agent",
+    "Condition",
+    "Curriculum",
+    "End",
+    "ExcitationPlateau",
+    "Fetch",
+    "GeneralisedSchemaCondition",
+    "HoldsAbove",
+    "Interference",
+    "Mode",
+    "Noise",
+    "ObservationSpec",
+    "OtherAgent",
+    "Perception",
+    "Placement",
+    "Planner",
+    "Region",
+    "Remove",
+    "Response",
+    "Robot",
+    "Rule",
+    "Saturation",
+    "SchemaKind",
+    "Say",
+    "Sense",
+    "Stage",
+    "StageConstraints",
+    "ThesisRef",
+    "ThesisRow",
+    "ThesisTable",
+    "Timing",
+    "Trigger",
+    "Weighted",
+]
+
+#: Observation types a goal (target world state) may name (chapter 3 / DESIGN §5).
+KNOWN_OBSERVATION_TYPES: frozenset[str] = frozenset(
+    {"visual", "touch", "holding", "stacked", "word", "gone"}
+)
+
+#: Special location names understood by every scene.
+RANDOM_UNUSED = "random_unused"
+RANDOM = "random"
+
+
+# --------------------------------------------------------------------------- closed sets
+
+
+class Perception(StrEnum):
+    """How observations are produced: camera images, or simulator state (fast)."""
+
+    rendered = "rendered"
+    state = "state"
+
+
+class Mode(StrEnum):
+    """The controller mode of a stage: excitation-driven play, planning to goals, observing."""
+
+    play = "play"
+    goal = "goal"
+    observe = "observe"
+
+
+class Sense(StrEnum):
+    """A sensory channel a stage can make available (constraints lifted, §2.2)."""
+
+    vision = "vision"
+    touch = "touch"
+    audio = "audio"
+    depth = "depth"
+    proprioception = "proprioception"
+
+
+class Region(StrEnum):
+    """Where a placement may land relative to the robot's work envelope."""
+
+    reachable = "reachable"
+    unreachable = "unreachable"
+    any = "any"
+
+
+class Timing(StrEnum):
+    """When a placement happens: between actions (default, §5.4.1) or during one (§5.8)."""
+
+    between = "between"
+    during = "during"
+
+
+class SchemaKind(StrEnum):
+    """The kind of schema an action executed, as the caregiver sees it."""
+
+    touching = "touching"
+    pointing = "pointing"
+    grasping = "grasping"
+    any = "any"
+
+
+class ThesisTable(StrEnum):
+    """The thesis tables shipped in ``pschema/data/thesis_results.yaml``."""
+
+    table_5_1 = "table_5_1"
+    table_5_2 = "table_5_2"
+    table_5_3 = "table_5_3"
+    table_5_4 = "table_5_4"
+
+
+# --------------------------------------------------------------------------- field types
+
+
+def _error(kind: str, message: str, **ctx: Any) -> PydanticCustomError:
+    # The message is passed through ctx so braces in user input are not format fields.
+    return PydanticCustomError(kind, "{message}", {"message": message, **ctx})
+
+
+def yaml_bool_message(raw: str) -> str:
+    """The hint for a YAML boolean where a word was expected."""
+    return f"YAML reads {raw} as a boolean where a word is expected; quote it: '{raw}'"
+
+
+def _reject_yaml_bool(value: Any) -> Any:
+    if isinstance(value, bool):
+        # The loader rewrites this message with the source text (``no``, ``on``, ...).
+        raw = "yes" if value else "no"
+        raise _error("yaml_bool", yaml_bool_message(raw))
+    return value
+
+
+def _enum_check(enum: type[Enum], kind: str) -> BeforeValidator:
+    names = [m.value for m in enum]
+
+    def check(value: Any) -> Any:
+        value = _reject_yaml_bool(value)
+        if isinstance(value, enum):
+            return value
+        if isinstance(value, str) and value not in names:
+            raise _error("unknown_name", f"unknown {kind} {value!r}{suggest(value, names)}")
+        return value
+
+    return BeforeValidator(check)
+
+
+#: A word, an object name, a stage name, a location name: a non-empty string.
+Name = Annotated[str, BeforeValidator(_reject_yaml_bool), Field(min_length=1)]
+Probability = Annotated[float, Field(ge=0.0, le=1.0)]
+
+PerceptionField = Annotated[Perception, _enum_check(Perception, "perception")]
+ModeField = Annotated[Mode, _enum_check(Mode, "stage mode")]
+SenseField = Annotated[Sense, _enum_check(Sense, "sense")]
+RegionField = Annotated[Region, _enum_check(Region, "region")]
+TimingField = Annotated[Timing, _enum_check(Timing, "timing")]
+SchemaKindField = Annotated[SchemaKind, _enum_check(SchemaKind, "schema kind")]
+ThesisTableField = Annotated[ThesisTable, _enum_check(ThesisTable, "thesis table")]
+
+
+# --------------------------------------------------------------------------- bases
+
+
+class StrictModel(BaseModel):
+    """Frozen, unknown keys rejected with the closest allowed key suggested."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, use_enum_values=False)
+
+    #: What an unknown key is called in messages ("key", "trigger", "response", ...).
+    _key_kind: ClassVar[str] = "key"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_keys(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            allowed = [f.alias or n for n, f in cls.model_fields.items()]
+            for key in data:
+                if key not in allowed:
+                    raise _error(
+                        "unknown_key",
+                        f"unknown {cls._key_kind} {key!r}{_suggest_key(key, allowed)}",
+                        key=key,
+                    )
+        return data
+
+
+def _suggest_key(key: Any, allowed: list[str]) -> str:
+    key = str(key)
+    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+    if close:
+        return f"; did you mean {close[0]!r}?"
+    return "; expected one of: " + ", ".join(allowed)
+
+
+class OneOf(StrictModel):
+    """A mapping with exactly one key (a trigger, a response, a condition)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _exactly_one(cls, data: Any) -> Any:
+        if isinstance(data, dict) and len(data) != 1:
+            raise _error(
+                "one_key",
+                f"a {cls._key_kind} needs exactly one key, got {len(data)}; "
+                f"one of: {', '.join(cls.model_fields)}",
+            )
+        return data
+
+    @model_serializer(mode="wrap")
+    def _only_set(self, handler: Any) -> Any:
+        return {k: v for k, v in handler(self).items() if v is not None}
+
+    @property
+    def kind(self) -> str:
+        """The one key given (e.g. ``"after_action"``)."""
+        for name in type(self).model_fields:
+            if getattr(self, name) is not None:
+                return name
+        raise AssertionError("validated OneOf without a key")
+
+    @property
+    def spec(self) -> Any:
+        """The value of the one key given."""
+        return getattr(self, self.kind)
+
+
+# --------------------------------------------------------------------------- robot, agent
+
+
+class Robot(StrictModel):
+    """The embodiment: a scene, its perception, its parameters and the objects it holds."""
+
+    scene: Name
+    perception: PerceptionField = Perception.rendered
+    params: dict[str, Any] = Field(default_factory=dict)
+    objects: list[Name] = Field(default_factory=list)
+
+
+class Planner(StrictModel):
+    """Limits of the goal-mode chain search (§3.8)."""
+
+    max_depth: Annotated[int, Field(ge=1)] = 4
+    max_expansions: Annotated[int, Field(ge=1)] = 2000
+
+
+class Agent(StrictModel):
+    """Schema-memory settings, including the chapter 6 extensions."""
+
+    generalisation: bool = True
+    association_weight: Probability = 0.8  # ω
+    drop_preconditions: bool = False  # Alg. 9 extension
+    removal_threshold: Annotated[int, Field(ge=0)] = 2
+    conditional_parameters: bool = False  # §6.2.2
+    working_memory: Annotated[int, Field(ge=1)] | None = None  # §6.2.3
+    working_memory_growth: Annotated[int, Field(ge=0)] = 0
+    planner: Planner = Field(default_factory=Planner)
+
+
+class ThesisRef(StrictModel):
+    """Which thesis table to print next to ours."""
+
+    table: ThesisTableField
+
+
+class ThesisRow(StrictModel):
+    """The thesis's values for one stage (cumulative, as in Tables 5.3/5.4)."""
+
+    schemas: Annotated[int, Field(ge=0)] | None = None
+    generalised: Annotated[int, Field(ge=0)] | None = None
+    actions: Annotated[int, Field(ge=0)] | None = None
+    placements: Annotated[int, Field(ge=0)] | None = None
+
+
+class ObservationSpec(StrictModel):
+    """One observation of a target world state: ``{type: holding, props: {id: 3}}``."""
+
+    type: Name
+    props: dict[str, str | int | float | bool] = Field(default_factory=dict)
+
+
+Goal = list[ObservationSpec]
+
+
+# --------------------------------------------------------------------------- triggers
+
+
+class ActionTrigger(StrictModel):
+    """After the robot's action: of a kind, executing a kind of schema, creating a schema."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    kind: Name | None = None
+    schema_kind: SchemaKindField = Field(SchemaKind.any, alias="schema")
+    new_schema: bool | None = None
+
+
+class HoldsAbove(StrictModel):
+    """The robot holds ``held`` above ``over`` (§5.13)."""
+
+    held: Name
+    over: Name
+
+
+class Trigger(OneOf):
+    """When a caregiver rule fires; exactly one key."""
+
+    _key_kind: ClassVar[str] = "trigger"
+
+    stage_start: Literal[True] | None = None
+    every: Annotated[int, Field(ge=1)] | None = None
+    after_action: ActionTrigger | None = None
+    robot_points_at_unreachable: Literal[True] | None = None
+    robot_touches: Name | None = None  # an object name or "any"
+    holds_above: HoldsAbove | None = None
+    excitation_below: float | None = None
+    step: Annotated[int, Field(ge=0)] | None = None
+
+
+# --------------------------------------------------------------------------- responses
+
+
+class Weighted(StrictModel):
+    """A weighted random choice of named locations."""
+
+    weighted: dict[str, Annotated[float, Field(gt=0)]] = Field(min_length=1)
+
+
+def _location_tag(value: Any) -> str:
+    if isinstance(value, dict | Weighted):
+        return "weighted-location"
+    return "location-name"
+
+
+#: ``random_unused`` | ``random`` | a scene location name | ``{weighted: {loc: w}}``.
+Location = Annotated[
+    Annotated[Name, Tag("location-name")] | Annotated[Weighted, Tag("weighted-location")],
+    _Discriminator(_location_tag),
+]
+
+
+class Interference(StrictModel):
+    """Move an object while the robot reaches for it (§5.8): always during an action."""
+
+    object: Name
+    at: Location = RANDOM_UNUSED
+    region: RegionField = Region.any
+
+
+class Placement(Interference):
+    """Put an object somewhere (``place``, ``move``), between actions unless said (§5.4.1)."""
+
+    timing: TimingField = Timing.between
+
+
+class Remove(StrictModel):
+    """Take an object off the table."""
+
+    object: Name
+
+
+class Fetch(StrictModel):
+    """Bring the pointed-at object to a location (§5.3)."""
+
+    to: Location = RANDOM_UNUSED
+    region: RegionField = Region.reachable
+
+
+class Noise(StrictModel):
+    """Noise words mixed into an utterance (§5.10)."""
+
+    words: list[Name] = Field(min_length=1)
+    probability: Probability = 0.5
+
+
+class Say(StrictModel):
+    """Say a word or a sentence (``"this is touch"``), optionally with noise words."""
+
+    words: Name
+    noise: Noise | None = None
+
+    @property
+    def tokens(self) -> list[str]:
+        """The words of the sentence."""
+        return self.words.split()
+
+
+class OtherAgent(StrictModel):
+    """Act as another agent the robot observes (Exp. 13)."""
+
+    touch: Name
+
+
+class Response(OneOf):
+    """What a caregiver rule does; exactly one key."""
+
+    _key_kind: ClassVar[str] = "response"
+
+    place: Placement | None = None
+    move: Placement | None = None
+    remove: Remove | None = None
+    fetch: Fetch | None = None
+    say: Say | None = None
+    interfere: Interference | None = None
+    request_goal: Annotated[Goal, Field(min_length=1)] | None = None
+    other_agent: OtherAgent | None = None
+
+
+class Rule(StrictModel):
+    """A caregiver rule: trigger -> response, fired at most ``times`` with ``probability``."""
+
+    when: Trigger
+    do: Response
+    times: Annotated[int, Field(ge=1)] | None = None
+    probability: Probability = 1.0
+
+
+# --------------------------------------------------------------------------- stages
+
+
+class StageConstraints(StrictModel):
+    """What is available in a stage (the constraints lifted so far); null means all."""
+
+    senses: list[SenseField] | None = None
+    actions: list[Name] | None = None
+    objects: list[Name] | None = None
+    words: list[Name] | None = None
+
+
+class ExcitationPlateau(StrictModel):
+    """Saturated when the top excitation varies less than ``tolerance`` over ``window`` steps."""
+
+    window: Annotated[int, Field(ge=1)]
+    tolerance: Annotated[float, Field(ge=0)]
+
+
+class Saturation(StrictModel):
+    """Little novel input: no new schema for K steps and/or an excitation plateau (§2.2)."""
+
+    no_new_schema_for: Annotated[int, Field(ge=1)] | None = None
+    excitation_plateau: ExcitationPlateau | None = None
+
+    @model_validator(mode="after")
+    def _one_given(self) -> Saturation:
+        if self.no_new_schema_for is None and self.excitation_plateau is None:
+            raise _error("saturation", "give no_new_schema_for and/or excitation_plateau")
+        return self
+
+
+class GeneralisedSchemaCondition(StrictModel):
+    """At least ``count`` generalised schemas whose action matches ``action``."""
+
+    action: Name
+    count: Annotated[int, Field(ge=1)] = 1
+
+
+class Condition(OneOf):
+    """A world/memory condition that ends a stage; exactly one key."""
+
+    _key_kind: ClassVar[str] = "condition"
+
+    generalised_schema: GeneralisedSchemaCondition | None = None
+    holding: Name | None = None
+    schemas_created: Annotated[int, Field(ge=1)] | None = None
+    observed: ObservationSpec | None = None  # e.g. {type: stacked}: perceived after a step
+
+
+class End(StrictModel):
+    """Any of these ends the stage; ``max_steps`` is always there as a safety budget."""
+
+    saturation: Saturation | None = None
+    condition: Condition | None = None
+    all_actions_tried: bool = False
+    caregiver_exhausted: bool = False
+    max_steps: Annotated[int, Field(ge=1)] = 500
+
+
+class Stage(StrictModel):
+    """One LCAS stage: constraints lifted, a controller mode, caregiver rules and an end."""
+
+    name: Name
+    mode: ModeField = Mode.play
+    constraints: StageConstraints = Field(default_factory=StageConstraints)
+    caregiver: list[Rule] = Field(default_factory=list)
+    goals: list[Annotated[Goal, Field(min_length=1)]] = Field(default_factory=list)
+    end: End = Field(default_factory=End)
+    thesis_row: ThesisRow | None = None
+
+
+class Curriculum(StrictModel):
+    """A whole curriculum: a robot, agent settings and a list of stages run in order."""
+
+    id: Annotated[str, Field(pattern=r"^[a-z0-9_]+$")]
+    description: str = ""
+    seed: int = 0
+    robot: Robot
+    agent: Agent = Field(default_factory=Agent)
+    thesis: ThesisRef | None = None
+    stages: list[Stage] = Field(min_length=1)
+
+    def stage(self, name: str) -> Stage:
+        """The stage called ``name``."""
+        for s in self.stages:
+            if s.name == name:
+                return s
+        raise KeyError(name)

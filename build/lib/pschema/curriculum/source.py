@@ -1,0 +1,205 @@
+"""YAML parsed into a tree that remembers where every key and value came from.
+
+A :class:`Node` wraps each value with its :class:`Src` (file, 1-based line and column) so a
+pydantic error location, after includes, ablations and ``--set`` overrides have been merged
+in, still points at the file and line that wrote the offending value.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from yaml.nodes import MappingNode, ScalarNode, SequenceNode
+
+from pschema.curriculum.models import yaml_bool_message
+from pschema.errors import CurriculumError
+
+Key = str | int
+Path_ = tuple[Key, ...]
+
+
+@dataclass(frozen=True)
+class Src:
+    """Where a value was written: a file (or ``--set k=v``) and a 1-based line and column."""
+
+    file: str
+    line: int = 0  # 0: no line (a command-line override)
+    col: int = 0
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}" if self.line else self.file
+
+
+@dataclass
+class Node:
+    """A YAML value with its source; mappings also keep the source of each key."""
+
+    value: Any  # dict[Key, Node] | list[Node] | a scalar
+    src: Src
+    key_src: dict[Key, Src] = field(default_factory=dict)
+    raw: str | None = None  # a scalar's text as written (``no`` for False)
+
+    @property
+    def is_map(self) -> bool:
+        return isinstance(self.value, dict)
+
+    @property
+    def is_list(self) -> bool:
+        return isinstance(self.value, list)
+
+
+def dotted(path: Path_) -> str:
+    """``("stages", 1, "end")`` -> ``"stages.1.end"``; the root is ``(top level)``."""
+    return ".".join(str(p) for p in path) if path else "(top level)"
+
+
+def fail(src: Src, path: Path_, message: str) -> CurriculumError:
+    """The one-line ``file:line:col: dotted.path: message`` error."""
+    return CurriculumError(f"{src}: {dotted(path)}: {message}")
+
+
+def display_path(path: Path) -> str:
+    """A path as the user would type it: relative to the working directory when inside it."""
+    try:
+        rel = os.path.relpath(path)
+    except ValueError:  # another drive (Windows)
+        return str(path)
+    return str(path) if rel.startswith("..") else rel
+
+
+_scalars = yaml.SafeLoader("")  # only its scalar constructor is used
+
+
+def _src(name: str, mark: Any) -> Src:
+    return Src(name, mark.line + 1, mark.column + 1)
+
+
+def parse_yaml(text: str, name: str, *, line0: int = 0, col0: int = 0) -> Node | None:
+    """Parse ``text`` into a :class:`Node` tree; ``None`` for an empty document.
+
+    Raises:
+        CurriculumError: a syntax error, a duplicate key, or a key that is not a string.
+    """
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = _src(name, mark) if mark else Src(name, 1, 1)
+        problem = exc.problem or "invalid YAML"
+        if exc.context and exc.context_mark and exc.problem_mark:
+            problem = f"{problem} ({exc.context} at line {exc.context_mark.line + 1})"
+        raise CurriculumError(f"{where}: syntax: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise CurriculumError(f"{Src(name, 1, 1)}: syntax: {exc}") from None
+    if root is None:
+        return None
+    return _build(root, name, ())
+
+
+def _build(node: Any, name: str, path: Path_) -> Node:
+    src = _src(name, node.start_mark)
+    if isinstance(node, ScalarNode):
+        return Node(_scalars.construct_object(node, deep=True), src, raw=node.value)
+    if isinstance(node, SequenceNode):
+        return Node([_build(n, name, (*path, i)) for i, n in enumerate(node.value)], src)
+    if isinstance(node, MappingNode):
+        out = Node({}, src)
+        for knode, vnode in node.value:
+            ksrc = _src(name, knode.start_mark)
+            if not isinstance(knode, ScalarNode):
+                raise fail(ksrc, path, "a mapping key must be a plain word")
+            key = _scalars.construct_object(knode)
+            if isinstance(key, bool):
+                raise fail(ksrc, (*path, knode.value), yaml_bool_message(knode.value))
+            if key == "<<":
+                raise fail(ksrc, (*path, "<<"), "YAML merge keys are not supported; use include")
+            if not isinstance(key, str | int):
+                raise fail(ksrc, path, f"a mapping key must be a word, not {knode.value!r}")
+            if key in out.value:
+                first = out.key_src[key]
+                raise fail(
+                    ksrc, (*path, key), f"duplicate key {key!r} (first at line {first.line})"
+                )
+            out.key_src[key] = ksrc
+            out.value[key] = _build(vnode, name, (*path, key))
+        return out
+    raise fail(src, path, f"unsupported YAML node {type(node).__name__}")  # pragma: no cover
+
+
+def read_yaml(path: Path, *, cited_at: Src | None = None, cited_path: Path_ = ()) -> Node:
+    """Read and parse a file; an unreadable or empty file is an error at ``cited_at``."""
+    name = display_path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        if cited_at is not None:
+            raise fail(cited_at, cited_path, f"cannot read {name}: {reason}") from None
+        raise CurriculumError(f"{name}: cannot read: {reason}") from None
+    node = parse_yaml(text, name)
+    if node is None:
+        raise CurriculumError(f"{Src(name, 1, 1)}: (top level): the file is empty")
+    if not node.is_map:
+        raise fail(node.src, (), "expected a mapping of keys")
+    return node
+
+
+def to_plain(node: Node) -> Any:
+    """The plain Python value (dicts, lists, scalars) for pydantic."""
+    if node.is_map:
+        return {k: to_plain(v) for k, v in node.value.items()}
+    if node.is_list:
+        return [to_plain(v) for v in node.value]
+    return node.value
+
+
+def locate(
+    root: Node, loc: tuple[Any, ...], *, missing: bool = False
+) -> tuple[Node | None, Src, Path_]:
+    """Follow a pydantic ``loc`` through the tree.
+
+    Elements that are not keys of the data (union tags such as ``weighted-location``) are
+    skipped. Returns the node reached (``None`` for a ``missing`` last element), the source
+    to report (for a missing key, the source of its mapping's key) and the data path followed.
+    """
+    node, src = root, root.src
+    path: Path_ = ()
+    key_src: Src | None = None
+    for i, elem in enumerate(loc):
+        if node.is_map and elem in node.value:
+            key_src = node.key_src[elem]
+            node = node.value[elem]
+            src, path = node.src, (*path, elem)
+        elif node.is_list and isinstance(elem, int) and 0 <= elem < len(node.value):
+            key_src = None
+            node = node.value[elem]
+            src, path = node.src, (*path, elem)
+        elif missing and i == len(loc) - 1 and node.is_map and isinstance(elem, str):
+            # An absent key (a missing required field): point at the mapping's own key.
+            return None, key_src or src, (*path, elem)
+    return node, src, path
+
+
+def copy_tree(node: Node) -> Node:
+    """A deep copy (merges never alias the trees they read)."""
+    if node.is_map:
+        return Node({k: copy_tree(v) for k, v in node.value.items()}, node.src, dict(node.key_src))
+    if node.is_list:
+        return Node([copy_tree(v) for v in node.value], node.src)
+    return Node(node.value, node.src, raw=node.raw)
+
+
+def overlay(base: Node, top: Node) -> Node:
+    """Mappings merged key by key (``top`` wins); lists and scalars replaced by ``top``."""
+    if not (base.is_map and top.is_map):
+        return copy_tree(top)
+    out = copy_tree(base)
+    out.src = top.src
+    for k, v in top.value.items():
+        out.key_src[k] = top.key_src[k]
+        out.value[k] = overlay(out.value[k], v) if k in out.value else copy_tree(v)
+    return out

@@ -1,0 +1,188 @@
+"""Programmatic entry points: validate a job, run it into a run directory.
+
+Everything that can be wrong with the input (curriculum, ablations, overrides, memory file,
+scene) is checked in :func:`prepare`, before any directory is made; :func:`execute` then
+creates the run directory and never loses what it recorded (Ctrl-C or an exception still leave
+a readable log, the memory and summary so far, and a manifest saying what happened).
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pschema import __version__
+from pschema.agent.memory import SchemaMemory
+from pschema.agent.persist import load_memory, save_memory
+from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
+from pschema.curriculum.models import Curriculum
+from pschema.errors import PschemaError
+from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
+
+
+class RunFailed(PschemaError):
+    """The run stopped on an error; its directory holds what was recorded."""
+
+
+@dataclass
+class Job:
+    """A fully resolved, validated run: plain data (picklable for process pools / Ray)."""
+
+    curriculum: Curriculum
+    source: str  # path of the curriculum file (for messages)
+    seed: int
+    perception: str
+    from_memory: Path | None = None
+    record_images: bool = False
+    argv: list[str] = field(default_factory=list)
+
+    @property
+    def config_hash(self) -> str:
+        return config_hash(self.curriculum)
+
+
+@dataclass
+class RunResult:
+    run_dir: Path
+    status: str
+    rows: list[dict[str, Any]]
+    seconds: float
+
+
+def known_scenes() -> list[str]:
+    from pschema.body.registry import SCENES
+
+    return sorted(SCENES)
+
+
+def prepare(
+    path: Path,
+    *,
+    ablations: Sequence[str] = (),
+    overrides: Sequence[str] = (),
+    seed: int | None = None,
+    perception: str | None = None,
+    from_memory: Path | None = None,
+    record_images: bool = False,
+) -> Job:
+    """Load and check everything; raise a UsageError (exit 2) before anything runs."""
+    cur = load_curriculum(
+        Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes()
+    )
+    if from_memory is not None:
+        load_memory(Path(from_memory))  # readable and valid, or a clear error now
+    p = perception or str(getattr(cur.robot.perception, "value", cur.robot.perception))
+    return Job(cur, str(path), cur.seed if seed is None else seed, p, from_memory, record_images)
+
+
+def prepare_yaml(config_yaml: str, **kw: Any) -> Job:
+    """Like :func:`prepare` for a resolved curriculum given as text (``replay --verify``)."""
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / "config.resolved.yaml"
+        p.write_text(config_yaml)
+        return prepare(p, **kw)
+
+
+def execute(
+    job: Job,
+    out_root: Path = Path("runs"),
+    *,
+    progress: Callable[[str, int, int], None] | None = None,
+) -> RunResult:
+    """Run ``job`` into a new run directory under ``out_root``."""
+    from pschema.body.registry import make_embodiment
+    from pschema.log.writer import Recorder
+    from pschema.run.loop import Runner, memory_config
+
+    cur = job.curriculum
+    memory: SchemaMemory | None = None
+    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception, job.seed)
+    if job.perception == "rendered":
+        probe = getattr(body, "camera_images", None)
+        if callable(probe):
+            probe()  # no headless GL: RenderingUnavailableError now, before any run directory
+    if job.from_memory is not None:
+        memory = load_memory(job.from_memory)
+    else:
+        memory = SchemaMemory(body.ontology, memory_config(cur))
+    run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+    resolved = resolved_yaml(cur)
+    (run_dir / "config.resolved.yaml").write_text(resolved)
+    manifest = Manifest(
+        run_dir, curriculum=cur.id, source=job.source, seed=job.seed, perception=job.perception,
+        config_hash=job.config_hash, from_memory=str(job.from_memory) if job.from_memory else None,
+    )
+    git = git_info()
+    meta = {
+        "seed": str(job.seed),
+        "curriculum": cur.id,
+        "config_hash": job.config_hash,
+        "perception": job.perception,
+        "git_commit": str(git.get("commit")),
+        "pschema": __version__,
+        "versions": ",".join(f"{k}={v}" for k, v in sorted(versions().items())),
+    }
+    recorder = Recorder(run_dir / "log.mcap", metadata=meta,
+                        attachments={"config.resolved.yaml": resolved.encode()})
+    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=progress,
+                    record_images=job.record_images)
+    t0 = time.perf_counter()
+    status, failure = "COMPLETED", None
+    log_status = "complete"
+    try:
+        runner.run()
+    except KeyboardInterrupt:
+        status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+        raise
+    except BaseException as exc:
+        if _is_interrupt(exc):  # Ctrl-C inside a C call (OpenGL) arrives wrapped by ctypes
+            status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+            raise KeyboardInterrupt from exc
+        status, log_status = "FAILED", "failed"
+        failure = f"{type(exc).__name__}: {exc}"
+        raise RunFailed(f"run failed: {failure} (see {run_dir}/manifest.json)") from exc
+    finally:
+        seconds = time.perf_counter() - t0
+        rows = [r.model_dump() for r in runner.state.rows]
+        try:
+            save_memory(runner.memory, run_dir / "memory.json")
+            write_json(run_dir / "summary.json", {
+                "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
+                "observations": getattr(runner, "observations", []),
+                "memory_counts": runner.memory.counts(),
+            })
+        finally:
+            recorder.close(log_status)  # type: ignore[arg-type]
+            manifest.finish(status, failure, seconds=round(seconds, 3),
+                            actions=runner.state.actions, steps=runner.state.step)
+            close = getattr(body, "close", None)
+            if callable(close):
+                close()
+    return RunResult(run_dir, status, rows, seconds)
+
+
+def _is_interrupt(exc: BaseException) -> bool:
+    seen: BaseException | None = exc
+    while seen is not None:
+        if isinstance(seen, KeyboardInterrupt) or "KeyboardInterrupt" in str(seen):
+            return True
+        seen = seen.__cause__ or seen.__context__
+    return False
+
+
+def run_to_dir(
+    config_yaml: str,
+    *,
+    seed: int,
+    out: Path,
+    perception: str | None = None,
+    quiet: bool = True,
+) -> Path:
+    """Run a resolved curriculum (text) with ``seed`` into a run directory under ``out``."""
+    job = prepare_yaml(config_yaml, seed=seed, perception=perception)
+    return execute(job, out).run_dir
+

@@ -1,0 +1,189 @@
+"""Executors for sweeps: run many jobs serially, on a process pool, or on a Ray cluster.
+
+A job is plain data (:class:`JobSpec`: the resolved curriculum as text, a seed, a perception
+mode and the directory its run goes into) run by the module-level :func:`run_job`, so it
+pickles for a process pool and for Ray without dragging live objects along (STYLE.md: parallel
+sweeps failing on pickling). Each worker builds its own scene and writes its own log.
+
+A job that fails is returned as a :class:`JobOutcome` with ``status == "FAILED"``; it never
+stops the other jobs.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pschema.errors import UsageError
+
+EXECUTORS: tuple[str, ...] = ("serial", "process", "ray")
+
+Progress = Callable[["JobOutcome", int, int], None]
+
+
+@dataclass(frozen=True)
+class JobSpec:
+    """One run of a sweep, as plain data."""
+
+    key: str  # "<variant>/seed-<n>": unique within a sweep
+    variant: str
+    config_yaml: str  # the resolved curriculum (``config.resolved.yaml`` text)
+    source: str  # the base curriculum file, for the manifest
+    seed: int
+    perception: str
+    out_dir: str  # the run directory is created inside it
+
+
+@dataclass
+class JobOutcome:
+    """What a job produced: its run directory and summary rows, or why it failed."""
+
+    key: str
+    variant: str
+    seed: int
+    status: str  # COMPLETED | FAILED | INTERRUPTED
+    run_dir: str | None
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    seconds: float = 0.0
+    error: str | None = None
+    worker: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def run_job(spec: JobSpec) -> JobOutcome:
+    """Run one job in this process (the function every executor ships to its workers)."""
+    from pschema.run.api import RunFailed, execute, prepare_yaml
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    worker = f"{os.uname().nodename}:{os.getpid()}"
+    t0 = time.perf_counter()
+    out = Path(spec.out_dir)
+    try:
+        job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception)
+        job.source = spec.source
+        res = execute(job, out)
+        return JobOutcome(spec.key, spec.variant, spec.seed, res.status, str(res.run_dir),
+                          res.rows, round(res.seconds, 3), worker=worker)
+    except Exception as exc:  # a failed job is a result, not the end of the sweep
+        cause = exc.__cause__ if isinstance(exc, RunFailed) and exc.__cause__ else exc
+        msg = f"{type(cause).__name__}: {cause}".splitlines()[0]
+        if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
+            msg += "\n" + traceback.format_exc()
+        return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out),
+                          _partial_rows(out), round(time.perf_counter() - t0, 3), msg, worker)
+
+
+def _latest_run_dir(out: Path) -> str | None:
+    dirs = sorted(p.parent for p in out.glob("*/*/manifest.json"))
+    return str(dirs[-1]) if dirs else None
+
+
+def _partial_rows(out: Path) -> list[dict[str, Any]]:
+    import json
+
+    d = _latest_run_dir(out)
+    if d is None or not (Path(d) / "summary.json").exists():
+        return []
+    try:
+        return list(json.loads((Path(d) / "summary.json").read_text()).get("stages", []))
+    except (OSError, ValueError):
+        return []
+
+
+def run_jobs(
+    specs: Sequence[JobSpec],
+    executor: str = "serial",
+    *,
+    jobs: int | None = None,
+    ray_address: str | None = None,
+    progress: Progress | None = None,
+) -> list[JobOutcome]:
+    """Run every job with ``executor``; outcomes come back in the order of ``specs``."""
+    if executor not in EXECUTORS:
+        from pschema.errors import UnknownNameError
+
+        raise UnknownNameError("executor", executor, EXECUTORS)
+    n = max(1, jobs or os.cpu_count() or 1)
+    if executor == "serial" or not specs:
+        return _serial(specs, progress)
+    if executor == "process":
+        return _process(specs, min(n, len(specs)), progress)
+    return _ray(specs, n, ray_address or os.environ.get("RAY_ADDRESS") or None, progress)
+
+
+def _serial(specs: Sequence[JobSpec], progress: Progress | None) -> list[JobOutcome]:
+    out = []
+    for spec in specs:
+        out.append(run_job(spec))
+        if progress:
+            progress(out[-1], len(out), len(specs))
+    return out
+
+
+def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) -> list[JobOutcome]:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn: a fresh interpreter per worker, no inherited MuJoCo / GL state
+    ctx = mp.get_context("spawn")
+    results: dict[str, JobOutcome] = {}
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futs = {pool.submit(run_job, s): s for s in specs}
+        for fut in as_completed(futs):
+            spec = futs[fut]
+            try:
+                res = fut.result()
+            except Exception as exc:  # the worker died (e.g. killed): report, go on
+                res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
+                                 error=f"worker died: {type(exc).__name__}: {exc}")
+            results[spec.key] = res
+            if progress:
+                progress(res, len(results), len(specs))
+    return [results[s.key] for s in specs]
+
+
+def _ray(
+    specs: Sequence[JobSpec], jobs: int, address: str | None, progress: Progress | None
+) -> list[JobOutcome]:
+    try:
+        import ray
+    except ImportError as exc:
+        raise UsageError(
+            "--executor ray needs Ray: pip install 'pschema[ray]' (or 'ray[default]')"
+        ) from exc
+    started = False
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+        started = True
+    try:
+        remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
+        refs = {remote.remote(s): s for s in specs}
+        results: dict[str, JobOutcome] = {}
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                spec = refs[ref]
+                try:
+                    res = ray.get(ref)
+                except Exception as exc:  # the task or its worker died
+                    res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
+                                     error=f"ray task failed: {type(exc).__name__}: "
+                                           f"{str(exc).splitlines()[0] if str(exc) else ''}")
+                results[spec.key] = res
+                if progress:
+                    progress(res, len(results), len(specs))
+        return [results[s.key] for s in specs]
+    finally:
+        if started:
+            ray.shutdown()

@@ -1,0 +1,538 @@
+"""The LCAS stage engine (thesis §2.2): lift constraints, act, saturate — stage after stage.
+
+For each stage the runner applies its constraints (senses, actions, objects, words), lets the
+caregiver set the scene, then repeats time steps until the stage's end holds. A time step
+begins just before an action and ends when self-motion has stopped (§4.3): perceive, decide
+(play: excitation; goal: a plan; observe: interpret another agent), execute on the embodiment,
+perceive, learn. The memory carries over from stage to stage.
+
+The runner never prints: it emits the messages of :mod:`pschema.run.events` to a sink (the
+MCAP recorder) and reports progress through a callback.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from pydantic import BaseModel
+
+from pschema.agent import Action, Observation, WorldState
+from pschema.agent.controller import Agent, Decision, GoalRun
+from pschema.agent.interpret import explain, predict_goal
+from pschema.agent.memory import Excitation, MemoryConfig, SchemaEvent, SchemaMemory
+from pschema.agent.persist import memory_to_json
+from pschema.agent.schema import Instance
+from pschema.body.protocol import Embodiment
+from pschema.curriculum.models import Curriculum, Stage
+from pschema.run import events as ev
+from pschema.run.caregiver import Act, Caregiver, StepInfo
+
+#: senses -> the observation types (and properties) they let through (§2.2 constraints)
+SENSE_TYPES = {
+    "vision": {"visual", "gone", "stacked"},
+    "touch": {"touch", "holding"},
+    "audio": {"word"},
+}
+
+
+class Sink(Protocol):
+    def write(self, topic: str, msg: BaseModel, sim_time: float) -> None: ...
+
+
+class NullSink:
+    def write(self, topic: str, msg: BaseModel, sim_time: float) -> None:
+        return None
+
+
+@dataclass
+class StageResult:
+    row: ev.SummaryRow
+    steps: int
+
+
+@dataclass
+class RunState:
+    """Counters carried through the run (Tables 5.3/5.4 columns are cumulative)."""
+
+    actions: int = 0
+    placements: int = 0
+    step: int = 0
+    rows: list[ev.SummaryRow] = field(default_factory=list)
+    stage: str = ""
+
+
+def memory_config(cur: Curriculum) -> MemoryConfig:
+    a = cur.agent
+    return MemoryConfig(
+        association_weight=a.association_weight,
+        generalisation=a.generalisation,
+        drop_preconditions=a.drop_preconditions,
+        removal_threshold=a.removal_threshold,
+        conditional_parameters=a.conditional_parameters,
+        working_memory=a.working_memory,
+    )
+
+
+def schema_kind(body: Embodiment, held_before: str | None, action: Action) -> str:
+    """What kind of act a step was, for Fig. 5.30 and caregiver triggers (asked of the body
+    directly, so one-off sensations are not used up by an extra perception)."""
+    if body.held() is not None and held_before is None:
+        return "grasping"
+    if action.name == "release":
+        return "releasing"
+    touching = getattr(body, "touching", None)
+    if callable(touching) and touching() is not None:
+        return "touching"
+    if body.pointed_at() is not None:
+        return "pointing"
+    return "other"
+
+
+class Runner:
+    """Runs a curriculum's stages on an embodiment with a schema agent and a caregiver."""
+
+    def __init__(
+        self,
+        cur: Curriculum,
+        body: Embodiment,
+        *,
+        seed: int,
+        memory: SchemaMemory | None = None,
+        sink: Sink | None = None,
+        progress: Callable[[str, int, int], None] | None = None,
+        excitation_log_limit: int = 200,
+        record_images: bool = False,
+    ) -> None:
+        self.cur = cur
+        self.body = body
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        if memory is None:
+            memory = SchemaMemory(body.ontology, memory_config(cur))
+        self.memory = memory
+        planner = cur.agent.planner
+        self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
+        self.sink = sink or NullSink()
+        #: without a recorder no message is even built (so benchmarks measure the real cost)
+        self.recording = not isinstance(self.sink, NullSink)
+        self.record_images = record_images and hasattr(self.sink, "write_image")
+        self.progress = progress
+        self.state = RunState()
+        self.used_locations: set[str] = set()
+        self.working_memory = cur.agent.working_memory
+        self.excitation_log_limit = excitation_log_limit
+        self.thesis_rows = _thesis_rows(cur)
+
+    # -- perception ------------------------------------------------------------------------
+    def _senses(self, world: WorldState, stage: Stage) -> WorldState:
+        senses = stage.constraints.senses
+        if senses is None:
+            return world
+        names = {str(getattr(s, "value", s)) for s in senses}
+        allowed = set().union(*(SENSE_TYPES.get(n, set()) for n in names))
+        out = []
+        for o in world.observations:
+            if o.type not in allowed:
+                continue
+            if "depth" not in names and "reachable" in o.properties:
+                o = Observation(o.type, {k: v for k, v in o.props if k != "reachable"})
+            out.append(o)
+        return WorldState(out)
+
+    def _attend(self, world: WorldState) -> WorldState:
+        """§6.2.3 constrained working memory: only the K most novel stimuli are attended."""
+        k = self.working_memory
+        if k is None:
+            return world
+        onto = self.memory.ontology
+        own = [o for o in world.observations if onto.is_self(o)]
+        rest = sorted(
+            (o for o in world.observations if not onto.is_self(o)),
+            key=lambda o: (self.memory.attention_of(o), o.sort_key()),
+        )
+        return WorldState(own + rest[:k])
+
+    def perceive(self, stage: Stage, words: Sequence[str] = ()) -> WorldState:
+        world = self._senses(self.body.perceive(), stage)
+        allowed_words = stage.constraints.words
+        senses = stage.constraints.senses
+        hears = senses is None or any(str(getattr(s, "value", s)) == "audio" for s in senses)
+        if words and hears:
+            ws = [w for w in words if allowed_words is None or w in allowed_words]
+            world = world.union(Observation("word", word=w) for w in ws)
+        return self._attend(world)
+
+    # -- messages --------------------------------------------------------------------------
+    def _emit(self, topic: str, msg: BaseModel) -> None:
+        self.sink.write(topic, msg, self.body.sim_time)
+
+    def _emit_world(self, world: WorldState, phase: str) -> None:
+        if not self.recording:
+            return
+        self._emit("/world/state", ev.WorldStateMsg(
+            step=self.state.step, stage=self.state.stage, phase=phase,  # type: ignore[arg-type]
+            sim_time=self.body.sim_time,
+            observations=[ev.ObservationModel(**o.to_json()) for o in world.sorted()],
+        ))
+
+    def _emit_images(self) -> None:
+        """``--record-images``: camera frames and a 3-D scene for Foxglove (docs/FOXGLOVE.md)."""
+        from pschema.log.topics import SceneBody
+
+        t = self.body.sim_time
+        jpegs = getattr(self.body, "camera_jpegs", None)
+        if callable(jpegs):
+            for name, data in jpegs().items():
+                self.sink.write_image(name, data, t)  # type: ignore[attr-defined]
+        bodies = getattr(self.body, "scene_bodies", None)
+        if callable(bodies):
+            ents = [
+                SceneBody(id=i, shape=shape, position=pos,  # type: ignore[arg-type]
+                          size=(0.04, 0.04, 0.04) if shape == "cube" else (0.03, 0.03, 0.03))
+                for i, shape, pos in bodies()
+            ]
+            self.sink.write_scene(ents, t)  # type: ignore[attr-defined]
+
+    def _emit_schema_events(self, events: Sequence[SchemaEvent]) -> None:
+        if not self.recording:
+            return
+        for e in events:
+            self._emit("/agent/schemas", ev.SchemaEventMsg(
+                step=self.state.step, stage=self.state.stage, kind=e.kind,  # type: ignore[arg-type]
+                schema_id=e.schema_id, schema=e.detail.get("schema"),
+                detail={k: v for k, v in e.detail.items() if k != "schema"},
+            ))
+
+    def _emit_acts(self, acts: Sequence[Act]) -> None:
+        for a in acts:
+            if a.placement:
+                self.state.placements += 1
+            self._emit("/caregiver/event", ev.CaregiverMsg(
+                step=self.state.step, stage=self.state.stage, rule=a.rule, trigger=a.trigger,
+                response=a.response, detail=a.detail,
+            ))
+
+    def _emit_excitation(self, ex: Excitation | None, world: WorldState) -> None:
+        if ex is None or not self.recording:
+            return
+        cands = ex.candidates if len(ex) <= self.excitation_log_limit else ex.top(
+            self.excitation_log_limit)
+        words = sorted(str(o.get("word")) for o in world.observations if o.type == "word")
+        sel = None
+        models = []
+        for c in cands:
+            contrib = None
+            if ex.selected is not None and c.schema_id == ex.selected.schema_id and \
+                    c.binding == ex.selected.binding:
+                contrib = {str(o): v for o, v in self.memory.breakdown(c, world).by_world.items()}
+            m = ev.CandidateModel(schema_id=c.schema_id, binding=dict(c.binding),
+                                  excitation=c.excitation, raw=c.raw, distance=c.distance,
+                                  contributions=contrib)
+            models.append(m)
+            if contrib is not None:
+                sel = m
+        self._emit("/agent/excitation", ev.ExcitationMsg(
+            step=self.state.step, stage=self.state.stage, candidates=models, selected=sel,
+            words=words,
+        ))
+
+    # -- one step --------------------------------------------------------------------------
+    def _execute(self, steps: Sequence[Action], care: Caregiver) -> None:
+        for a in steps:
+            self.body.execute(a, during=care.during)
+            self.state.actions += 1
+
+    def _play_step(self, stage: Stage, care: Caregiver, words: list[str]) -> tuple[StepInfo, bool]:
+        actions = set(stage.constraints.actions) if stage.constraints.actions is not None else None
+        before = self.perceive(stage, words)
+        self._emit_world(before, "before")
+        decision = self.agent.decide(before, self.body.actions(), actions)
+        self._emit_excitation(decision.excitation, before)
+        inst, prims = self._resolve(decision, before, actions)
+        if not prims:
+            return StepInfo(self._stage_step, excitation=0.0), False
+        return self._act_and_learn(stage, care, before, decision, inst, prims)
+
+    def _resolve(
+        self, decision: Decision, before: WorldState, actions: set[str] | None
+    ) -> tuple[Instance | None, list[Action]]:
+        if decision.instance is None:
+            return None, [decision.primitive] if decision.primitive is not None else []
+        tried: list[Instance] = [decision.instance]
+        res = self.agent.resolve(decision.instance, before)
+        if res.ok:
+            return decision.instance, [s.action for s in res.steps]  # type: ignore[misc]
+        # The most excited target cannot be resolved: fall back on the next candidates.
+        ex = decision.excitation
+        for c in (ex.top(20) if ex is not None else []):
+            if c.distance != 1 or c.excitation <= 0:
+                continue
+            inst = self.memory.instance_of(c)
+            if any(inst.key == t.key for t in tried):
+                continue
+            tried.append(inst)
+            res = self.agent.resolve(inst, before)
+            if res.ok:
+                decision.instance = inst
+                return inst, [s.action for s in res.steps]  # type: ignore[misc]
+        for a in self.body.actions():
+            if actions is None or a.name in actions:
+                return None, [a]
+        return None, []
+
+    def _act_and_learn(
+        self,
+        stage: Stage,
+        care: Caregiver,
+        before: WorldState,
+        decision: Decision,
+        inst: Instance | None,
+        prims: list[Action],
+        reason: str | None = None,
+    ) -> tuple[StepInfo, bool]:
+        held_before = self.body.held()
+        self._execute(prims, care)
+        info = StepInfo(
+            self._stage_step,
+            action_kind=prims[-1].name,
+            schema_kind=schema_kind(self.body, held_before, prims[-1]),
+            excitation=decision.excitation.selected.excitation
+            if decision.excitation is not None and decision.excitation.selected is not None
+            else None,
+        )
+        acts = care.post_motion(info)
+        after = self.perceive(stage, care.take_words_now())
+        self.last_after = after
+        self._emit_world(after, "after")
+        if self.record_images:
+            self._emit_images()
+        events = self.memory.learn(before, after, inst, prims[-1])
+        created = any(e.kind in ("created", "generalised") for e in events)
+        info.new_schema = created
+        self._emit("/agent/action", ev.ActionMsg(
+            step=self.state.step, stage=self.state.stage,
+            action=ev.ActionModel(**prims[-1].to_json()),
+            schema_id=None if inst is None else inst.schema.id,
+            binding={} if inst is None else dict(inst.binding),
+            reason=reason or decision.reason, schema_kind=info.schema_kind,
+        ))
+        self._emit_acts(acts)
+        self._emit_schema_events(events)
+        return info, created
+
+    def _goal_step(
+        self, stage: Stage, care: Caregiver, run: GoalRun, words: list[str]
+    ) -> tuple[StepInfo, bool, bool]:
+        """One goal-mode step; returns (info, created, finished)."""
+        before = self.perceive(stage, words)
+        self._emit_world(before, "before")
+        inst = run.next_step(before)
+        for entry in run.log[len(getattr(self, "_goal_logged", [])):]:
+            self._emit("/agent/plan", ev.PlanMsg(
+                step=self.state.step, stage=self.state.stage,
+                event=entry["event"], goal=[ev.ObservationModel(**g.to_json()) for g in run.goal],
+                plan=entry["plan"],
+            ))
+        self._goal_logged = list(run.log)
+        if inst is None:
+            self._finish_goal(run, before)
+            return StepInfo(self._stage_step), False, True
+        res = self.agent.resolve(inst, before)
+        if not res.ok:
+            run.plan = None
+            run.replans += 1
+            return StepInfo(self._stage_step), False, run.replans > run.max_replans
+        decision = Decision(inst, None, None, "goal")
+        info, created = self._act_and_learn(
+            stage, care, before, decision, inst, [s.action for s in res.steps], "goal"  # type: ignore[misc]
+        )
+        run.advance(inst)
+        if run.achieved(self.last_after):
+            # achieved by this step's action: say so now rather than spend a step noticing it
+            self._finish_goal(run, self.last_after)
+            return info, created, True
+        return info, created, False
+
+    def _finish_goal(self, run: GoalRun, world: WorldState) -> None:
+        ok = run.finish(world)
+        self._emit("/agent/plan", ev.PlanMsg(
+            step=self.state.step, stage=self.state.stage,
+            event="achieved" if ok else "failed",
+            goal=[ev.ObservationModel(**g.to_json()) for g in run.goal],
+            plan=run.plan.to_json() if run.plan is not None else {},
+        ))
+
+    def _observe_step(self, stage: Stage, words: list[str]) -> StepInfo:
+        """An observe-mode step: the robot does not act; it perceives the scene the caregiver
+        set (and the words it said) and counts word/observation co-occurrences (Exp. 10-11,
+        where the thesis feeds stimuli to the memory by hand)."""
+        world = self.perceive(stage, words)
+        self._emit_world(world, "before")
+        self._emit_schema_events(self.memory.hear(world))
+        return StepInfo(self._stage_step)
+
+    def _observe(self, care: Caregiver) -> None:
+        """§3.8: explain what the other agent did with one's own schemas; predict its goal."""
+        while care.observed:
+            before, after, obj = care.observed.pop(0)
+            exps = explain(self.memory, before, after)
+            detail: dict[str, Any] = {"object": obj, "explanations": [
+                {"schema": e.schema_id, "binding": dict(e.instance.binding)} for e in exps[:5]
+            ]}
+            if exps:
+                detail["predicted_chains"] = [list(c) for c in predict_goal(
+                    self.memory, exps[0].schema_id)]
+            self._emit("/caregiver/event", ev.CaregiverMsg(
+                step=self.state.step, stage=self.state.stage, rule=-1, trigger="observe",
+                response="interpretation", detail=detail,
+            ))
+            self.observations.append(detail)
+
+    # -- stages ----------------------------------------------------------------------------
+    def run(self) -> list[ev.SummaryRow]:
+        self.observations: list[dict[str, Any]] = []
+        for i, stage in enumerate(self.cur.stages):
+            self.run_stage(i, stage)
+        return self.state.rows
+
+    def run_stage(self, index: int, stage: Stage) -> ev.SummaryRow:
+        st = self.state
+        st.stage = stage.name
+        self._stage_step = 0
+        self._goal_logged = []
+        self._emit("/curriculum/stage", ev.StageMsg(step=st.step, stage=stage.name,
+                                                    event="start", index=index))
+        # Each stage starts from a clear table; its caregiver rules introduce the objects.
+        for name in self.body.present_objects():
+            self.body.remove(name)
+        care = Caregiver(self.body, stage, self.rng, self.used_locations)
+        self._emit_acts(care.stage_start())
+        self._observe(care)
+        end = stage.end
+        quiet_steps = 0
+        created_in_stage = 0
+        gens_before = {s.id for s in self.memory.generalised()}
+        max_exc: list[float] = []
+        reason = "max_steps"
+        goals = [list(g) for g in stage.goals]
+        goal_run: GoalRun | None = None
+        mode = str(getattr(stage.mode, "value", stage.mode))
+        while self._stage_step < end.max_steps:
+            words = care.take_words_next()
+            if goal_run is None:
+                spec = care.goal if care.goal is not None else None
+                if spec is None and mode == "goal" and goals:
+                    g = goals.pop(0)
+                    spec = [Observation(o.type, dict(o.props)) for o in g]
+                if spec is not None:
+                    care.goal = None
+                    goal_run = GoalRun(self.agent, tuple(spec))
+            st.step += 1
+            self._stage_step += 1
+            if mode == "observe":
+                info, created = self._observe_step(stage, words), False
+            elif goal_run is not None:
+                info, created, finished = self._goal_step(stage, care, goal_run, words)
+                if finished:
+                    goal_run = None
+            else:
+                info, created = self._play_step(stage, care, words)
+            n_created = 0
+            if created:
+                quiet_steps = 0
+                n_created = 1
+            else:
+                quiet_steps += 1
+            created_in_stage += n_created
+            if info.excitation is not None:
+                max_exc.append(info.excitation)
+            self._emit_acts(care.between(info))
+            self._observe(care)
+            if self.progress is not None:
+                self.progress(stage.name, self._stage_step, end.max_steps)
+            reason = self._ended(stage, care, quiet_steps, created_in_stage, gens_before,
+                                 max_exc, goal_run, goals, mode)
+            if reason:
+                break
+        else:
+            reason = "max_steps"
+        if self.working_memory is not None:
+            self.working_memory += self.cur.agent.working_memory_growth
+        counts = self.memory.counts()
+        row = ev.SummaryRow(
+            stage=stage.name, schemas=counts["schemas"], generalised=counts["generalised"],
+            actions=st.actions, placements=st.placements, steps=self._stage_step,
+            end_reason=reason or "max_steps", thesis=self.thesis_rows.get(stage.name),
+        )
+        st.rows.append(row)
+        if self.recording:
+            self._emit("/agent/schemas", ev.SchemaEventMsg(
+                step=st.step, stage=stage.name, kind="snapshot",
+                memory=memory_to_json(self.memory)))
+        self._emit("/curriculum/stage", ev.StageMsg(step=st.step, stage=stage.name, event="end",
+                                                    index=index, summary=row))
+        return row
+
+    def _ended(
+        self, stage: Stage, care: Caregiver, quiet: int, created: int, gens_before: set[int],
+        max_exc: list[float], goal_run: GoalRun | None, goals: list, mode: str,
+    ) -> str:
+        end = stage.end
+        if end.caregiver_exhausted and care.exhausted:
+            return "caregiver_exhausted"
+        if end.all_actions_tried:
+            allowed = stage.constraints.actions
+            tried = self.memory.tried_actions
+            if all(a in tried for a in self.body.actions() if allowed is None or a.name in allowed):
+                return "all_actions_tried"
+        sat = end.saturation
+        if sat is not None:
+            if sat.no_new_schema_for is not None and quiet >= sat.no_new_schema_for:
+                return "saturation"
+            pl = sat.excitation_plateau
+            if pl is not None and len(max_exc) >= pl.window:
+                w = max_exc[-pl.window:]
+                if max(w) - min(w) <= pl.tolerance:
+                    return "excitation_plateau"
+        cond = end.condition
+        if cond is not None:
+            kind, spec = cond.kind, cond.spec
+            if kind == "generalised_schema":
+                new = [s for s in self.memory.generalised() if s.id not in gens_before
+                       and s.action_name == spec.action]
+                if len(new) >= spec.count:
+                    return "condition"
+            elif kind == "holding":
+                if self.body.held() == spec:
+                    return "condition"
+            elif kind == "schemas_created" and created >= spec:
+                return "condition"
+            elif kind == "observed":
+                last = getattr(self, "last_after", None)
+                for o in (last.observations if last is not None else ()):
+                    if o.type == spec.type and all(o.get(k) == v for k, v in spec.props.items()):
+                        return "condition"
+        if mode == "goal" and goal_run is None and not goals and care.goal is None:
+            return "goals_done"
+        return ""
+
+
+def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:
+    out: dict[str, dict[str, int]] = {}
+    table = None
+    if cur.thesis is not None:
+        table = str(getattr(cur.thesis.table, "value", cur.thesis.table))
+    for s in cur.stages:
+        if s.thesis_row is not None:
+            out[s.name] = {k: v for k, v in s.thesis_row.model_dump().items() if v is not None}
+        elif table is not None:
+            from pschema.curriculum.thesis import thesis_row
+
+            row = thesis_row(table, s.name)
+            if row:
+                out[s.name] = {k: v for k, v in row.items() if isinstance(v, int)
+                               and k in ("schemas", "generalised", "actions", "placements")}
+    return out

@@ -1,0 +1,105 @@
+"""Run directories: exclusive creation, manifest with provenance, summary and memory files.
+
+``runs/<curriculum-id>/<UTC-timestamp>-<confighash8>/`` is made with an exclusive ``mkdir``
+(never reused; a suffix is added if two runs start in the same second). The manifest says
+RUNNING while the run goes and COMPLETED / FAILED / INTERRUPTED at the end, with the reason,
+the seed, argv, git commit and dirty flag, package versions and start/stop times (STYLE.md:
+Hydra/Sacred habits).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+PACKAGES = ("pschema", "mujoco-core", "mujoco", "numpy", "mcap", "pydantic", "opencv-python-headless")
+
+
+def utc_now() -> str:
+    return _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def make_unique_dir(parent: Path, base: str) -> Path:
+    """``parent/base`` (or ``base-1``, ``base-2`` …): created with an exclusive mkdir."""
+    parent.mkdir(parents=True, exist_ok=True)
+    for i in range(1000):
+        path = parent / (base if i == 0 else f"{base}-{i}")
+        try:
+            path.mkdir()
+        except FileExistsError:
+            continue
+        return path
+    raise RuntimeError(f"could not create a new directory under {parent}")
+
+
+def utc_stamp() -> str:
+    return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+
+
+def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
+    """Create a new, never-used run directory (exclusive mkdir)."""
+    return make_unique_dir(root / curriculum_id, f"{utc_stamp()}-{config_hash[:8]}")
+
+
+def git_info(cwd: Path | None = None) -> dict[str, Any]:
+    here = cwd or Path(__file__).resolve().parents[2]
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5
+        ).stdout.strip()
+        dirty = bool(subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+            capture_output=True, text=True, timeout=5,
+        ).stdout.strip())
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+    return {"commit": commit or None, "dirty": dirty if commit else None}
+
+
+def versions() -> dict[str, str]:
+    out = {"python": sys.version.split()[0]}
+    for p in PACKAGES:
+        try:
+            out[p] = metadata.version(p)
+        except metadata.PackageNotFoundError:
+            continue
+    return out
+
+
+class Manifest:
+    """``manifest.json``: written at start (RUNNING) and rewritten at the end."""
+
+    def __init__(self, run_dir: Path, **fields: Any) -> None:
+        self.path = run_dir / "manifest.json"
+        self.data: dict[str, Any] = {
+            "status": "RUNNING",
+            "started": utc_now(),
+            "stopped": None,
+            "argv": list(sys.argv),
+            "git": git_info(),
+            "versions": versions(),
+            "pid": os.getpid(),
+            **fields,
+        }
+        self.write()
+
+    def write(self) -> None:
+        tmp = self.path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(self.data, indent=2, default=str) + "\n")
+        tmp.replace(self.path)
+
+    def finish(self, status: str, failure: str | None = None, **extra: Any) -> None:
+        self.data.update(status=status, stopped=utc_now(), failure=failure, **extra)
+        self.write()
+
+
+def write_json(path: Path, data: Any) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
+    tmp.replace(path)

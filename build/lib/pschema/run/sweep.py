@@ -1,0 +1,168 @@
+"""Sweeps: a base curriculum, its ablation variants, several seeds — validated, then run.
+
+:func:`plan_sweep` resolves and validates **every** job before anything runs (Hydra habit:
+validate the whole sweep before launching any job); a typo in the third ablation fails the
+sweep before the first run starts. Each job carries the resolved curriculum as text, so
+editing the YAML mid-sweep cannot change later jobs. :func:`run_sweep` creates
+``<out>/<base-id>/<UTC-ts>/`` with ``sweep.yaml`` and one run directory per job inside.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pschema.curriculum import resolved_yaml
+from pschema.run.launchers import JobOutcome, JobSpec, Progress, run_jobs
+
+BASE = "base"
+
+
+@dataclass(frozen=True)
+class Variant:
+    """The base curriculum (no ablation) or the base with one ablation."""
+
+    name: str
+    ablations: tuple[str, ...] = ()
+
+
+@dataclass
+class SweepPlan:
+    base: Path
+    curriculum_id: str
+    variants: list[Variant]
+    seeds: list[int]
+    perception: str
+    overrides: list[str]
+    specs: list[JobSpec] = field(default_factory=list)
+
+
+@dataclass
+class SweepResult:
+    sweep_dir: Path
+    plan: SweepPlan
+    outcomes: list[JobOutcome]
+
+    @property
+    def failed(self) -> list[JobOutcome]:
+        return [o for o in self.outcomes if o.status != "COMPLETED"]
+
+
+def variant_name(ablation: str) -> str:
+    """``curricula/ablations/no_stages.yaml`` or ``no_stages`` -> ``no_stages``."""
+    p = Path(ablation)
+    return p.stem if p.suffix in (".yaml", ".yml") else ablation
+
+
+def plan_sweep(
+    base: Path,
+    *,
+    ablations: Sequence[str] = (),
+    seeds: int = 1,
+    perception: str | None = None,
+    overrides: Sequence[str] = (),
+    first_seed: int = 0,
+) -> SweepPlan:
+    """Resolve and validate all jobs; raise a UsageError (exit 2) before any runs."""
+    from pschema.errors import UsageError
+    from pschema.run.api import prepare
+
+    if seeds < 1:
+        raise UsageError(f"--seeds must be at least 1, not {seeds}")
+    if perception is not None and perception not in ("rendered", "state"):
+        raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
+    variants = [Variant(BASE)]
+    for a in ablations:
+        v = Variant(variant_name(a), (a,))
+        if any(v.name == o.name for o in variants):
+            raise UsageError(f"ablation {v.name!r} given twice")
+        variants.append(v)
+    seed_list = list(range(first_seed, first_seed + seeds))
+    specs: list[JobSpec] = []
+    cid, percept = "", perception or ""
+    for v in variants:
+        for s in seed_list:
+            job = prepare(base, ablations=v.ablations, overrides=overrides, seed=s,
+                          perception=perception)
+            cid, percept = job.curriculum.id, job.perception
+            specs.append(JobSpec(
+                key=f"{v.name}/seed-{s}", variant=v.name,
+                config_yaml=resolved_yaml(job.curriculum), source=str(base), seed=s,
+                perception=job.perception, out_dir="",
+            ))
+    return SweepPlan(Path(base), cid, variants, seed_list, percept, list(overrides), specs)
+
+
+def make_sweep_dir(out: Path, curriculum_id: str) -> Path:
+    """``<out>/<id>/<UTC-ts>/``, created exclusively (a suffix if the second is taken)."""
+    from pschema.run.rundir import make_unique_dir, utc_stamp
+
+    return make_unique_dir(Path(out) / curriculum_id, utc_stamp())
+
+
+def run_sweep(
+    plan: SweepPlan,
+    out: Path = Path("runs"),
+    *,
+    executor: str = "serial",
+    jobs: int | None = None,
+    ray_address: str | None = None,
+    progress: Progress | None = None,
+) -> SweepResult:
+    """Run a validated plan into a new sweep directory; failed jobs do not stop the others."""
+    sweep_dir = make_sweep_dir(out, plan.curriculum_id).resolve()
+    specs = [
+        JobSpec(s.key, s.variant, s.config_yaml, s.source, s.seed, s.perception,
+                str(sweep_dir / f"{s.variant}.seed-{s.seed}"))
+        for s in plan.specs
+    ]
+    plan.specs = specs
+    write_sweep_yaml(sweep_dir, plan, None, executor=executor)
+    outcomes = run_jobs(specs, executor, jobs=jobs, ray_address=ray_address, progress=progress)
+    write_sweep_yaml(sweep_dir, plan, outcomes, executor=executor)
+    return SweepResult(sweep_dir, plan, outcomes)
+
+
+def write_sweep_yaml(
+    sweep_dir: Path, plan: SweepPlan, outcomes: Sequence[JobOutcome] | None, *, executor: str
+) -> None:
+    by_key = {o.key: o for o in outcomes or ()}
+    jobs: list[dict[str, Any]] = []
+    for s in plan.specs:
+        o = by_key.get(s.key)
+        entry: dict[str, Any] = {"key": s.key, "variant": s.variant, "seed": s.seed,
+                                 "out_dir": _rel(s.out_dir, sweep_dir)}
+        if o is None:
+            entry["status"] = "PENDING"
+        else:
+            entry.update(status=o.status, run_dir=_rel(o.run_dir, sweep_dir) if o.run_dir else None,
+                         seconds=o.seconds)
+            if o.error:
+                entry["error"] = o.error
+        jobs.append(entry)
+    doc = {
+        "curriculum": plan.curriculum_id,
+        "base": str(plan.base),
+        "perception": plan.perception,
+        "executor": executor,
+        "overrides": plan.overrides,
+        "variants": [{"name": v.name, "ablations": list(v.ablations)} for v in plan.variants],
+        "seeds": plan.seeds,
+        "status": "RUNNING" if outcomes is None else (
+            "COMPLETED" if all(o.status == "COMPLETED" for o in outcomes) else "PARTIAL"),
+        "jobs": jobs,
+    }
+    tmp = sweep_dir / "sweep.yaml.tmp"
+    tmp.write_text(yaml.safe_dump(doc, sort_keys=False))
+    tmp.replace(sweep_dir / "sweep.yaml")
+
+
+def _rel(path: str, root: Path) -> str:
+    try:
+        return str(Path(path).resolve().relative_to(root))
+    except ValueError:
+        return str(path)
