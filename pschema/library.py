@@ -111,6 +111,17 @@ def shipped_file(ref: str) -> Path | None:
     return None
 
 
+def names_curriculum(arg: str | Path) -> bool:
+    """Whether ``arg`` is not a file here but names a shipped curriculum."""
+    if not is_shipped_ref(str(arg)) and Path(arg).exists():
+        return False
+    try:
+        find_curriculum(arg)
+    except CurriculumError:
+        return is_shipped_ref(str(arg))  # pschema:typo is still meant as a curriculum
+    return True
+
+
 def find_curriculum(arg: str | Path) -> Path:
     """A curriculum given as a file, or by name from the shipped library.
 

@@ -42,7 +42,7 @@ def _register() -> None:
     """Attach the command modules (imported lazily so ``--help`` stays fast)."""
     from importlib import import_module
 
-    for mod in ("validate", "run", "replay", "compare", "inspect"):
+    for mod in ("validate", "run", "replay", "compare", "inspect", "init", "listing"):
         try:
             m = import_module(f"pschema.cli.{mod}")
         except ModuleNotFoundError as exc:  # a command module not written yet

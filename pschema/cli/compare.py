@@ -53,7 +53,10 @@ def register(app: typer.Typer) -> None:
             raise UnknownNameError("executor", executor, EXECUTORS)
         if jobs is not None and jobs < 1:
             raise UsageError(f"--jobs must be at least 1, not {jobs}")
-        curricula = [p for p in inputs if p.suffix in (".yaml", ".yml") and not p.is_dir()]
+        from pschema.library import names_curriculum
+
+        curricula = [p for p in inputs if (p.suffix in (".yaml", ".yml") and not p.is_dir())
+                     or names_curriculum(p)]
         if curricula:
             if len(inputs) != 1:
                 raise UsageError("give one curriculum file, or only run directories / logs "
@@ -83,11 +86,12 @@ def _sweep(  # type: ignore[no-untyped-def]
     executor: str, jobs: int | None, ray_address: str | None, out: Path,
 ):
     from pschema.report.runs import records_from_outcomes
-    from pschema.run.launchers import JobOutcome
+    from pschema.run.launchers import JobOutcome, check_executor
     from pschema.run.sweep import plan_sweep, run_sweep
 
     plan = plan_sweep(base, ablations=ablate, seeds=seeds, perception=perception,
                       overrides=overrides)
+    check_executor(executor, ray_address)  # before any output: the error is the only line
     print(f"sweep: {len(plan.specs)} job(s) ({len(plan.variants)} variant(s) x "
           f"{len(plan.seeds)} seed(s)), executor {executor}", file=sys.stderr)
 

@@ -11,10 +11,11 @@ stops the other jobs.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -152,18 +153,18 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
 def _ray(
     specs: Sequence[JobSpec], jobs: int, address: str | None, progress: Progress | None
 ) -> list[JobOutcome]:
+    loopback = address is None or _is_loopback((_host_port(address) or ("",))[0])
     try:
-        import ray
+        with _loopback_only(loopback):
+            import ray
     except ImportError as exc:
         raise UsageError(
             "--executor ray needs Ray: pip install 'pschema[ray]' (or 'ray[default]')"
         ) from exc
     started = False
     if not ray.is_initialized():
-        if address:
-            ray.init(address=address, log_to_driver=False)
-        else:
-            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+        with _loopback_only(loopback):
+            _ray_init(ray, address, jobs)
         started = True
     try:
         remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
@@ -187,3 +188,114 @@ def _ray(
     finally:
         if started:
             ray.shutdown()
+
+
+#: Overrides the address the driver advertises to a remote cluster (default: Ray's choice,
+#: the interface facing the head node; loopback for a local cluster or instance).
+NODE_IP_ENV = "PSCHEMA_RAY_NODE_IP"
+
+
+def check_executor(executor: str, ray_address: str | None) -> None:
+    """Fail early (a one-line UsageError, exit 2) when the Ray cluster cannot be reached.
+
+    Called before a sweep directory is made; a local instance (no address) needs no check.
+    """
+    address = ray_address or os.environ.get("RAY_ADDRESS") or None
+    if executor != "ray" or not address:
+        return
+    hp = _host_port(address)
+    if hp is None:  # "auto", or a form Ray resolves itself: ray.init reports it
+        return
+    import socket
+
+    try:
+        socket.create_connection(hp, timeout=5).close()
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise UsageError(_unreachable(address, reason.lower())) from None
+
+
+def _unreachable(address: str, reason: str) -> str:
+    return (f"cannot reach the Ray cluster at {address}: {reason} (start one with "
+            "'ray start --head', or check --ray-address / $RAY_ADDRESS)")
+
+
+def _host_port(address: str) -> tuple[str, int] | None:
+    """``host:port`` (also ``ray://host:port``) as a tuple; None for ``auto`` and the like."""
+    text = address.split("://", 1)[-1]
+    host, sep, port = text.rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return None
+    return host.strip("[]"), int(port)
+
+
+def _is_loopback(host: str) -> bool:
+    import ipaddress
+
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+#: Ray's switch for single-machine mode; off, Ray keeps 127.0.0.1 instead of replacing it by
+#: the machine's network address (it does so for every loopback address otherwise).
+_RAY_CLUSTER_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+
+
+@contextlib.contextmanager
+def _loopback_only(on: bool) -> Iterator[None]:
+    """While ``on``: Ray addresses stay on loopback (a local instance, a cluster on 127.0.0.1).
+
+    Sets Ray's single-machine switch in the environment (read when Ray is imported, and by the
+    processes a local instance starts) and in Ray's constants if Ray is already imported.
+    """
+    if not on or os.environ.get(NODE_IP_ENV):
+        yield
+        return
+    import sys
+
+    old_env = os.environ.get(_RAY_CLUSTER_ENV)
+    os.environ[_RAY_CLUSTER_ENV] = "0"
+    consts = sys.modules.get("ray._private.ray_constants")
+    old_const = getattr(consts, "ENABLE_RAY_CLUSTER", None)
+    if consts is not None:
+        setattr(consts, "ENABLE_RAY_CLUSTER", False)  # noqa: B010
+    try:
+        yield
+    finally:
+        if old_env is None:
+            os.environ.pop(_RAY_CLUSTER_ENV, None)
+        else:
+            os.environ[_RAY_CLUSTER_ENV] = old_env
+        consts = sys.modules.get("ray._private.ray_constants")
+        if consts is not None:
+            restored = old_const if old_const is not None else (
+                os.environ.get(_RAY_CLUSTER_ENV, "1").lower() not in ("0", "false"))
+            setattr(consts, "ENABLE_RAY_CLUSTER", restored)  # noqa: B010
+
+
+def _ray_init(ray: Any, address: str | None, jobs: int) -> None:
+    """Start a local Ray instance, or join the cluster at ``address``, on a known node IP.
+
+    A local instance and a cluster on loopback are joined as 127.0.0.1 (Ray would otherwise
+    advertise the machine's network interface); for a remote cluster Ray picks the interface
+    facing the head node, unless ``$PSCHEMA_RAY_NODE_IP`` says otherwise.
+    """
+    if not address:
+        ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False,
+                 _node_ip_address=os.environ.get(NODE_IP_ENV) or "127.0.0.1")
+        return
+    kw: dict[str, Any] = {}
+    hp = _host_port(address)
+    if not address.startswith("ray://"):  # Ray Client connections have no driver node
+        ip = os.environ.get(NODE_IP_ENV) or ("127.0.0.1" if hp and _is_loopback(hp[0]) else None)
+        if ip:
+            kw["_node_ip_address"] = ip
+    try:
+        ray.init(address=address, log_to_driver=False, **kw)
+    except (ConnectionError, TimeoutError, OSError) as exc:
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise UsageError(_unreachable(address, first)) from None

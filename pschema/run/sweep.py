@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from pschema.curriculum import resolved_yaml
-from pschema.run.launchers import JobOutcome, JobSpec, Progress, run_jobs
+from pschema.run.launchers import JobOutcome, JobSpec, Progress, check_executor, run_jobs
 
 BASE = "base"
 
@@ -114,6 +114,7 @@ def run_sweep(
     progress: Progress | None = None,
 ) -> SweepResult:
     """Run a validated plan into a new sweep directory; failed jobs do not stop the others."""
+    check_executor(executor, ray_address)  # an unreachable Ray cluster: exit 2, no directory
     sweep_dir = make_sweep_dir(out, plan.curriculum_id).resolve()
     specs = [
         JobSpec(s.key, s.variant, s.config_yaml, s.source, s.seed, s.perception,
