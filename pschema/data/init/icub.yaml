@@ -13,7 +13,7 @@ seed: 0
 robot:
   scene: icub                 # a shipped scene (pschema list scenes)
   perception: rendered        # rendered | state
-  params: {depth: true}       # the iCub also perceives depth (near / far)
+  params: {depth: true, forget_after: 0.0}   # depth: near / far; forget_after: how long (sim s) an unseen block is remembered
   objects: [blue, red]        # blocks in the scene: blue, red, green, orange, purple
 stages:
   # 1. A stage from the shipped library: every movement tried once with no object present.
