@@ -294,8 +294,29 @@ def _ray_init(ray: Any, address: str | None, jobs: int) -> None:
         ip = os.environ.get(NODE_IP_ENV) or ("127.0.0.1" if hp and _is_loopback(hp[0]) else None)
         if ip:
             kw["_node_ip_address"] = ip
+    _use_token_if_any()
     try:
         ray.init(address=address, log_to_driver=False, **kw)
     except (ConnectionError, TimeoutError, OSError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-        raise UsageError(_unreachable(address, first)) from None
+        raise UsageError(_unreachable(address, first) + "; a cluster with token authentication "
+                         "needs its token here: $RAY_AUTH_TOKEN or ~/.ray/auth_token") from None
+
+
+def _use_token_if_any() -> None:
+    """Present Ray's token (``~/.ray/auth_token``, ``$RAY_AUTH_TOKEN``) to a cluster given by
+    address, as ``ray start`` and ``ray.init("auto")`` do; a ``$RAY_AUTH_MODE`` set wins.
+
+    ``ray start --head`` turns token authentication on whenever such a token exists (Ray
+    writes one on the first local ``ray.init()``), and Ray does not send it to an explicit
+    address by itself.
+    """
+    if os.environ.get("RAY_AUTH_MODE") is not None:
+        return
+    try:
+        from ray._private.authentication.authentication_token_setup import (
+            maybe_enable_token_auth_if_token_available,
+        )
+    except ImportError:  # a Ray without token authentication
+        return
+    maybe_enable_token_auth_if_token_available(warn_if_disabled=False)
