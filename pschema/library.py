@@ -107,7 +107,7 @@ def shipped_file(ref: str) -> Path | None:
     for c in candidates:
         p = base / c
         if p.is_file() and base.resolve() in p.resolve().parents:
-            return p
+            return p.resolve()
     return None
 
 
