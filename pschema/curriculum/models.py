@@ -71,6 +71,7 @@ KNOWN_OBSERVATION_TYPES: frozenset[str] = frozenset(
 
 #: Special location names understood by every scene.
 RANDOM_UNUSED = "random_unused"
+RANDOM_USED = "random_used"
 RANDOM = "random"
 
 
@@ -356,7 +357,7 @@ def _location_tag(value: Any) -> str:
     return "location-name"
 
 
-#: ``random_unused`` | ``random`` | a scene location name | ``{weighted: {loc: w}}``.
+#: ``random_unused`` | ``random_used`` | ``random`` | a scene location name | ``{weighted: {loc: w}}``.
 Location = Annotated[
     Annotated[Name, Tag("location-name")] | Annotated[Weighted, Tag("weighted-location")],
     _Discriminator(_location_tag),
@@ -388,6 +389,9 @@ class Fetch(StrictModel):
 
     to: Location = RANDOM_UNUSED
     region: RegionField = Region.reachable
+    #: the first fetch of this rule chooses the place by ``to``; later ones bring the object
+    #: back to it (§5.3.2, Fig. 5.9/5.10: the assistant moves it to the same place each time)
+    same_place: bool = False
 
 
 class Noise(StrictModel):
