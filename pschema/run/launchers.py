@@ -209,10 +209,35 @@ def check_executor(executor: str, ray_address: str | None) -> None:
     import socket
 
     try:
-        socket.create_connection(hp, timeout=5).close()
+        with socket.create_connection(hp, timeout=5) as sock:
+            speaks_grpc = _answers_http2(sock) if os.environ.get("RAY_USE_TLS") != "1" else True
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
         raise UsageError(_unreachable(address, reason.lower())) from None
+    if not speaks_grpc:  # e.g. the dashboard's port given for the cluster's
+        raise UsageError(f"cannot reach the Ray cluster at {address}: something answers there, "
+                         "but not a Ray head node (the address is the head's --port, default "
+                         "6379, not the dashboard's 8265)")
+
+
+#: The HTTP/2 client preface and an empty SETTINGS frame (RFC 9113 §3.4, §6.5).
+_H2_HELLO = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
+
+
+def _answers_http2(sock: Any) -> bool:
+    """Whether the peer answers an HTTP/2 preface with a SETTINGS frame, as gRPC servers do
+    (Ray's GCS is one); anything else would leave ``ray.init`` retrying for minutes."""
+    try:
+        sock.sendall(_H2_HELLO)
+        head = b""
+        while len(head) < 9:
+            chunk = sock.recv(9 - len(head))
+            if not chunk:
+                return False
+            head += chunk
+    except (TimeoutError, ConnectionError):
+        return False
+    return head[3] == 4  # frame type SETTINGS
 
 
 def _unreachable(address: str, reason: str) -> str:

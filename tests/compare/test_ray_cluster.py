@@ -147,3 +147,26 @@ def test_an_unreachable_cluster_is_one_line_naming_it(tmp_path: Path) -> None:
     assert p.stderr.count("\n") == 1 and p.stderr.startswith("Error: "), p.stderr
     assert f"cannot reach the Ray cluster at {address}" in p.stderr
     assert not (tmp_path / "runs").exists()  # nothing made before the check
+
+
+def test_a_port_that_is_not_a_ray_head_is_one_line_not_minutes_of_retries(
+    tmp_path: Path,
+) -> None:
+    """E.g. the dashboard's port given for the cluster's: something listens, it is not Ray."""
+    import http.server
+    import threading
+
+    server = http.server.HTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        address = f"127.0.0.1:{server.server_address[1]}"
+        p = pschema("compare", CURRICULUM, "--executor", "ray", "--ray-address", address,
+                    "--perception", "state", "--out", "runs", cwd=tmp_path)
+    finally:
+        server.shutdown()
+        server.server_close()
+    assert p.returncode == 2
+    assert p.stderr.count("\n") == 1, p.stderr
+    assert f"cannot reach the Ray cluster at {address}: something answers there" in p.stderr
+    assert not (tmp_path / "runs").exists()
