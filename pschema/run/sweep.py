@@ -53,9 +53,10 @@ class SweepResult:
 
 
 def variant_name(ablation: str) -> str:
-    """``curricula/ablations/no_stages.yaml`` or ``no_stages`` -> ``no_stages``."""
-    p = Path(ablation)
-    return p.stem if p.suffix in (".yaml", ".yml") else ablation
+    """``curricula/ablations/no_stages.yaml``, ``pschema:no_stages`` or ``no_stages`` ->
+    ``no_stages``."""
+    p = Path(ablation.removeprefix("pschema:"))
+    return p.stem if p.suffix in (".yaml", ".yml") else p.name
 
 
 def plan_sweep(
