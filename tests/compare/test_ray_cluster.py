@@ -170,3 +170,21 @@ def test_a_port_that_is_not_a_ray_head_is_one_line_not_minutes_of_retries(
     assert p.stderr.count("\n") == 1, p.stderr
     assert f"cannot reach the Ray cluster at {address}: something answers there" in p.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_local_instance_runs_on_loopback() -> None:
+    """Without an address pschema starts Ray on 127.0.0.1, not the machine's interface."""
+    import ray  # installed by `make install` (the [ray] extra)
+
+    from pschema.run import launchers
+
+    before = os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER")
+    assert not ray.is_initialized()
+    with launchers._loopback_only(True):
+        launchers._ray_init(ray, None, 1)
+    try:
+        assert ray.util.get_node_ip_address() == "127.0.0.1"
+        assert {n["NodeManagerAddress"] for n in ray.nodes()} == {"127.0.0.1"}
+    finally:
+        ray.shutdown()
+    assert os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER") == before  # left as found
