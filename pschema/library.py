@@ -125,25 +125,34 @@ def names_curriculum(arg: str | Path) -> bool:
 def find_curriculum(arg: str | Path) -> Path:
     """A curriculum given as a file, or by name from the shipped library.
 
-    Order: an existing path (the user's own file wins); ``pschema:NAME``; a shipped name
-    (``icub_stacking``, ``experiments/exp01_touch``, or a unique stem such as ``exp01_touch``).
+    Order: an existing path (the user's own file wins); ``pschema:NAME`` (always the library);
+    a name without ``.yaml`` (``icub_stacking``, ``experiments/exp01_touch``, or a unique stem
+    such as ``exp01_touch``). A missing ``x.yaml`` is a missing file, never a shipped one.
 
     Raises:
         CurriculumError: neither a file nor a shipped curriculum (exit 2).
     """
     text = str(arg)
-    if not is_shipped_ref(text) and Path(text).exists():
+    shipped_ref = is_shipped_ref(text)
+    if not shipped_ref and Path(text).exists():
         return Path(text)
-    hit = shipped_file(text)
-    if hit is None and not is_shipped_ref(text):
-        stem = Path(text).stem if text.endswith(_SUFFIXES) else text
-        matches = [n for n in curricula() if n.rsplit("/", 1)[-1] == stem]
+    bare = not text.endswith(_SUFFIXES)
+    hit = shipped_file(text) if shipped_ref or bare else None
+    if hit is None and bare and not shipped_ref and "/" not in text:
+        matches = [n for n in curricula() if n.rsplit("/", 1)[-1] == text]
         if len(matches) == 1:
             hit = shipped_file(matches[0])
     if hit is not None:
         return hit
     names = curricula()
-    near = suggest(strip_prefix(text), names + [n.rsplit("/", 1)[-1] for n in names])
-    what = "no shipped curriculum" if is_shipped_ref(text) else "no such file, nor a shipped curriculum"
-    raise CurriculumError(f"{text}: cannot read: {what} of that name{near} "
-                          "(see: pschema list curricula)")
+    stem = Path(strip_prefix(text)).stem
+    close = [f"{PREFIX}{n}" for n in names if n.rsplit("/", 1)[-1] == stem]
+    near = f"; did you mean {close[0]!r}?" if close else suggest(
+        strip_prefix(text), names + [n.rsplit("/", 1)[-1] for n in names])
+    if shipped_ref:
+        what = "no shipped curriculum of that name"
+    elif bare:
+        what = "no such file, nor a shipped curriculum of that name"
+    else:
+        what = "no such file"
+    raise CurriculumError(f"{text}: cannot read: {what}{near} (see: pschema list curricula)")

@@ -43,8 +43,9 @@ def test_the_library_is_the_checkouts_curricula_and_scenes() -> None:
     assert not [n for n in library.curricula() if n.startswith(("stages/", "ablations/"))]
 
 
-@pytest.mark.parametrize("name", ["icub_stacking", "pschema:icub_stacking",
-                                  "pschema:experiments/exp01_touch.yaml", "exp01_touch"])
+@pytest.mark.parametrize("name", ["icub_stacking", "pschema:icub_stacking", "exp01_touch",
+                                  "experiments/exp01_touch",
+                                  "pschema:experiments/exp01_touch.yaml"])
 def test_a_shipped_curriculum_loads_by_name_from_any_folder(elsewhere: Path, name: str) -> None:
     cur = load_curriculum(Path(name))
     expected = Path(name.removeprefix("pschema:")).stem
@@ -66,6 +67,15 @@ def test_an_unknown_name_is_one_line_exit_2_with_a_suggestion(
     assert err.count("\n") == 1
     assert err.startswith("Error: exp01_tuch: cannot read:")
     assert "did you mean 'exp01_touch'" in err
+
+
+def test_a_missing_yaml_file_is_never_replaced_by_a_shipped_one(elsewhere: Path) -> None:
+    for typo in ("exp01_touch.yaml", "mine/exp01_touch.yaml"):
+        with pytest.raises(CurriculumError) as info:
+            load_curriculum(Path(typo))
+        assert str(info.value).startswith(f"{typo}: cannot read: no such file; did you mean "
+                                          "'pschema:experiments/exp01_touch'?")
+    assert load_curriculum(Path("pschema:experiments/exp01_touch")).id == "exp01_touch"
 
 
 def _user(tmp: Path, include: str) -> Path:
