@@ -3,6 +3,10 @@
 # 'touch' (peak a, Fig. 5.30). The robot plays until the object bores it, then hears 'touch'
 # again and returns to touching (peak b). The object is moved to another untested place
 # without a word (line c); once the robot is bored again 'touch' directs it back (peak d).
+# The caregiver watches the robot, never the clock: "the operator once again waits until the
+# robot is no longer interested in the object" (§5.9) is the robot's top excitation falling
+# below the boredom level (0.03: where the Adept's play turns from the object to its other
+# movements, Fig. 5.30). Each stage's max_steps is only a budget.
 id: exp08_verbs
 description: "Exp. 8: learning and responding to verbs (Adept)"
 seed: 0
@@ -20,19 +24,30 @@ stages:
       objects: [blue]
       words: [touch]
     caregiver:
+      # "an object is then placed in a previously untested position"
       - when: {stage_start: true}
         do: {place: {object: blue, at: random_unused, region: reachable}}
-      # (a) the first reach towards the object
+      # (a) "when the robot reaches for the object a human operator says the word 'touch'"
       - when: {robot_touches: blue}
         do: {say: {words: touch}}
         times: 1
-      # (b) once the robot has turned to other schemas
-      - when: {step: 15}
+      # (b) "left to play ... until the excitation ... drops sufficiently": bored, 'touch'
+      - when: {excitation_below: 0.03}
         do: {say: {words: touch}}
-      # (c) a new untested place, no words
-      - when: {step: 20}
-        do: {move: {object: blue, at: random_unused, region: reachable}}
-      # (d)
-      - when: {step: 30}
+        times: 1
+    end: {max_steps: 30}
+  # (c) "the block is then placed in another previously untested location" (no word)
+  - name: the verb at a new place
+    mode: play
+    constraints:
+      senses: [vision, touch, audio, proprioception]
+      objects: [blue]
+      words: [touch]
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_unused, region: reachable}}
+      # (d) "the operator once again waits until the robot is no longer interested"
+      - when: {excitation_below: 0.03}
         do: {say: {words: touch}}
-    end: {max_steps: 36}
+        times: 1
+    end: {max_steps: 30}

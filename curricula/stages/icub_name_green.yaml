@@ -1,5 +1,8 @@
 # Exp. 10 (§5.11): the memory is fed stimuli (observe mode, the robot does not act): a green
-# object shown in a number of different places, each time with the word 'green'.
+# object "presented in a number of different locations", each time with the word 'green'.
+# The first place is out of reach and the others within it, so that the places differ in
+# reachability as well as in position: Alg. 8 then keeps only what every example shares
+# (colour and id, Fig. 5.33-5.34) whatever places the draws give.
 name: naming green
 mode: observe
 constraints:
@@ -7,8 +10,12 @@ constraints:
   objects: [green]
   words: [green]
 caregiver:
+  - when: {stage_start: true}
+    do: {place: {object: green, at: random_unused, region: unreachable}}
+  - when: {stage_start: true}
+    do: {say: {words: green}}
   - when: {every: 1}
-    do: {move: {object: green, at: random_unused, region: any}}
+    do: {move: {object: green, at: random_unused, region: reachable}}
   - when: {every: 1}
     do: {say: {words: green}}
 end: {max_steps: 5}

@@ -24,7 +24,7 @@ class Decision:
     instance: Instance | None
     primitive: Action | None  # set for a never-tried action (initial learning, §5.1)
     excitation: Excitation | None
-    reason: str  # untried | excitation | bored | goal
+    reason: str  # untried | excitation | bored | chain | goal
 
     @property
     def schema_id(self) -> int | None:
@@ -37,6 +37,9 @@ class Resolution:
 
     steps: list[Instance]
     plan: Plan | None = None
+    #: the schema instance actually carried out (and learnt about): the selected one, or the
+    #: first schema of the chain that leads to its pre-conditions (§3.3, Alg. 1 distance > 1)
+    executed: Instance | None = None
 
     @property
     def ok(self) -> bool:
@@ -97,9 +100,21 @@ class Agent:
 
     def resolve(self, inst: Instance, world: WorldState, _depth: int = 0) -> Resolution:
         """Turn an instance into primitive steps; a target action is planned for with its
-        parent schema excluded (Fig. 3.12), recursively for nested targets."""
+        parent schema excluded (Fig. 3.12), recursively for nested targets.
+
+        A selected schema whose pre-conditions do not hold now (chain distance > 1, Alg. 1)
+        is never acted out of context: its excitation came from the chain that reaches it
+        ("making the entire series of actions required ... interesting", §3.3), so the
+        first schema of that chain is carried out instead (``Resolution.executed``); the
+        next decision re-evaluates from the state it produced (§3.3: "during the execution of
+        a chain the robot evaluates the success of the predictions").
+        """
+        if _depth == 0:
+            cond = world.conditions(self.memory.ontology)
+            if not set(inst.pre) <= cond:
+                return self._towards(inst, world)
         if isinstance(inst.action, Action):
-            return Resolution([inst])
+            return Resolution([inst], executed=inst)
         if _depth > self.max_depth:
             return Resolution([])
         plan = self.planner.plan(world, inst.action.target, exclude={inst.schema.id})
@@ -107,7 +122,7 @@ class Agent:
             # The target already holds (e.g. the hand is already there): still act, with the
             # simplest schema that achieves it from here.
             direct = self._direct(world, inst.action.target, exclude={inst.schema.id})
-            return Resolution([direct] if direct is not None else [], plan)
+            return Resolution([direct] if direct is not None else [], plan, inst)
         if not plan:
             return Resolution([], plan)
         steps: list[Instance] = []
@@ -120,7 +135,19 @@ class Agent:
                 steps.extend(r.steps)
             else:
                 steps.append(sub)
-        return Resolution(steps, plan)
+        return Resolution(steps, plan, inst)
+
+    def _towards(self, inst: Instance, world: WorldState) -> Resolution:
+        """The first step of a chain from ``world`` to ``inst``'s pre-conditions (§3.3)."""
+        plan = self.planner.plan(world, list(inst.pre), exclude={inst.schema.id})
+        if not plan or not plan.steps:
+            return Resolution([], plan)
+        first = plan.steps[0]
+        sub = self.memory.schemas[first.schema_id].instantiate(dict(first.binding))
+        r = self.resolve(sub, world, 1)
+        if not r.ok:
+            return Resolution([], plan)
+        return Resolution(r.steps, plan, sub)
 
     def _direct(
         self, world: WorldState, target: Sequence[Observation], exclude: Collection[int]

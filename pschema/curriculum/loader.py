@@ -63,7 +63,7 @@ __all__ = [
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 #: Keys of an ablation file that are directives, not deltas on the curriculum.
-_DIRECTIVES = ("collapse_stages", "caregiver_noise")
+_DIRECTIVES = ("collapse_stages", "caregiver_noise", "no_words")
 
 
 class CaregiverNoise(StrictModel):
@@ -78,6 +78,7 @@ class AblationDirectives(StrictModel):
 
     collapse_stages: bool = False  # Exp. 3 scenario 3: no stages, everything at once
     caregiver_noise: CaregiverNoise | None = None  # Exp. 9: noisy language
+    no_words: bool = False  # Exp. 8-11 control: the caregiver speaks, the robot hears nothing
 
 
 # --------------------------------------------------------------------------- public API
@@ -497,6 +498,13 @@ def _not_an_object(obj: str, objects: list[str]) -> str:
 def _apply_directives(cur: Curriculum, directives: AblationDirectives) -> Curriculum:
     if directives.caregiver_noise is not None:
         cur = _with_noise(cur, directives.caregiver_noise)
+    if directives.no_words:
+        # every stage hears no word: the caregiver's rules (and so its random draws) are kept,
+        # so the control differs from the base run only in what the robot hears
+        cur = cur.model_copy(update={"stages": [
+            s.model_copy(update={"constraints": s.constraints.model_copy(update={"words": []})})
+            for s in cur.stages
+        ]})
     if directives.collapse_stages:
         cur = cur.model_copy(update={"stages": [collapse(cur.stages)]})
     return Curriculum.model_validate(_canonical(cur))  # re-validated: frozen and consistent

@@ -264,7 +264,13 @@ class Runner:
         tried: list[Instance] = [decision.instance]
         res = self.agent.resolve(decision.instance, before)
         if res.ok:
-            return decision.instance, [s.action for s in res.steps]  # type: ignore[misc]
+            # a schema at chain distance > 1 is not acted out of context: the first schema of
+            # the chain to its pre-conditions is what runs (and is learnt about, §3.3)
+            executed = res.executed or decision.instance
+            if executed is not decision.instance:
+                decision.reason = "chain"
+                decision.instance = executed
+            return executed, [s.action for s in res.steps]  # type: ignore[misc]
         # The most excited target cannot be resolved: fall back on the next candidates.
         ex = decision.excitation
         for c in (ex.top(20) if ex is not None else []):
@@ -276,8 +282,8 @@ class Runner:
             tried.append(inst)
             res = self.agent.resolve(inst, before)
             if res.ok:
-                decision.instance = inst
-                return inst, [s.action for s in res.steps]  # type: ignore[misc]
+                decision.instance = res.executed or inst
+                return decision.instance, [s.action for s in res.steps]  # type: ignore[misc]
         for a in self.body.actions():
             if actions is None or a.name in actions:
                 return None, [a]
