@@ -29,6 +29,7 @@ from pschema.curriculum.models import (
     Probability,
     Rule,
     Stage,
+    Sense,
     StageConstraints,
     StrictModel,
     yaml_bool_message,
@@ -499,10 +500,12 @@ def _apply_directives(cur: Curriculum, directives: AblationDirectives) -> Curric
     if directives.caregiver_noise is not None:
         cur = _with_noise(cur, directives.caregiver_noise)
     if directives.no_words:
-        # every stage hears no word: the caregiver's rules (and so its random draws) are kept,
-        # so the control differs from the base run only in what the robot hears
+        # no stage has hearing: the caregiver's rules (and so its random draws) are kept, so
+        # the control differs from the base run only in what the robot hears
+        every = [x for x in Sense if x != Sense.audio]
         cur = cur.model_copy(update={"stages": [
-            s.model_copy(update={"constraints": s.constraints.model_copy(update={"words": []})})
+            s.model_copy(update={"constraints": s.constraints.model_copy(update={"senses": [
+                x for x in (s.constraints.senses or every) if x != Sense.audio]})})
             for s in cur.stages
         ]})
     if directives.collapse_stages:

@@ -245,16 +245,18 @@ def check_exp07_interference(run: Run) -> None:
 
 def check_exp08_verbs(run: Run) -> None:
     # §5.9.1: 'touch' is associated with the generalised touching schema, and hearing it again
-    # once the robot is doing other things directs it back to touching (peaks b and d)
+    # once the robot is bored (peaks b and d) makes that schema the most excited, a peak
     mem = run.memory
     (touch,) = touching_schemas(mem)
     assert word_ratio(mem, touch, "touch") == 1.0
-    stage = "learning the verb touch"
-    heard = steps_hearing(run, stage, {"touch"})
-    assert len(heard) >= 2
-    for step in heard[-2:]:
-        assert action_at(run, step - 1)["schema_kind"] != "touching" or step == heard[0]
-        assert action_at(run, step)["schema_id"] == touch.id
+    for stage in ("learning the verb touch", "the verb at a new place"):
+        (cue,) = [m for m in run.messages("/caregiver/event") if m["stage"] == stage
+                  and m["trigger"] == "excitation_below"]
+        exc = {m["step"]: m for m in run.messages("/agent/excitation")}
+        heard = exc[cue["step"] + 1]
+        assert heard["words"] == ["touch"], stage
+        assert heard["selected"]["schema_id"] == touch.id, stage
+        assert heard["selected"]["excitation"] > exc[cue["step"]]["selected"]["excitation"]
 
 
 def check_exp09_noisy_verbs(run: Run) -> None:
@@ -292,10 +294,14 @@ def check_exp10_nouns_adjectives(run: Run) -> None:
 
 
 def check_exp11_sentences(run: Run) -> None:
-    # §5.12.1: 'touch red' makes the robot touch the red object, 'touch green' the green one
-    for words, oid in (({"touch", "red"}, RED), ({"touch", "green"}, GREEN)):
-        (step,) = steps_hearing(run, "sentences", words)
-        assert touched_after(run, step) == {oid}, words
+    # §5.12.1 with grasping in the repertoire: 'touch red' makes the robot touch the red
+    # object, 'touch green' the green one, 'touch' either
+    for words, oids in (("touch red", {RED}), ("touch green", {GREEN}),
+                        ("touch", {RED, GREEN})):
+        acts = [m for m in run.messages("/agent/action") if m["stage"] == f"hearing '{words}'"]
+        assert acts[0]["schema_kind"] == "touching", words
+        touched = touched_after(run, acts[0]["step"])
+        assert len(touched) == 1 and touched <= oids, words
 
 
 def check_exp12_stacking(run: Run) -> None:
