@@ -2,8 +2,8 @@
 
 Runs ``adept_progression`` (Table 5.3), ``icub_stacking`` (Table 5.4) and the three Exp. 3
 scenarios (Tables 5.1, 5.2) with state perception, seed 0, on a process pool; then writes
-``results/table_5_{1,2,3,4}.md`` and the figure files ``fig_5_31.md``, ``fig_5_32.md``,
-``fig_5_38_41.md`` (+ PNGs) from :mod:`pschema.report.figures`. Every file is regenerated
+``results/table_5_{1,2,3,4}.md`` and every language figure (Fig. 5.30-5.41) from
+:mod:`pschema.report.language` (Exp. 8-11 over seeds, each with its no-words control). Every file is regenerated
 from the runs it names; nothing is copied from the thesis except the thesis columns.
 
 Usage: ``python -m pschema.report.tables [--out results] [--runs runs/tables]
@@ -225,37 +225,6 @@ def write_table_5_2(path: Path, res: list[ScenarioResult]) -> None:
     )
 
 
-def write_figures(out: Path) -> dict[str, bool]:
-    from pschema.report import figures as f
-
-    f31, f32, f38 = f.fig_5_31(), f.fig_5_32(), f.fig_5_38_41()
-    ok = f.orderings(f31, f32, f38)
-    q = load_thesis_results()["qualitative"]
-    f.plot_fig_5_31(f31, out / "fig_5_31.png")
-    f.plot_fig_5_32(f32, out / "fig_5_32.png")
-    rows = [[s, *(f"{c.get(w, 0.0):.3f}" for w in ("this", "is", s.split()[-1]))]
-            for s, c in f31.items()]
-    (out / "fig_5_31.md").write_text(
-        "# Fig. 5.31: word contributions to the selected schema\n\n"
-        f"Thesis: {q['fig_5_31']}.\n\n"
-        + _md(["sentence", "'this'", "'is'", "action word"], rows)
-        + f"\nOrdering holds: **{ok['fig_5_31']}**. Plot: `fig_5_31.png`.\n\n{f.SOURCE_NOTE}\n")
-    rows = [[str(p["actions_with_this"]), f"{p['this']:.3f}", f"{p['grasp']:.3f}"] for p in f32]
-    (out / "fig_5_32.md").write_text(
-        "# Fig. 5.32: contribution of 'this' and 'grasp' to the grasping schema\n\n"
-        f"Thesis: {q['fig_5_32']}.\n\n"
-        + _md(["actions 'this' heard with", "'this'", "'grasp'"], rows)
-        + f"\nOrdering holds: **{ok['fig_5_32']}**. Plot: `fig_5_32.png`.\n\n{f.SOURCE_NOTE}\n")
-    inst = ["touch red", "touch green", "grasp red", "grasp green"]
-    rows = [[f"'{u}'", *(f"{s[i]:.3f}" for i in inst)] for u, s in f38.items()]
-    claims = "\n".join(f"- Fig. {k[4:].replace('_', '.')}: {q[k]} - holds: **{ok[k]}**"
-                       for k in ("fig_5_38", "fig_5_39", "fig_5_40", "fig_5_41"))
-    (out / "fig_5_38_41.md").write_text(
-        "# Fig. 5.38-5.41: excitation of the touch/grasp instantiations per utterance\n\n"
-        + _md(["heard", *inst], rows) + f"\n{claims}\n\n{f.SOURCE_NOTE}\n")
-    return ok
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.tables", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -277,11 +246,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     res = scenario_results(outs, reachable_fields())
     write_table_5_1(a.out / "table_5_1.md", res)
     write_table_5_2(a.out / "table_5_2.md", res)
-    ok = {} if a.no_figures else write_figures(a.out)
+    ok: dict[str, Any] = {}
     summary = {"seconds": round(time.perf_counter() - t0, 1), "runs": str(runs),
                "scenarios": [r.__dict__ for r in res], "orderings": ok}
     (a.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     print(f"wrote {a.out} in {summary['seconds']} s (runs in {runs})", file=sys.stderr)
+    if not a.no_figures:
+        # every language figure (Fig. 5.30-5.41) from Exp. 8-11 runs over seeds 0-19
+        from pschema.report.language import write_language
+
+        write_language(a.out, range(20), executor=a.executor, jobs=a.jobs)
     return 0
 
 
