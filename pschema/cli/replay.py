@@ -108,7 +108,7 @@ def _schema_table(s: dict[str, Any]) -> Any:
     from rich import box
     from rich.table import Table
 
-    from pschema.log.memory import action_text, obs_text, post_lines
+    from pschema.log.memory import action_text, obs_text, post_lines, words_text
 
     title = f"#{s['id']} {s.get('kind', '')}"
     if s.get("parent") is not None:
@@ -121,6 +121,8 @@ def _schema_table(s: dict[str, Any]) -> Any:
         caption += " · conditions " + ", ".join(
             f"{k} {op} {v}" for k, (op, v) in s["conditions"].items()
         )
+    if words_text(s):
+        caption += " · " + words_text(s)
     t = Table(title=title, caption=caption, box=box.SQUARE, title_justify="left")
     t.add_column("Pre-conditions")
     t.add_column("Action")

@@ -66,6 +66,14 @@ def memory_at(log: LogData, step: int) -> dict[int, SchemaJson]:
     for ev in upto[start:]:
         if ev.kind == "snapshot":
             continue
+        if ev.kind == "association" and ev.schema_id in memory and "with" in ev.detail:
+            # a word heard with a schema (§3.2.4): its count as of this step
+            s = dict(memory[ev.schema_id])
+            assoc = [a for a in s.get("associations") or [] if a["obs"] != ev.detail["with"]]
+            s["associations"] = assoc + [{"obs": ev.detail["with"],
+                                          "count": int(ev.detail.get("count", 1))}]
+            memory[ev.schema_id] = s
+            continue
         if ev.schema_ is not None:
             sid = ev.schema_id if ev.schema_id is not None else int(ev.schema_["id"])
             memory[sid] = ev.schema_
@@ -76,6 +84,16 @@ def obs_text(obs: dict[str, Any]) -> str:
     """An observation JSON as the thesis writes it: ``visual(field=$x, id=3)``."""
     props = obs.get("props") or {}
     return f"{obs.get('type', '?')}(" + ", ".join(f"{k}={v}" for k, v in props.items()) + ")"
+
+
+def words_text(schema: SchemaJson) -> str:
+    """The words associated with a schema and how often: ``words: poke ×8, red ×2``."""
+    assoc = sorted(
+        ((str((a["obs"].get("props") or {}).get("word", obs_text(a["obs"]))), int(a["count"]))
+         for a in schema.get("associations") or []),
+        key=lambda wn: (-wn[1], wn[0]),
+    )
+    return "words: " + ", ".join(f"{w} ×{n}" for w, n in assoc) if assoc else ""
 
 
 def action_text(action: dict[str, Any]) -> str:

@@ -3,6 +3,7 @@ excitation contributions (Fig. 5.31). matplotlib with the Agg backend (headless)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TypeVar
 
@@ -72,6 +73,28 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
     return max(len(xs), len(ks))
 
 
+_CYCLE = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
+          "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
+
+
+def _word_colours(words: list[str], cycle: Sequence[str] = _CYCLE) -> list[str]:
+    """A colour per word: a colour word ('red', 'purple') is drawn in its own colour, the other
+    words in the cycle's colours, skipping those a colour word of the plot already names (so
+    'touch' is never drawn red next to 'red')."""
+    from matplotlib.colors import is_color_like
+
+    named = {w for w in words if w.isalpha() and is_color_like(w)}
+    rest = [c for c in cycle if c.removeprefix("tab:") not in named] or cycle
+    out, k = [], 0
+    for w in words:
+        if w in named:
+            out.append(w)
+        else:
+            out.append(rest[k % len(rest)])
+            k += 1
+    return out
+
+
 def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     """Fig. 5.31: the contribution of each heard word to the selected schema's excitation, one
     group of bars per step that had words (``steps``: only these). Returns the number of steps plotted."""
@@ -89,7 +112,7 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(9 if len(xs) > 12 else 6, 4))
     width = 0.8 / len(names)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = _word_colours([w.removeprefix("word(word=").removesuffix(")") for w in names])
     few = len(xs) <= 40
     pos = list(range(len(xs))) if few else xs  # few steps: one labelled group per step
     for i, w in enumerate(names):
@@ -97,9 +120,9 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
         ys = [per_step[s].get(w, 0.0) for s in xs]
         label = w.removeprefix("word(").removesuffix(")")
         if few:
-            ax.bar(xw, ys, width=width, label=label, color=colours[i % len(colours)])
+            ax.bar(xw, ys, width=width, label=label, color=colours[i])
         else:  # thousands of steps: lines draw in one collection, bars one patch each
-            ax.vlines(xw, 0, ys, label=label, color=colours[i % len(colours)], linewidth=1)
+            ax.vlines(xw, 0, ys, label=label, color=colours[i], linewidth=1)
     if few:
         ax.set_xticks(pos, [str(s) for s in xs])
     ax.set_xlabel("step")
