@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from pschema.log import read_log
 from pschema.log.memory import memory_at, words_text
 from pschema.log.plots import _word_colours
