@@ -37,8 +37,9 @@ stages:
       - when: {after_action: {kind: release}}
         do: {move: {object: red, at: random_unused, region: reachable}}
     end: {max_steps: 40}
-  # Fig. 5.31: with a new object, the three sentences are heard between steps, each just
-  # before the decision it should sway (object on the table; touching it; holding it), and the
+  # Fig. 5.31: with a new object, each sentence is heard just before the decision it should
+  # sway, as a reaction to the robot's state: the object put on the table ('this is touch'),
+  # the robot touching it ('this is grasp'), the robot holding it ('this is drop'). The
   # contribution of every word to the selected schema is logged (`pschema replay --plot words`)
   - name: hearing the sentences
     mode: play
@@ -51,8 +52,10 @@ stages:
         do: {place: {object: red, at: random_unused, region: reachable}}
       - when: {stage_start: true}
         do: {say: {words: this is touch}}
-      - when: {step: 2}
-        do: {say: {words: this is grasp}}
-      - when: {step: 3}
-        do: {say: {words: this is drop}}
-    end: {max_steps: 5}
+      - when: {robot_touches: red}
+        do: {say: {words: this is grasp, timing: between}}
+        times: 1
+      - when: {after_action: {schema: grasping}}
+        do: {say: {words: this is drop, timing: between}}
+        times: 1
+    end: {max_steps: 8}

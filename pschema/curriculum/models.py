@@ -402,6 +402,9 @@ class Say(StrictModel):
 
     words: Name
     noise: Noise | None = None
+    #: a reaction to the robot's act is heard with its outcome (``during``, how a word is
+    #: taught) unless ``between``: then it is heard before the next decision (how it steers)
+    timing: TimingField | None = None
 
     @property
     def tokens(self) -> list[str]:

@@ -302,8 +302,10 @@ def write_fig_5_31_32(out: Path, runs: dict[str, dict[int, RunData]]) -> dict[st
     (out / "fig_5_31.md").write_text(
         "# Fig. 5.31: each word's contribution to the selected schema (Exp. 9, iCub)\n\n"
         f"Thesis: {_thesis('fig_5_31')}.\n\n"
-        "Per seed and sentence: the contribution of the action word, 'this' and 'is' to the "
-        "schema selected on hearing it (before the division by executions and distance, as "
+        "Each sentence is said as a reaction to the robot: 'this is touch' when the object is "
+        "put down, 'this is grasp' when the robot touches it, 'this is drop' when it has "
+        "grasped it; each is heard by the next decision. Per seed and sentence: the "
+        "contribution of the action word, 'this' and 'is' to the schema selected on hearing it (before the division by executions and distance, as "
         "the thesis measures), the kind of act that followed, and the act at the same step "
         "of the no-words control.\n\n"
         + _md(["seed", *(f"'{s}'" for s in SENTENCES)], rows)
@@ -525,7 +527,10 @@ def write_language(
         runs = run_curricula(keys, seeds, Path(work) if work is not None else Path(tmp),
                              executor=executor, jobs=jobs)
         summary = {k: WRITERS[k](out, runs[k]) for k in keys}
-    (out / "language.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    path = out / "language.json"
+    if set(keys) != set(CURRICULA) and path.exists():  # regenerating some figures only
+        summary = {**json.loads(path.read_text()), **summary}
+    path.write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     return summary
 
 
@@ -537,6 +542,7 @@ if __name__ == "__main__":  # pragma: no cover - a convenience for one-off regen
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--executor", default="process")
     ap.add_argument("--jobs", type=int, default=None)
+    ap.add_argument("--only", nargs="*", default=list(CURRICULA), choices=list(CURRICULA))
     a = ap.parse_args()
-    print(json.dumps(write_language(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs),
-                     indent=2))
+    print(json.dumps(write_language(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs,
+                                    keys=a.only), indent=2))

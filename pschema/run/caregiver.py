@@ -176,6 +176,8 @@ class Caregiver:
             return True
         if kind in ("place", "move"):
             return str(getattr(spec.timing, "value", spec.timing)) != "during"
+        if kind == "say":
+            return str(getattr(spec.timing, "value", spec.timing)) == "between"
         return kind in ("request_goal", "other_agent")
 
     def between(self, info: StepInfo) -> list[Act]:
