@@ -482,6 +482,7 @@ def write_fig_5_38_41(out: Path, runs: dict[str, dict[int, RunData]]) -> dict[st
                 + ("" if c is None else f" (ctl {c.kind} {c.colour or '-'})"))
         rows.append([seed, *cells])
     n = len(base)
+    equal = sum(abs(m) < 1e-9 for m in margins["touch"])
     claims = "\n".join(
         f"- Fig. {fig} '{u}': {_thesis(key)}. Ours: the act {act} on **{counts[u]}/{n}** "
         f"seeds (without the words {ctl_counts[u]}/{n}); red - green touch excitation "
@@ -502,8 +503,10 @@ def write_fig_5_38_41(out: Path, runs: dict[str, dict[int, RunData]]) -> dict[st
         "schema's (at chain distance 2 unless the object is being touched: grasping needs a "
         "touch); then the act and the colour it was bound to, and the control's act.\n\n"
         + _md(["seed", *(f"'{u}'" for u in UTTERANCES)], rows)
-        + f"\n{claims}\n\n(For 'touch green' the margin is green - red.)\n")
-    return {"holds": counts, "control": ctl_counts, "seeds": n}
+        + f"\n{claims}\n\n(For 'touch green' the margin is green - red.) On 'touch' the two "
+        f"touch instantiations are exactly equal on **{equal}/{n}** seeds (unequal where a "
+        "block was put on a place the robot already knows).\n")
+    return {"holds": counts, "control": ctl_counts, "seeds": n, "touch_equal": equal}
 
 
 # ----------------------------------------------------------------------------- entry point
