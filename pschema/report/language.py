@@ -229,14 +229,20 @@ def _plot_fig_5_30(run: RunData, ctl: RunData, path: Path) -> None:
     acts = [(m["step"], m["schema_kind"] == "touching") for m in run.topic("/agent/action")
             if m["stage"] in stages]
     bx.step([s for s, _ in acts], [int(t) for _, t in acts], where="mid")
-    says = [m for m in run.topic("/caregiver/event") if m["stage"] in stages
-            and m["response"] in ("say", "place")]
-    labels = iter("abcd")
-    for m in says:
-        lab = next(labels, "")
-        x = m["step"] + (1 if m["response"] == "say" else 0)
-        ax.axvline(x, color="grey", lw=0.6)
-        ax.annotate(f"({lab})", (x, ax.get_ylim()[1] * 0.9), fontsize=8)
+    marks = []  # (a) 'touch' at the first touch, (b)/(d) on boredom, (c) the new place
+    for m in run.topic("/caregiver/event"):
+        if m["stage"] not in stages:
+            continue
+        if m["response"] == "say" and m["trigger"] == "robot_touches":
+            marks.append(("a", m["step"]))  # heard with the touch's outcome
+        elif m["response"] == "say" and m["trigger"] == "excitation_below":
+            marks.append(("b" if m["stage"] == "learning the verb touch" else "d", m["step"] + 1))
+        elif m["response"] == "place" and m["stage"] == "the verb at a new place":
+            marks.append(("c", m["step"] + 1))
+    top = ax.get_ylim()[1]
+    for lab, x in marks:
+        ax.axvline(x, color="grey", lw=0.6, ls="--" if lab == "c" else "-")
+        ax.annotate(f"({lab})", (x + 0.3, top * 0.92), fontsize=8)
     ax.set_ylabel("top excitation")
     ax.legend(fontsize=8)
     bx.set_ylabel("touching")
