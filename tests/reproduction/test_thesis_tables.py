@@ -67,12 +67,9 @@ def test_make_tables_writes_every_results_file(runs, scenarios, tmp_path: Path):
     tables.write_progression(tmp_path / "table_5_3.md", "table_5_3", runs["table_5_3"], "")
     tables.write_table_5_1(tmp_path / "table_5_1.md", scenarios)
     tables.write_table_5_2(tmp_path / "table_5_2.md", scenarios)
-    ok = tables.write_figures(tmp_path)
     assert "| learning to point | 135 | 135 |" in (tmp_path / "table_5_3.md").read_text()
     assert "19244" in (tmp_path / "table_5_1.md").read_text()
-    for f in ("fig_5_31.md", "fig_5_32.md", "fig_5_38_41.md", "fig_5_31.png", "fig_5_32.png"):
-        assert (tmp_path / f).stat().st_size > 0
-    assert ok == dict.fromkeys(ok, True) and len(ok) == 6
+    # the language figures come from runs: pschema.report.language, tested in tests/language
 
 
 def test_fig_5_31_5_32_5_38_41_orderings_hold():
