@@ -1,5 +1,6 @@
 # Exp. 8 (§5.9) on the iCub: the word 'touch' is said while the robot touches an object at a
-# new place; later, when the robot has turned to other schemas, 'touch' again.
+# new place (its first two touches), so that it is associated with the generalised touching
+# schema; Exp. 11 then uses it in sentences.
 name: learning the verb touch
 mode: play
 constraints:
