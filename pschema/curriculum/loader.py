@@ -29,6 +29,7 @@ from pschema.curriculum.models import (
     ObservationSpec,
     Probability,
     Rule,
+    Sense,
     Stage,
     StageConstraints,
     StrictModel,
@@ -65,7 +66,7 @@ __all__ = [
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 #: Keys of an ablation file that are directives, not deltas on the curriculum.
-_DIRECTIVES = ("collapse_stages", "caregiver_noise")
+_DIRECTIVES = ("collapse_stages", "caregiver_noise", "no_words")
 
 
 class CaregiverNoise(StrictModel):
@@ -80,6 +81,7 @@ class AblationDirectives(StrictModel):
 
     collapse_stages: bool = False  # Exp. 3 scenario 3: no stages, everything at once
     caregiver_noise: CaregiverNoise | None = None  # Exp. 9: noisy language
+    no_words: bool = False  # Exp. 8-11 control: the caregiver speaks, the robot hears nothing
 
 
 # --------------------------------------------------------------------------- public API
@@ -534,6 +536,15 @@ def _not_an_object(obj: str, objects: list[str]) -> str:
 def _apply_directives(cur: Curriculum, directives: AblationDirectives) -> Curriculum:
     if directives.caregiver_noise is not None:
         cur = _with_noise(cur, directives.caregiver_noise)
+    if directives.no_words:
+        # no stage has hearing: the caregiver's rules (and so its random draws) are kept, so
+        # the control differs from the base run only in what the robot hears
+        every = [x for x in Sense if x != Sense.audio]
+        cur = cur.model_copy(update={"stages": [
+            s.model_copy(update={"constraints": s.constraints.model_copy(update={"senses": [
+                x for x in (s.constraints.senses or every) if x != Sense.audio]})})
+            for s in cur.stages
+        ]})
     if directives.collapse_stages:
         cur = cur.model_copy(update={"stages": [collapse(cur.stages)]})
     return Curriculum.model_validate(_canonical(cur))  # re-validated: frozen and consistent

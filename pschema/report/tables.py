@@ -448,6 +448,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     sweeps = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs, runs_dir=a.runs,
                      progress=lambda line: print(line, file=sys.stderr))
     write_all(sweeps, a.out)
+    # every language figure (Fig. 5.30-5.41) from Exp. 8-11 runs over the same seeds, each
+    # against its no_words control
+    from pschema.report.language import write_language
+
+    write_language(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 

@@ -48,17 +48,12 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str, int], Run]:
 #: a known miss per curriculum is allowed (the bar of the reproduction work is 18 of 20 seeds);
 #: every seed's outcome is reported by ``make tables`` in results/experiments.md
 MIN_PASSING = {len(SEEDS): len(SEEDS) - 1, 2: 2}
-#: being reworked with the language experiments (Exp. 11 with the whole repertoire, issue 11)
-REWORK = {"exp11_sentences"}
 
 
 def _params() -> list[Any]:
     out = []
     for n in NAMES:
         marks = [pytest.mark.reproduction] if n in SLOW else []
-        if n in REWORK:
-            marks.append(pytest.mark.xfail(reason="Exp. 11 is being reworked (issue 11)",
-                                           strict=False))
         out.append(pytest.param(n, marks=marks, id=n))
     return out
 
