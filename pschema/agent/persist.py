@@ -1,15 +1,23 @@
-"""Saving and loading the whole schema memory as versioned JSON (DESIGN.md §4 Persistence).
+"""Saving and loading the whole schema memory as versioned JSON (docs/ARCHITECTURE.md,
+Persistence).
 
 Everything the mechanism depends on round-trips exactly: schemas with their outcome counts and
 associations, attention counts, observation associations (incl. generalised ones), the Υ/Ω
 counters of eq. 3.1–3.2, the step counter, the recorded useful chains and the ontology.
+
+A file is validated in full before anything is rebuilt (:class:`MemoryFile`, pydantic): a
+missing or mistyped field, or a ``parent`` naming no schema, is one error line with the JSON
+path (``memory.json: schemas[3].post: missing``).
 """
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictFloat, StrictInt, StrictStr
+from pydantic import ValidationError as _ValidationError
 
 from pschema.agent.associate import ObservationAssociations
 from pschema.agent.memory import MemoryConfig, SchemaMemory
@@ -21,10 +29,161 @@ FORMAT = "pschema.memory"
 VERSION = 1
 
 
-def memory_to_json(memory: SchemaMemory) -> dict[str, Any]:
+Scalar = StrictBool | StrictInt | StrictFloat | StrictStr
+Count = Annotated[StrictInt, Field(ge=0)]
+
+
+class _Model(BaseModel):
+    # extra keys are ignored: a newer pschema may add fields within the same version
+    model_config = ConfigDict(extra="ignore")
+
+
+class ObsJson(_Model):
+    type: StrictStr
+    props: dict[str, Scalar] = Field(default_factory=dict)
+
+
+class CountedObs(_Model):
+    obs: ObsJson
+    count: Count
+
+
+class PrimitiveJson(_Model):
+    name: StrictStr
+    params: dict[str, Scalar] = Field(default_factory=dict)
+
+
+class TargetJson(_Model):
+    target: list[ObsJson]
+
+
+class BindingCount(_Model):
+    binding: dict[str, Scalar]
+    count: Count
+
+
+class SchemaJson(_Model):
+    id: Count
+    kind: StrictStr = "specific"
+    parent: Count | None = None
+    created_step: Count = 0
+    pre: list[ObsJson]
+    action: TargetJson | PrimitiveJson
+    post: list[list[CountedObs]]
+    trials: Count = 0
+    executions: Count = 0
+    successes: Count = 0
+    associations: list[CountedObs] = Field(default_factory=list)
+    conditions: dict[str, tuple[StrictStr, Scalar]] = Field(default_factory=dict)
+    repeats: Count = 0
+    instance_repeats: list[BindingCount] = Field(default_factory=list)
+
+
+class MemoryFile(_Model):
+    """The shape of ``memory.json`` (format ``pschema.memory``, version 1)."""
+
+    format: Literal["pschema.memory"]
+    version: StrictInt
+    robot: StrictStr | None = None  # the scene that learnt it (absent in older files)
+    ontology: dict[str, Any]
+    config: dict[str, Any] = Field(default_factory=dict)
+    step: Count
+    upsilon: Count
+    omega: Count
+    schemas: list[SchemaJson]
+    attention: list[CountedObs] = Field(default_factory=list)
+    schema_assoc_totals: list[CountedObs] = Field(default_factory=list)
+    obs_assoc: dict[str, Any] = Field(default_factory=dict)
+    useful_chains: list[list[Count]] = Field(default_factory=list)
+
+
+def _json_path(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("TargetJson", "PrimitiveJson") or "[" in str(part):
+            continue  # pydantic's union branch names are not part of the data
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "(top level)"
+
+
+def _message(err: Any) -> str:
+    kind = err["type"]
+    if kind == "missing":
+        return "missing"
+    if kind == "literal_error":
+        return f"expected {err.get('ctx', {}).get('expected', 'another value')}"
+    msg = str(err["msg"])
+    given = err.get("input")
+    if kind.endswith("_type") and not isinstance(given, dict | list):
+        msg += f", not {json.dumps(given)[:40]}"
+    return msg[0].lower() + msg[1:]
+
+
+def validate_memory_json(data: Any, source: str) -> MemoryFile:
+    """Check the whole file's shape and its internal references; MemoryFileError if wrong."""
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise MemoryFileError(f"{source}: not a pschema memory file (no format: {FORMAT!r})")
+    version = data.get("version")
+    if not isinstance(version, int) or isinstance(version, bool):
+        raise MemoryFileError(f"{source}: version: missing or not an integer")
+    if version > VERSION:
+        raise MemoryFileError(
+            f"{source}: memory format version {version} is newer than this pschema "
+            f"understands ({VERSION}); upgrade pschema"
+        )
+    try:
+        doc = MemoryFile.model_validate(data)
+    except _ValidationError as exc:
+        errors = exc.errors()
+        # a union (the action) reports one error per branch: show the one of the branch
+        # the data was meant for
+        first = errors[0]
+        if "action" in first["loc"]:
+            act = _at(data, first["loc"][: first["loc"].index("action") + 1])
+            branch = "TargetJson" if isinstance(act, dict) and "target" in act else "PrimitiveJson"
+            first = next((e for e in errors if branch in e["loc"]), first)
+        more = len(errors) - 1
+        tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
+        raise MemoryFileError(
+            f"{source}: {_json_path(tuple(first['loc']))}: {_message(first)}{tail}"
+        ) from None
+    ids = set()
+    for i, sc in enumerate(doc.schemas):
+        if sc.id != i:
+            raise MemoryFileError(f"{source}: schemas[{i}].id: is {sc.id}, expected {i}")
+        ids.add(i)
+    for i, sc in enumerate(doc.schemas):
+        if sc.parent is not None and (sc.parent not in ids or sc.parent == i):
+            raise MemoryFileError(
+                f"{source}: schemas[{i}].parent: no schema {sc.parent} to derive from "
+                f"(the file has schemas 0..{len(ids) - 1})"
+            )
+    for ci, chain in enumerate(doc.useful_chains):
+        for k, sid in enumerate(chain):
+            if sid not in ids:
+                raise MemoryFileError(
+                    f"{source}: useful_chains[{ci}][{k}]: no schema {sid}")
+    return doc
+
+
+def _at(data: Any, loc: tuple[Any, ...]) -> Any:
+    for part in loc:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
+
+
+def memory_to_json(memory: SchemaMemory, robot: str | None = None) -> dict[str, Any]:
+    head: dict[str, Any] = {"format": FORMAT, "version": VERSION}
+    if robot is not None:
+        head["robot"] = robot
     return {
-        "format": FORMAT,
-        "version": VERSION,
+        **head,
         "ontology": memory.ontology.to_json(),
         "config": memory.config.to_json(),
         "step": memory.step,
@@ -45,16 +204,7 @@ def memory_to_json(memory: SchemaMemory) -> dict[str, Any]:
 
 def memory_from_json(data: Any, source: str = "<memory>") -> SchemaMemory:
     """Rebuild a memory; malformed or newer-version data raises MemoryFileError."""
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise MemoryFileError(f"{source}: not a pschema memory file (no format: {FORMAT!r})")
-    version = data.get("version")
-    if not isinstance(version, int):
-        raise MemoryFileError(f"{source}: missing or invalid 'version'")
-    if version > VERSION:
-        raise MemoryFileError(
-            f"{source}: memory format version {version} is newer than this pschema "
-            f"understands ({VERSION}); upgrade pschema"
-        )
+    validate_memory_json(data, source)
     try:
         onto = Ontology.from_json(data["ontology"])
         cfg = MemoryConfig(**data.get("config", {}))
@@ -82,21 +232,31 @@ def memory_from_json(data: Any, source: str = "<memory>") -> SchemaMemory:
     return m
 
 
-def save_memory(memory: SchemaMemory, path: Path) -> None:
+def save_memory(memory: SchemaMemory, path: Path, robot: str | None = None) -> None:
+    """Write atomically (a temporary file renamed): an interrupt never leaves half a file."""
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(memory_to_json(memory), indent=1, sort_keys=False) + "\n")
+    tmp.write_text(json.dumps(memory_to_json(memory, robot), indent=1, sort_keys=False) + "\n")
     tmp.replace(path)
 
 
 def load_memory(path: Path) -> SchemaMemory:
+    return load_memory_file(path)[0]
+
+
+def load_memory_file(path: Path) -> tuple[SchemaMemory, str | None]:
+    """The memory in ``path`` and the robot (scene) that learnt it, when the file says."""
     try:
-        text = Path(path).read_text()
+        text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise MemoryFileError(f"{path}: cannot read memory file ({exc.strerror})") from None
+        reason = "is a directory" if Path(path).is_dir() else exc.strerror
+        raise MemoryFileError(f"{path}: cannot read memory file ({reason})") from None
+    except UnicodeDecodeError:
+        raise MemoryFileError(f"{path}: not a pschema memory file (not UTF-8 text)") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise MemoryFileError(
             f"{path}:{exc.lineno}:{exc.colno}: invalid JSON ({exc.msg})"
         ) from None
-    return memory_from_json(data, str(path))
+    memory = memory_from_json(data, str(path))
+    return memory, data.get("robot")

@@ -55,6 +55,9 @@ def register(app: typer.Typer) -> None:
             raise UsageError(f"--jobs must be at least 1, not {jobs}")
         curricula = [p for p in inputs if p.suffix in (".yaml", ".yml") and not p.is_dir()]
         if curricula:
+            from pschema.run.rundir import check_out_root
+
+            check_out_root(out)
             if len(inputs) != 1:
                 raise UsageError("give one curriculum file, or only run directories / logs "
                                  f"(got {len(curricula)} YAML file(s) among {len(inputs)} "

@@ -266,12 +266,22 @@ def replay(
         raise UsageError("--plot needs -o FILE.png")
     if output is not None and plot is None:
         raise UsageError("-o is only used with --plot")
+    if output is not None:
+        check_plot_path(output)
+    if at is not None and at < 0:
+        raise UsageError(f"--at {at}: a step is 0 or more (0: before the first step)")
     rng = None
     if from_ is not None or to is not None:
         rng = StepRange(
             Bound.parse(from_, "--from") if from_ is not None else None,
             Bound.parse(to, "--to") if to is not None else None,
         )
+        for b, opt in ((rng.lo, "--from"), (rng.hi, "--to")):
+            if b is not None and b.value < 0:
+                raise UsageError(f"{opt} {from_ if opt == '--from' else to}: must be 0 or more")
+        lo, hi = rng.lo, rng.hi
+        if lo is not None and hi is not None and lo.seconds == hi.seconds and lo.value > hi.value:
+            raise UsageError(f"--from {from_} is after --to {to}: give --from <= --to")
 
     wanted: tuple[str, ...] | None = None
     if at is not None:
@@ -321,6 +331,23 @@ def replay(
             f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
             f"{log.recovered} messages; the rest is lost"
         )
+
+
+PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def check_plot_path(output: Path) -> None:
+    """A plot file name matplotlib can write, in a folder that exists."""
+    if output.suffix.lower() not in PLOT_SUFFIXES:
+        raise UsageError(
+            f"-o {output}: a plot is written as {', '.join(PLOT_SUFFIXES)}, not "
+            f"{output.suffix or 'a name without suffix'!r}; e.g. -o {output.with_suffix('.png')}"
+        )
+    if output.is_dir():
+        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
+    parent = output.parent
+    if not parent.is_dir():
+        raise UsageError(f"-o {output}: folder {parent} does not exist; create it first")
 
 
 def register(app: typer.Typer) -> None:

@@ -37,8 +37,12 @@ def register(app: typer.Typer) -> None:
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare
 
+        from pschema.run.rundir import check_out_root
+
         if perception is not None and perception not in ("rendered", "state"):
             raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
+        if not print_config:
+            check_out_root(out)
         job = prepare(file, ablations=ablate, overrides=set_, seed=seed, perception=perception,
                       from_memory=from_memory, record_images=record_images)
         if print_config:

@@ -31,7 +31,8 @@ def validate(
         bool, typer.Option("--print", help="Print the fully resolved curriculum YAML on stdout.")
     ] = False,
 ) -> None:
-    """Validate a curriculum: includes, ablations and overrides applied, references checked.
+    """Validate a curriculum: includes, ablations and overrides applied, references checked,
+    and everything checked against the scene (parameters, colours, locations, actions).
 
     Prints ``ok: <id> (N stages, hash <8 hex>)``; an invalid file gives one
     ``Error: file:line:col: path: message`` line on stderr and exit code 2.
@@ -47,8 +48,11 @@ def validate(
         resolved_yaml,
     )
 
+    from pschema.run.scenecheck import scene_problems
+
     cur = load_curriculum(
-        file, ablations=ablate or (), overrides=set_ or (), known_scenes=discover_scenes()
+        file, ablations=ablate or (), overrides=set_ or (), known_scenes=discover_scenes(),
+        checks=scene_problems,
     )
     if print_:
         typer.echo(resolved_yaml(cur), nl=False)

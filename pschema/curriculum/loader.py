@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +90,7 @@ def load_curriculum(
     overrides: Sequence[str] = (),
     known_scenes: Collection[str] | None = None,
     ablation_dir: Path | None = None,
+    checks: Callable[[Curriculum], Iterable[tuple[Path_, str]]] | None = None,
 ) -> Curriculum:
     """Load, compose and validate a curriculum file.
 
@@ -100,6 +101,8 @@ def load_curriculum(
         known_scenes: scene names to accept for ``robot.scene``; ``None`` skips the check.
         ablation_dir: where ablation names are looked up (default: ``<curriculum dir>/ablations``,
             its parent's ``ablations``, then the repository's ``curricula/ablations``).
+        checks: more checks of the validated curriculum (e.g. against its scene), yielding
+            ``(dotted path, message)``; the first becomes the error, located in the file.
 
     Raises:
         CurriculumError: with a ``file:line:col: dotted.path: message`` line.
@@ -115,6 +118,10 @@ def load_curriculum(
         _apply_override(root, text)
     cur = _validate(root)
     _check_references(cur, root, known_scenes)
+    if checks is not None:
+        for path, message in checks(cur):
+            _, src, found = locate(root, path)
+            raise fail(src, found if len(found) >= len(path) else path, message)
     return _apply_directives(cur, directives)
 
 

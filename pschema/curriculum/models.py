@@ -516,7 +516,7 @@ class Curriculum(StrictModel):
 
     id: Annotated[str, Field(pattern=r"^[a-z0-9_]+$")]
     description: str = ""
-    seed: int = 0
+    seed: Annotated[int, Field(ge=0)] = 0
     robot: Robot
     agent: Agent = Field(default_factory=Agent)
     thesis: ThesisRef | None = None

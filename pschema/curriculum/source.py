@@ -137,9 +137,19 @@ def read_yaml(path: Path, *, cited_at: Src | None = None, cited_path: Path_ = ()
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         reason = exc.strerror or str(exc)
+        if path.is_dir():
+            reason = "is a directory, not a YAML file"
         if cited_at is not None:
             raise fail(cited_at, cited_path, f"cannot read {name}: {reason}") from None
         raise CurriculumError(f"{name}: cannot read: {reason}") from None
+    except UnicodeDecodeError as exc:
+        raw = path.read_bytes()[: exc.start]
+        line = raw.count(b"\n") + 1
+        col = exc.start - (raw.rfind(b"\n") + 1) + 1
+        raise CurriculumError(
+            f"{Src(name, line, col)}: not UTF-8 (byte 0x{exc.object[exc.start]:02x}); "
+            "save the file as UTF-8"
+        ) from None
     node = parse_yaml(text, name)
     if node is None:
         raise CurriculumError(f"{Src(name, 1, 1)}: (top level): the file is empty")

@@ -17,10 +17,10 @@ from typing import Any
 
 from pschema import __version__
 from pschema.agent.memory import SchemaMemory
-from pschema.agent.persist import load_memory, save_memory
+from pschema.agent.persist import load_memory, load_memory_file, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
-from pschema.errors import PschemaError
+from pschema.errors import MemoryFileError, PschemaError, UsageError
 from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
 
 
@@ -69,14 +69,50 @@ def prepare(
     from_memory: Path | None = None,
     record_images: bool = False,
 ) -> Job:
-    """Load and check everything; raise a UsageError (exit 2) before anything runs."""
+    """Load and check everything; raise a UsageError (exit 2) before anything runs.
+
+    The curriculum is checked against its scene too (parameters, colours, locations,
+    generalisable actions: :mod:`pschema.run.scenecheck`). A ``seed`` given here replaces the
+    curriculum's, so ``config.resolved.yaml``, ``--print-config`` and the config hash (and
+    with it the run directory's name) all carry the seed that runs.
+    """
+    from pschema.run.scenecheck import scene_problems
+
+    if seed is not None and seed < 0:
+        raise UsageError(f"--seed must be 0 or more, not {seed}")
+    if perception is not None and perception not in ("rendered", "state"):
+        raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
     cur = load_curriculum(
-        Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes()
+        Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes(),
+        checks=scene_problems,
     )
+    if seed is not None and seed != cur.seed:
+        cur = cur.model_copy(update={"seed": seed})
     if from_memory is not None:
-        load_memory(Path(from_memory))  # readable and valid, or a clear error now
+        check_memory_for(Path(from_memory), cur)
     p = perception or str(getattr(cur.robot.perception, "value", cur.robot.perception))
-    return Job(cur, str(path), cur.seed if seed is None else seed, p, from_memory, record_images)
+    return Job(cur, str(path), cur.seed, p, from_memory, record_images)
+
+
+def check_memory_for(path: Path, cur: Curriculum) -> None:
+    """A memory learnt by another robot (another ontology) cannot go on learning here."""
+    from pschema.run.scenecheck import scene_of_ontology, scene_ontology
+
+    memory, robot = load_memory_file(path)
+    scene = cur.robot.scene
+    if robot is not None and robot != scene:
+        raise MemoryFileError(
+            f"{path}: a memory of the {robot} robot cannot be used with {cur.id!r}, whose "
+            f"robot is {scene}"
+        )
+    mine = scene_ontology(scene, dict(cur.robot.params))
+    theirs = memory.ontology.to_json()
+    if mine is not None and theirs != mine:
+        other = scene_of_ontology(theirs) or "another"
+        raise MemoryFileError(
+            f"{path}: a memory of the {other} robot's ontology cannot be used with "
+            f"{cur.id!r}, whose robot is {scene}"
+        )
 
 
 def prepare_yaml(config_yaml: str, **kw: Any) -> Job:
@@ -149,7 +185,7 @@ def execute(
         seconds = time.perf_counter() - t0
         rows = [r.model_dump() for r in runner.state.rows]
         try:
-            save_memory(runner.memory, run_dir / "memory.json")
+            save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene)
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
                 "observations": getattr(runner, "observations", []),

@@ -42,6 +42,23 @@ def utc_stamp() -> str:
     return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
 
 
+def check_out_root(root: Path, option: str = "--out") -> None:
+    """The root of run/sweep directories: a folder, or a new one in a folder that exists
+    (a typo in a path should not silently create a tree of folders)."""
+    from pschema.errors import UsageError
+
+    root = Path(root)
+    if root.exists() and not root.is_dir():
+        raise UsageError(f"{option} {root}: is a file, not a folder")
+    if not root.exists() and not root.absolute().parent.is_dir():
+        raise UsageError(
+            f"{option} {root}: folder {root.absolute().parent} does not exist; create it "
+            "first (only the last folder of the path is created)"
+        )
+    if root.exists() and not os.access(root, os.W_OK):
+        raise UsageError(f"{option} {root}: folder is not writable")
+
+
 def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
     """Create a new, never-used run directory (exclusive mkdir)."""
     return make_unique_dir(root / curriculum_id, f"{utc_stamp()}-{config_hash[:8]}")

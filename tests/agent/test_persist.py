@@ -75,7 +75,7 @@ def test_newer_memory_version_is_refused_with_upgrade_hint(tmp_path: Path):
 def test_malformed_memory_content_is_a_clear_error():
     data = memory_to_json(_developed())
     del data["schemas"][0]["pre"]
-    with pytest.raises(MemoryFileError, match="malformed memory"):
+    with pytest.raises(MemoryFileError, match=r"^x.json: schemas\[0\].pre: missing$"):
         memory_from_json(data, "x.json")
     with pytest.raises(MemoryFileError, match="not a pschema memory"):
         memory_from_json([1, 2], "y.json")

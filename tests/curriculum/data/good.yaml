@@ -23,12 +23,12 @@ stages:
       - when: {stage_start: true}
         do: {place: {object: blue, at: random_unused, region: reachable}}
       - when: {after_action: {schema: touching, new_schema: true}}
-        do: {move: {object: blue, at: {weighted: {left: 2, right: 1}}, region: reachable}}
+        do: {move: {object: blue, at: {weighted: {near-1: 2, near-2: 1}}, region: reachable}}
         times: 2
       - when: {every: 10}
         do: {say: {words: "this is touch"}}
     end:
       saturation: {no_new_schema_for: 10}
-      condition: {generalised_schema: {action: "reach", count: 1}}
+      condition: {generalised_schema: {action: "target", count: 1}}
       max_steps: 60
     thesis_row: {schemas: 52, generalised: 1, actions: 57}

@@ -1,0 +1,198 @@
+"""Checks of a curriculum against the scene it names, before anything runs.
+
+The curriculum loader checks a file's shape and its internal references; what only the scene
+knows (its parameters, the colours of its blocks, its placement locations, the actions that
+can be generalised) is checked here by building the scene once with ``state`` perception (no
+rendering) and asking it. :func:`scene_problems` yields ``(path, message)`` pairs that the
+loader turns into ``file:line:col: path: message`` errors (docs/CURRICULUM.md).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+from pschema.curriculum.models import RANDOM, RANDOM_UNUSED, Curriculum, Weighted
+from pschema.errors import PschemaError, suggest
+
+Problem = tuple[tuple[str | int, ...], str]
+
+
+@dataclass(frozen=True)
+class SceneFacts:
+    """What a built scene offers: object colours, locations, actions."""
+
+    objects: tuple[str, ...]
+    locations: tuple[str, ...]  # every placement location, reachable then unreachable
+    actions: tuple[str, ...]  # primitive action names
+    generalisable: tuple[str, ...]  # action names a generalised schema can have
+    ontology: str  # the scene's ontology as JSON (what a memory learnt there carries)
+
+
+@lru_cache(maxsize=16)
+def _facts(scene: str, params_json: str) -> SceneFacts | str:
+    """Build the scene (state perception) once per parameter set; a string is the reason
+    it cannot be built."""
+    from pschema.body.registry import make_embodiment
+
+    try:
+        body = make_embodiment(scene, json.loads(params_json), "state", 0)
+    except PschemaError as exc:
+        return str(exc)
+    except (RuntimeError, ValueError) as exc:
+        return f"{type(exc).__name__}: {exc}"
+    try:
+        actions = body.actions()
+        names = tuple(dict.fromkeys(a.name for a in actions))
+        # §3.6 Alg. 3: an action with parameters generalises into a target action
+        gen = tuple(dict.fromkeys(
+            "target" if a.has_params else a.name for a in actions))
+        locs = tuple(loc.name for loc in body.locations("any"))
+        objects = tuple(body.object_names())
+        ontology = json.dumps(body.ontology.to_json(), sort_keys=True)
+    finally:
+        close = getattr(body, "close", None)
+        if callable(close):
+            close()
+    return SceneFacts(objects, locs, names, gen, ontology)
+
+
+def facts(scene: str, params: dict[str, Any]) -> SceneFacts | str:
+    return _facts(scene, json.dumps(params, sort_keys=True, default=str))
+
+
+def scene_ontology(scene: str, params: dict[str, Any]) -> dict[str, Any] | None:
+    """The ontology a memory learnt in ``scene`` has (None if the scene cannot be built)."""
+    f = facts(scene, params)
+    return None if isinstance(f, str) else dict(json.loads(f.ontology))
+
+
+def scene_of_ontology(ontology: dict[str, Any]) -> str | None:
+    """Which scene (with default parameters) has this ontology."""
+    from pschema.body.registry import SCENES
+
+    for name in sorted(SCENES):
+        if scene_ontology(name, {}) == ontology:
+            return name
+    return None
+
+
+def _param_problems(scene: str, params: dict[str, Any]) -> Iterator[Problem]:
+    from pschema.body.params import resolve
+    from pschema.body.registry import SCENES
+
+    if scene not in SCENES:
+        return
+    defaults = SCENES[scene][1]
+    for key, value in params.items():
+        try:
+            resolve(scene, defaults, {key: value})
+        except PschemaError as exc:
+            yield ("robot", "params", key), str(exc)
+    colours = params.get("objects")
+    if isinstance(colours, list):
+        from pschema.body.scene import BLOCK_COLOURS
+
+        for i, c in enumerate(colours):
+            if c not in BLOCK_COLOURS:
+                yield (("robot", "params", "objects", i),
+                       f"no {c!r} block in the scenes{suggest(str(c), BLOCK_COLOURS)} "
+                       "(see docs/BODY.md, Colours)")
+
+
+def scene_problems(cur: Curriculum) -> Iterator[Problem]:
+    """Everything in ``cur`` the scene refuses, in file order as far as possible."""
+    robot = cur.robot
+    params = dict(robot.params)
+    bad = list(_param_problems(robot.scene, params))
+    if bad:
+        yield from bad
+        return
+    got = facts(robot.scene, params)
+    if isinstance(got, str):
+        # point at the parameter that makes the scene impossible when one alone does
+        culprits = [k for k in params if isinstance(facts(robot.scene, {k: params[k]}), str)]
+        where = ("robot", "params", culprits[0]) if len(culprits) == 1 else ("robot", "params")
+        yield where, (
+            f"the {robot.scene} scene cannot be built with these parameters: {got}; "
+            "change robot.params (the defaults are in docs/BODY.md)")
+        return
+    yield from _stage_problems(cur, got)
+
+
+def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
+    robot = cur.robot
+    for i, obj in enumerate(robot.objects):
+        if obj not in facts.objects:
+            yield ("robot", "objects", i), (
+                f"object {obj!r} is not in the {robot.scene} scene (its blocks: "
+                f"{', '.join(facts.objects)}); add it to robot.params.objects "
+                "(see docs/BODY.md, Colours)")
+    for si, stage in enumerate(cur.stages):
+        sp: tuple[str | int, ...] = ("stages", si)
+        allowed = stage.constraints.actions
+        for ai, name in enumerate(allowed or ()):
+            if name not in facts.actions:
+                yield (*sp, "constraints", "actions", ai), (
+                    f"unknown action {name!r} for the {robot.scene} scene"
+                    f"{suggest(name, facts.actions)}")
+        for ri, rule in enumerate(stage.caregiver):
+            rp = (*sp, "caregiver", ri)
+            kind = rule.when.after_action.kind if rule.when.after_action else None
+            if kind is not None and kind not in facts.actions:
+                yield (*rp, "when", "after_action", "kind"), (
+                    f"unknown action {kind!r} for the {robot.scene} scene"
+                    f"{suggest(kind, facts.actions)}")
+            for key in ("place", "move", "interfere", "fetch"):
+                spec = getattr(rule.do, key)
+                if spec is None:
+                    continue
+                field = "to" if key == "fetch" else "at"
+                yield from _location_problems(
+                    getattr(spec, field), (*rp, "do", key, field), facts, robot.scene)
+        cond = stage.end.condition
+        if cond is not None and cond.generalised_schema is not None:
+            name = cond.generalised_schema.action
+            path = (*sp, "end", "condition", "generalised_schema", "action")
+            if name not in facts.generalisable:
+                hint = (f" ({name!r} has parameters, so its generalised schemas have "
+                        "action 'target')"
+                        if "target" in facts.generalisable and name in facts.actions else "")
+                yield path, (
+                    f"no generalised schema of the {robot.scene} scene has action {name!r}"
+                    f"{hint}; one of: {', '.join(facts.generalisable)}")
+            elif allowed is not None:
+                usable = [a for a in allowed if a == name or (
+                    name == "target" and a in facts.actions and a not in facts.generalisable)]
+                if not usable:
+                    yield path, (
+                        f"action {name!r} cannot be generalised in this stage: none of its "
+                        f"constraints.actions ({', '.join(allowed)}) produces it")
+
+
+def _location_problems(
+    at: Any, path: tuple[str | int, ...], facts: SceneFacts, scene: str
+) -> Iterator[Problem]:
+    if isinstance(at, Weighted):
+        for name in at.weighted:
+            if name not in facts.locations:
+                yield (*path, "weighted", name), _unknown_location(name, facts, scene)
+    elif isinstance(at, str) and at not in (RANDOM, RANDOM_UNUSED) and \
+            at not in facts.locations:
+        yield path, _unknown_location(at, facts, scene)
+
+
+def _unknown_location(name: str, facts: SceneFacts, scene: str) -> str:
+    near = [n for n in facts.locations if n.startswith("near-")]
+    far = [n for n in facts.locations if n.startswith("far-")]
+    span = []
+    if near:
+        span.append(f"near-1..near-{len(near)}")
+    if far:
+        span.append(f"far-1..far-{len(far)}")
+    known = " and ".join(span) or ", ".join(facts.locations)
+    return (f"unknown location {name!r} in the {scene} scene (it has {known}, "
+            f"'{RANDOM}' and '{RANDOM_UNUSED}')")
