@@ -13,7 +13,7 @@ from typing import Any
 from pschema.errors import LogError
 from pschema.log.reader import LogData
 from pschema.log.views import StepView
-from pschema.run.events import SchemaEventMsg
+from pschema.messages import SchemaEventMsg
 
 SchemaJson = dict[str, Any]
 

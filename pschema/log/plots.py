@@ -11,7 +11,7 @@ from pydantic import BaseModel
 from pschema.errors import LogError
 from pschema.log.reader import LogData
 from pschema.log.views import ExcitationPeakView, ExcitationView
-from pschema.run.events import ActionMsg
+from pschema.messages import ActionMsg
 
 M = TypeVar("M", bound=BaseModel)
 

@@ -12,7 +12,7 @@ from pschema.errors import LogError
 from pschema.log.reader import Entry, LogData
 from pschema.log.topics import topic_model
 from pschema.log.views import ExcitationView
-from pschema.run.events import ActionMsg, CaregiverMsg, SchemaEventMsg
+from pschema.messages import ActionMsg, CaregiverMsg, SchemaEventMsg
 
 #: Topics the timeline needs (replay reads only these for speed).
 TIMELINE_TOPICS = ("/agent/action", "/agent/excitation", "/agent/schemas", "/caregiver/event")

@@ -1,6 +1,6 @@
 """Log topics and their JSON Schemas (DESIGN.md §7, docs/LOG_FORMAT.md).
 
-The pschema topics take their schemas from the pydantic models in :mod:`pschema.run.events`
+The pschema topics take their schemas from the pydantic models in :mod:`pschema.messages`
 (one definition for run, log and replay). The optional Foxglove topics (``/camera/<name>``,
 ``/scene``) use hand-written JSON Schemas of the well-known ``foxglove.*`` types so Foxglove's
 Image and 3D panels recognise them by schema name.
@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel
 
-from pschema.run.events import TOPICS
+from pschema.messages import TOPICS
 
 #: Name of the metadata record every pschema log carries (replay refuses files without it).
 RUN_METADATA = "pschema.run"

@@ -2,7 +2,7 @@
 
 ``/agent/excitation`` carries every candidate with its contribution breakdown (kilobytes per
 step); validating it in full dominates replay time, so the timeline and plots read these views
-(``extra="ignore"``) instead of :class:`pschema.run.events.ExcitationMsg`.
+(``extra="ignore"``) instead of :class:`pschema.messages.ExcitationMsg`.
 """
 
 from __future__ import annotations

@@ -8,7 +8,9 @@ a readable log, the memory and summary so far, and a manifest saying what happen
 
 from __future__ import annotations
 
+import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -21,6 +23,7 @@ from pschema.agent.persist import load_memory, load_memory_file, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import MemoryFileError, PschemaError, UsageError
+from pschema.messages import StageMsg, SummaryRow
 from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
 
 
@@ -43,6 +46,11 @@ class Job:
     @property
     def config_hash(self) -> str:
         return config_hash(self.curriculum)
+
+    @property
+    def variant_hash(self) -> str:
+        """The hash of the configuration without its seed: equal for the seeds of a variant."""
+        return config_hash(self.curriculum.model_copy(update={"seed": 0}))
 
 
 @dataclass
@@ -145,60 +153,133 @@ def execute(
         memory = load_memory(job.from_memory)
     else:
         memory = SchemaMemory(body.ontology, memory_config(cur))
-    run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+    interrupt = _Interrupt()
+    try:
+        run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+    except BaseException:
+        interrupt.restore()
+        raise
     resolved = resolved_yaml(cur)
     (run_dir / "config.resolved.yaml").write_text(resolved)
     manifest = Manifest(
         run_dir, curriculum=cur.id, source=job.source, seed=job.seed, perception=job.perception,
-        config_hash=job.config_hash, from_memory=str(job.from_memory) if job.from_memory else None,
+        config_hash=job.config_hash, variant_hash=job.variant_hash,
+        from_memory=str(job.from_memory) if job.from_memory else None,
+        record_images=job.record_images,
     )
     git = git_info()
     meta = {
         "seed": str(job.seed),
         "curriculum": cur.id,
         "config_hash": job.config_hash,
+        "variant_hash": job.variant_hash,
         "perception": job.perception,
+        "record_images": str(job.record_images).lower(),
+        "from_memory": str(job.from_memory) if job.from_memory else "",
         "git_commit": str(git.get("commit")),
         "pschema": __version__,
         "versions": ",".join(f"{k}={v}" for k, v in sorted(versions().items())),
     }
     recorder = Recorder(run_dir / "log.mcap", metadata=meta,
                         attachments={"config.resolved.yaml": resolved.encode()})
-    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=progress,
+    stop = interrupt.requested
+
+    def tick(stage: str, step: int, budget: int) -> None:
+        # called by the runner when a step is complete: the place to stop on Ctrl-C
+        if stop():
+            raise KeyboardInterrupt
+        if progress is not None:
+            progress(stage, step, budget)
+
+    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
                     record_images=job.record_images)
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
     try:
+        if stop():
+            raise KeyboardInterrupt
         runner.run()
     except KeyboardInterrupt:
-        status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+        status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
         raise
     except BaseException as exc:
         if _is_interrupt(exc):  # Ctrl-C inside a C call (OpenGL) arrives wrapped by ctypes
-            status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+            status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
             raise KeyboardInterrupt from exc
         status, log_status = "FAILED", "failed"
         failure = f"{type(exc).__name__}: {exc}"
         raise RunFailed(f"run failed: {failure} (see {run_dir}/manifest.json)") from exc
     finally:
+        interrupt.finishing = True  # a Ctrl-C now waits: the bookkeeping below must be whole
         seconds = time.perf_counter() - t0
-        rows = [r.model_dump() for r in runner.state.rows]
+        st = runner.state
+        if status != "COMPLETED" and st.stage and (not st.rows or st.rows[-1].stage != st.stage):
+            # the stage under way: its row so far, in the summary and (as its end) in the log
+            row = SummaryRow(
+                stage=st.stage, schemas=runner.memory.counts()["schemas"],
+                generalised=runner.memory.counts()["generalised"], actions=st.actions,
+                placements=st.placements, steps=getattr(runner, "_stage_step", 0),
+                end_reason=status.lower(), thesis=runner.thesis_rows.get(st.stage),
+            )
+            st.rows.append(row)
+            index = next(i for i, sg in enumerate(cur.stages) if sg.name == st.stage)
+            try:
+                recorder.write("/curriculum/stage", StageMsg(
+                    step=st.step, stage=st.stage, event="end", index=index, summary=row,
+                ), body.sim_time)
+            except Exception:  # noqa: BLE001 - the log must still be closed below
+                pass
+        rows = [r.model_dump() for r in st.rows]
         try:
             save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene)
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
+                "actions": st.actions, "steps": st.step,
                 "observations": getattr(runner, "observations", []),
                 "memory_counts": runner.memory.counts(),
             })
         finally:
-            recorder.close(log_status)  # type: ignore[arg-type]
-            manifest.finish(status, failure, seconds=round(seconds, 3),
-                            actions=runner.state.actions, steps=runner.state.step)
-            close = getattr(body, "close", None)
-            if callable(close):
-                close()
+            try:
+                recorder.close(log_status)  # type: ignore[arg-type]
+                manifest.finish(status, failure, seconds=round(seconds, 3),
+                                actions=st.actions, steps=st.step)
+            finally:
+                close = getattr(body, "close", None)
+                if callable(close):
+                    close()
+                interrupt.restore()
     return RunResult(run_dir, status, rows, seconds)
+
+
+class _Interrupt:
+    """SIGINT while a run goes: the first finishes the step under way (so the log, the
+    manifest and the summary agree), a second stops at once. Only in the main thread."""
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.finishing = False
+        self._old: Any = None
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handle)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        self.count += 1
+        if self.count > 1 and not self.finishing:
+            raise KeyboardInterrupt
+
+    def requested(self) -> bool:
+        return self.count > 0
+
+    def reason(self) -> str:
+        if self.count > 1:
+            return "interrupted (a second Ctrl-C / SIGINT: stopped mid-step)"
+        return "interrupted (Ctrl-C / SIGINT, after the step under way)"
+
+    def restore(self) -> None:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
 
 
 def _is_interrupt(exc: BaseException) -> bool:

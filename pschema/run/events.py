@@ -1,139 +1,32 @@
-"""The messages a run emits — one pydantic model per log topic (DESIGN.md §7).
+"""The run's messages: re-exported from :mod:`pschema.messages`, where they are defined so
+that both :mod:`pschema.run` and :mod:`pschema.log` use them without importing each other."""
 
-The runner builds these; the MCAP recorder serialises them as JSON with JSON Schemas generated
-from these same models; replay reads them back. One definition for log and replay.
-"""
+from pschema.messages import (
+    TOPICS,
+    ActionMsg,
+    ActionModel,
+    CandidateModel,
+    CaregiverMsg,
+    ExcitationMsg,
+    ObservationModel,
+    PlanMsg,
+    SchemaEventMsg,
+    StageMsg,
+    SummaryRow,
+    WorldStateMsg,
+)
 
-from __future__ import annotations
-
-from typing import Any, Literal
-
-from pydantic import BaseModel, ConfigDict, Field
-
-
-class _Msg(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class ObservationModel(_Msg):
-    type: str
-    props: dict[str, bool | int | float | str] = Field(default_factory=dict)
-
-
-class ActionModel(_Msg):
-    name: str
-    params: dict[str, bool | int | float | str] = Field(default_factory=dict)
-
-
-class WorldStateMsg(_Msg):
-    """``/world/state``: the world as perceived, before and after each action."""
-
-    step: int
-    stage: str
-    phase: Literal["before", "after"]
-    sim_time: float
-    observations: list[ObservationModel]
-
-
-class ActionMsg(_Msg):
-    """``/agent/action``: the primitive executed and where it came from."""
-
-    step: int
-    stage: str
-    action: ActionModel
-    schema_id: int | None = None  # the selected schema (None: a never-tried primitive)
-    binding: dict[str, bool | int | float | str] = Field(default_factory=dict)
-    executed_schema_id: int | None = None  # the schema whose primitive ran (target resolution)
-    reason: str  # untried | excitation | bored | goal
-    schema_kind: str = "other"  # touching | pointing | grasping | releasing | other (Fig. 5.30)
-
-
-class CandidateModel(_Msg):
-    schema_id: int
-    binding: dict[str, bool | int | float | str] = Field(default_factory=dict)
-    excitation: float
-    raw: float
-    distance: int
-    contributions: dict[str, float] | None = None  # world observation (as text) -> share
-
-
-class ExcitationMsg(_Msg):
-    """``/agent/excitation``: every candidate instance and the selected one."""
-
-    step: int
-    stage: str
-    candidates: list[CandidateModel]
-    selected: CandidateModel | None = None
-    words: list[str] = Field(default_factory=list)
-
-
-class SchemaEventMsg(_Msg):
-    """``/agent/schemas``: a creation, outcome update, generalisation, association change, or a
-    full memory snapshot (``kind == "snapshot"``, at each stage end)."""
-
-    step: int
-    stage: str
-    kind: Literal[
-        "created", "updated", "generalised", "counter_example", "association", "snapshot"
-    ]
-    schema_id: int | None = None
-    schema_: dict[str, Any] | None = Field(default=None, alias="schema")
-    detail: dict[str, Any] = Field(default_factory=dict)
-    memory: dict[str, Any] | None = None
-
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
-
-
-class PlanMsg(_Msg):
-    """``/agent/plan``: goal-mode plans and re-plans."""
-
-    step: int
-    stage: str
-    event: Literal["plan", "replan", "achieved", "failed"]
-    goal: list[ObservationModel]
-    plan: dict[str, Any] = Field(default_factory=dict)
-
-
-class CaregiverMsg(_Msg):
-    """``/caregiver/event``: what the scripted caregiver did and why."""
-
-    step: int
-    stage: str
-    rule: int
-    trigger: str
-    response: str
-    detail: dict[str, Any] = Field(default_factory=dict)
-
-
-class SummaryRow(_Msg):
-    """One stage's row of Tables 5.3/5.4 (cumulative totals)."""
-
-    stage: str
-    schemas: int
-    generalised: int
-    actions: int
-    placements: int
-    steps: int = 0
-    end_reason: str = ""
-    thesis: dict[str, int] | None = None
-
-
-class StageMsg(_Msg):
-    """``/curriculum/stage``: a stage starts or ends (with its summary row)."""
-
-    step: int
-    stage: str
-    event: Literal["start", "end"]
-    index: int
-    summary: SummaryRow | None = None
-
-
-TOPICS: dict[str, type[_Msg]] = {
-    "/world/state": WorldStateMsg,
-    "/agent/action": ActionMsg,
-    "/agent/excitation": ExcitationMsg,
-    "/agent/schemas": SchemaEventMsg,
-    "/agent/plan": PlanMsg,
-    "/caregiver/event": CaregiverMsg,
-    "/curriculum/stage": StageMsg,
-}
+__all__ = [
+    "TOPICS",
+    "ActionModel",
+    "ActionMsg",
+    "CandidateModel",
+    "CaregiverMsg",
+    "ExcitationMsg",
+    "ObservationModel",
+    "PlanMsg",
+    "SchemaEventMsg",
+    "StageMsg",
+    "SummaryRow",
+    "WorldStateMsg",
+]

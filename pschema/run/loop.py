@@ -243,7 +243,6 @@ class Runner:
     def _execute(self, steps: Sequence[Action], care: Caregiver) -> None:
         for a in steps:
             self.body.execute(a, during=care.during)
-            self.state.actions += 1
 
     def _play_step(self, stage: Stage, care: Caregiver, words: list[str]) -> tuple[StepInfo, bool]:
         actions = set(stage.constraints.actions) if stage.constraints.actions is not None else None
@@ -319,6 +318,8 @@ class Runner:
             binding={} if inst is None else dict(inst.binding),
             reason=reason or decision.reason, schema_kind=info.schema_kind,
         ))
+        # counted when recorded: an interrupt mid-step leaves count and log agreeing
+        self.state.actions += len(prims)
         self._emit_acts(acts)
         self._emit_schema_events(events)
         return info, created
