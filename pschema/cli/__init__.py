@@ -54,8 +54,9 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
-    _register()
+    _watch_sigint()
     try:
+        _register()
         rv = app(args=argv, standalone_mode=False)
         # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
         if isinstance(rv, int) and not isinstance(rv, bool) and rv:
@@ -81,7 +82,25 @@ def main(argv: list[str] | None = None) -> None:
         if _is_click_exception(exc):
             exc.show()  # type: ignore[attr-defined]
             sys.exit(2)
+        if _SIGINT_SEEN:  # Ctrl-C inside a C extension (an import, OpenGL) arrives disguised
+            print("Error: interrupted", file=sys.stderr)
+            sys.exit(130)
         raise
+
+
+_SIGINT_SEEN: list[int] = []
+
+
+def _watch_sigint() -> None:
+    """Behave as Python does on Ctrl-C (KeyboardInterrupt), remembering that it happened."""
+    import signal
+
+    def handle(signum: int, frame: object) -> None:
+        _SIGINT_SEEN.append(signum)
+        raise KeyboardInterrupt
+
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, handle)
 
 
 def _is_click_exception(exc: BaseException) -> bool:
