@@ -145,6 +145,8 @@ def validate_memory_json(data: Any, source: str) -> MemoryFile:
             act = _at(data, first["loc"][: first["loc"].index("action") + 1])
             branch = "TargetJson" if isinstance(act, dict) and "target" in act else "PrimitiveJson"
             first = next((e for e in errors if branch in e["loc"]), first)
+            other = "PrimitiveJson" if branch == "TargetJson" else "TargetJson"
+            errors = [e for e in errors if other not in e["loc"]]
         more = len(errors) - 1
         tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
         raise MemoryFileError(

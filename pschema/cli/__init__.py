@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> None:
     _watch_sigint()
     try:
         _register()
-        rv = app(args=argv, standalone_mode=False)
+        rv = app(args=argv, standalone_mode=False, prog_name="pschema")
         # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
         if isinstance(rv, int) and not isinstance(rv, bool) and rv:
             if rv == 130:
@@ -80,8 +80,15 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except Exception as exc:  # click usage errors arrive here in non-standalone mode
         if _is_click_exception(exc):
-            exc.show()  # type: ignore[attr-defined]
-            sys.exit(2)
+            if type(exc).__name__ == "NoArgsIsHelpError" or not hasattr(exc, "format_message"):
+                exc.show()  # type: ignore[attr-defined]
+                sys.exit(2)
+            # one line, like every other error (click's usage block is what --help is for)
+            ctx = getattr(exc, "ctx", None)
+            where = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+            message = " ".join(exc.format_message().replace("Value error, ", "").split())
+            print(f"Error: {message}{where}", file=sys.stderr)
+            sys.exit(getattr(exc, "exit_code", 2))
         if _SIGINT_SEEN:  # Ctrl-C inside a C extension (an import, OpenGL) arrives disguised
             print("Error: interrupted", file=sys.stderr)
             sys.exit(130)

@@ -36,7 +36,6 @@ def register(app: typer.Typer) -> None:
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare
-
         from pschema.run.rundir import check_out_root
 
         if perception is not None and perception not in ("rendered", "state"):

@@ -47,7 +47,6 @@ def validate(
         load_curriculum,
         resolved_yaml,
     )
-
     from pschema.run.scenecheck import scene_problems
 
     cur = load_curriculum(

@@ -119,9 +119,9 @@ def load_curriculum(
     cur = _validate(root)
     _check_references(cur, root, known_scenes)
     if checks is not None:
-        for path, message in checks(cur):
-            _, src, found = locate(root, path)
-            raise fail(src, found if len(found) >= len(path) else path, message)
+        for where, message in checks(cur):
+            _, src, found = locate(root, where)
+            raise fail(src, found if len(found) >= len(where) else where, message)
     return _apply_directives(cur, directives)
 
 

@@ -8,6 +8,7 @@ a readable log, the memory and summary so far, and a manifest saying what happen
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import tempfile
 import threading
@@ -224,12 +225,10 @@ def execute(
             )
             st.rows.append(row)
             index = next(i for i, sg in enumerate(cur.stages) if sg.name == st.stage)
-            try:
+            with contextlib.suppress(Exception):  # the log must still be closed below
                 recorder.write("/curriculum/stage", StageMsg(
                     step=st.step, stage=st.stage, event="end", index=index, summary=row,
                 ), body.sim_time)
-            except Exception:  # noqa: BLE001 - the log must still be closed below
-                pass
         rows = [r.model_dump() for r in st.rows]
         try:
             save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene)

@@ -3,8 +3,8 @@ that both :mod:`pschema.run` and :mod:`pschema.log` use them without importing e
 
 from pschema.messages import (
     TOPICS,
-    ActionMsg,
     ActionModel,
+    ActionMsg,
     CandidateModel,
     CaregiverMsg,
     ExcitationMsg,

@@ -52,7 +52,7 @@ def check_out_root(root: Path, option: str = "--out") -> None:
         raise UsageError(f"{option} {root}: is a file, not a folder")
     if not root.exists() and not root.absolute().parent.is_dir():
         raise UsageError(
-            f"{option} {root}: folder {root.absolute().parent} does not exist; create it "
+            f"{option} {root}: folder {root.parent} does not exist; create it "
             "first (only the last folder of the path is created)"
         )
     if root.exists() and not os.access(root, os.W_OK):

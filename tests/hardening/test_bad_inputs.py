@@ -1,0 +1,273 @@
+"""A table of bad inputs a new user gives — curricula, options, memory files, logs, paths.
+
+Each is run through the real entry point (``pschema.cli.main``) in a fresh folder and must
+give exactly one error line (the one in the table), its exit code (2 unless the table says
+otherwise, docs in ``pschema --help``) and create nothing: no run directory, no sweep, no
+plot, no stray file.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from pschema.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+GOLDEN_LOG = ROOT / "tests/golden/small.mcap"
+
+GOOD = """id: tiny
+robot: {scene: icub, perception: state, objects: [blue]}
+stages:
+  - name: babble
+    end: {all_actions_tried: true, max_steps: 5}
+"""
+ADEPT = """id: arm
+robot: {scene: adept, perception: state, objects: [blue]}
+stages:
+  - name: babble
+    end: {all_actions_tried: true, max_steps: 5}
+"""
+
+
+def _with(text: str, old: str, new: str) -> str:
+    assert old in text
+    return text.replace(old, new, 1)
+
+
+def _rule(do: str, when: str = "{stage_start: true}") -> str:
+    return _with(GOOD, "    end:", f"    caregiver:\n      - when: {when}\n        do: {do}\n    end:")
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    argv: tuple[str, ...]
+    first_line: str
+    code: int = 2
+    files: tuple[tuple[str, str | bytes], ...] = ()
+    setup: Callable[[Path, Path], None] | None = None  # (folder, a valid memory.json)
+
+
+def c(id: str, argv: str, first_line: str, code: int = 2, setup=None, **files: str | bytes) -> Case:
+    return Case(id, tuple(argv.split()), first_line, code,
+                tuple((k.replace("__", "."), v) for k, v in files.items()), setup)
+
+
+def _memory(edit: Callable[[dict], object]) -> Callable[[Path, Path], None]:
+    def setup(folder: Path, valid: Path) -> None:
+        data = json.loads(valid.read_text())
+        edit(data)
+        (folder / "mem.json").write_text(json.dumps(data))
+    return setup
+
+
+def _set(path: str, value: object) -> Callable[[dict], None]:
+    def edit(d: dict) -> None:
+        *head, last = path.split(".")
+        for p in head:
+            d = d[int(p)] if isinstance(d, list) else d[p]
+        if value is _DEL:
+            del d[last]  # type: ignore[arg-type]
+        else:
+            d[int(last) if isinstance(d, list) else last] = value  # type: ignore[index]
+    return edit
+
+
+_DEL = object()
+
+
+def _truncated_log(folder: Path, _: Path) -> None:
+    data = GOLDEN_LOG.read_bytes()
+    (folder / "cut.mcap").write_bytes(data[: len(data) // 2])
+
+
+def _log_copy(folder: Path, _: Path) -> None:
+    shutil.copy(GOLDEN_LOG, folder / "log.mcap")
+
+
+def _partial_log(folder: Path, _: Path) -> None:
+    (folder / "run").mkdir()
+    shutil.copy(GOLDEN_LOG, folder / "run" / "log.mcap.partial")
+
+
+def _plain_mcap(folder: Path, _: Path) -> None:
+    from mcap.writer import Writer
+
+    with open(folder / "other.mcap", "wb") as f:
+        w = Writer(f)
+        w.start()
+        try:
+            sid = w.register_schema("s", "jsonschema", b"{}")
+            ch = w.register_channel("/x", "json", sid)
+            w.add_message(ch, 0, b"{}", 0)
+        finally:
+            w.finish()
+
+
+CASES = [
+    # ---- curricula: shape ------------------------------------------------------------
+    c("syntax", "validate bad.yaml", "Error: bad.yaml:3:1: syntax: expected ',' or '}', but got '<stream end>' (while parsing a flow mapping at line 2)",
+      bad__yaml="id: tiny\nrobot: {scene: icub\n"),
+    c("unknown-key", "validate bad.yaml", "Error: bad.yaml:3:1: stagez: unknown key 'stagez'; did you mean 'stages'?", bad__yaml=_with(GOOD, "stages:", "stagez:")),
+    c("wrong-type", "validate bad.yaml", "Error: bad.yaml:5:47: stages.0.end.max_steps: Input should be a valid integer, unable to parse string as an integer", bad__yaml=_with(GOOD, "max_steps: 5", "max_steps: lots")),
+    c("zero-steps", "validate bad.yaml", "Error: bad.yaml:5:47: stages.0.end.max_steps: Input should be greater than or equal to 1", bad__yaml=_with(GOOD, "max_steps: 5", "max_steps: 0")),
+    c("unknown-scene", "validate bad.yaml", "Error: bad.yaml:2:16: robot.scene: unknown scene 'icb'; did you mean 'icub'?", bad__yaml=_with(GOOD, "scene: icub", "scene: icb")),
+    c("unknown-mode", "validate bad.yaml", "Error: bad.yaml:5:11: stages.0.mode: unknown stage mode 'playy'; did you mean 'play'?", bad__yaml=_with(GOOD, "    end:", "    mode: playy\n    end:")),
+    c("unknown-trigger", "validate bad.yaml", "Error: bad.yaml:6:16: stages.0.caregiver.0.when.stage_strat: unknown trigger 'stage_strat'; did you mean 'stage_start'?", bad__yaml=_rule("{say: {words: hi}}", "{stage_strat: true}")),
+    c("unknown-response", "validate bad.yaml", "Error: bad.yaml:7:14: stages.0.caregiver.0.do.shout: unknown response 'shout'; expected one of: place, move, remove, fetch, say, interfere, request_goal, other_agent", bad__yaml=_rule("{shout: {words: hi}}")),
+    c("unknown-object", "validate bad.yaml", "Error: bad.yaml:7:30: stages.0.caregiver.0.do.place.object: unknown object 'purple' (not in robot.objects); expected one of: blue", bad__yaml=_rule("{place: {object: purple}}")),
+    c("yaml-bool-word", "validate bad.yaml", "Error: bad.yaml:7:27: stages.0.caregiver.0.do.say.words: YAML reads no as a boolean where a word is expected; quote it: 'no'", bad__yaml=_rule("{say: {words: no}}")),
+    c("probability", "validate bad.yaml", "Error: bad.yaml:7:22: stages.0.caregiver.0.probability: Input should be less than or equal to 1", bad__yaml=_with(_rule("{say: {words: hi}}"), "do: {say", "probability: 2\n        do: {say")),
+    c("goal-type", "validate bad.yaml", "Error: bad.yaml:6:21: stages.0.goals.0.0.type: unknown observation type 'juggling'; did you mean 'holding'?", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: juggling}]]\n    end:")),
+    c("goal-without-goals", "validate bad.yaml", "Error: bad.yaml:5:11: stages.0.mode: a goal stage needs goals or a request_goal caregiver rule", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    end:")),
+    c("duplicate-stage", "validate bad.yaml", "Error: bad.yaml:6:11: stages.1.name: duplicate stage name 'babble'", bad__yaml=GOOD + "  - name: babble\n"),
+    c("bad-id", "validate bad.yaml", "Error: bad.yaml:1:5: id: String should match pattern '^[a-z0-9_]+$'", bad__yaml=_with(GOOD, "id: tiny", "id: Tiny Run")),
+    c("no-stages", "validate bad.yaml", "Error: bad.yaml:3:9: stages: List should have at least 1 item after validation, not 0", bad__yaml="id: tiny\nrobot: {scene: icub}\nstages: []\n"),
+    c("missing-robot", "validate bad.yaml", "Error: bad.yaml:1:1: robot: missing required key 'robot'", bad__yaml="id: tiny\nstages: [{name: a}]\n"),
+    c("top-level-list", "validate bad.yaml", "Error: bad.yaml:1:1: (top level): expected a mapping of keys", bad__yaml="- a\n- b\n"),
+    c("empty-file", "validate bad.yaml", "Error: bad.yaml:1:1: (top level): the file is empty", bad__yaml=""),
+    c("not-utf8", "validate bad.yaml", "Error: bad.yaml:2:17: not UTF-8 (byte 0xe9); save the file as UTF-8", bad__yaml=b"id: tiny\ndescription: caf\xe9\n"),
+    c("missing-file", "validate nope.yaml", "Error: nope.yaml: cannot read: No such file or directory"),
+    c("a-directory", "validate sub", "Error: sub: cannot read: is a directory, not a YAML file", sub__keep="x"),
+    c("include-missing", "validate bad.yaml", "Error: bad.yaml:4:14: stages.0.include: no such file 'stages/nope.yaml'; did you mean 'bad.yaml'?", bad__yaml=_with(GOOD, "  - name: babble\n", "  - include: stages/nope.yaml\n    name: babble\n")),
+    c("unknown-ablation", "validate good.yaml --ablate no_generalisatoin", f"Error: --ablate no_generalisatoin: unknown ablation 'no_generalisatoin'; did you mean 'no_generalisation'? (looked in {ROOT}/curricula/ablations)", good__yaml=GOOD),
+    c("set-no-equals", "validate good.yaml --set seed", "Error: --set seed: expected dotted.key=value", good__yaml=GOOD),
+    c("set-unknown-stage", "validate good.yaml --set stages.bable.end.max_steps=3", "Error: --set stages.bable.end.max_steps=3: stages.bable: unknown stage 'bable'; did you mean 'babble'?", good__yaml=GOOD),
+    c("set-unknown-key", "validate good.yaml --set agent.generalization=false", "Error: --set agent.generalization=false: agent.generalization: unknown key 'generalization'; did you mean 'generalisation'?", good__yaml=GOOD),
+    # ---- curricula: against the scene -----------------------------------------------
+    c("param-unknown", "validate bad.yaml", "Error: bad.yaml:2:81: robot.params.gaze_stp_deg: unknown icub scene parameter 'gaze_stp_deg'; did you mean 'gaze_step_deg'?", bad__yaml=_with(GOOD, "objects: [blue]}", "objects: [blue], params: {gaze_stp_deg: 4}}")),
+    c("param-type", "validate bad.yaml", "Error: bad.yaml:2:74: robot.params.depth: icub scene parameter 'depth' must be bool, not 3", bad__yaml=_with(GOOD, "objects: [blue]}", "objects: [blue], params: {depth: 3}}")),
+    c("param-colour", "validate bad.yaml", "Error: bad.yaml:2:83: robot.params.objects.1: no 'pink' block in the scenes; expected one of: blue, red, green, orange, purple (see docs/BODY.md, Colours)", bad__yaml=_with(GOOD, "objects: [blue]}", "objects: [blue], params: {objects: [blue, pink]}}")),
+    c("param-impossible", "validate bad.yaml", "Error: bad.yaml:2:83: robot.params.grid_step_deg: the adept scene cannot be built with these parameters: configuration move(j1=2.44, j2=0.61) puts the finger outside the camera image; change robot.params (the defaults are in docs/BODY.md)", bad__yaml=_with(ADEPT, "objects: [blue]}", "objects: [blue], params: {grid_step_deg: 5}}")),
+    c("object-not-in-scene", "validate bad.yaml", "Error: bad.yaml:2:57: robot.objects.1: object 'orange' is not in the icub scene (its blocks: blue, red, green); add it to robot.params.objects (see docs/BODY.md, Colours)", bad__yaml=_with(GOOD, "objects: [blue]}", "objects: [blue, orange]}")),
+    c("location-far-99", "validate bad.yaml", "Error: bad.yaml:7:40: stages.0.caregiver.0.do.place.at: unknown location 'far-99' in the icub scene (it has near-1..near-19 and far-1..far-28, 'random' and 'random_unused')", bad__yaml=_rule("{place: {object: blue, at: far-99}}")),
+    c("location-weighted", "validate bad.yaml", "Error: bad.yaml:7:69: stages.0.caregiver.0.do.place.at.weighted.left: unknown location 'left' in the icub scene (it has near-1..near-19 and far-1..far-28, 'random' and 'random_unused')", bad__yaml=_rule("{place: {object: blue, at: {weighted: {near-1: 1, left: 2}}}}")),
+    c("fetch-location", "validate bad.yaml", "Error: bad.yaml:7:26: stages.0.caregiver.0.do.fetch.to: unknown location 'table-edge' in the icub scene (it has near-1..near-19 and far-1..far-28, 'random' and 'random_unused')", bad__yaml=_rule("{fetch: {to: table-edge}}")),
+    c("unknown-action", "validate bad.yaml", "Error: bad.yaml:5:36: stages.0.constraints.actions.1: unknown action 'push' for the icub scene; expected one of: reach, press, grasp, release", bad__yaml=_with(GOOD, "    end:", "    constraints: {actions: [reach, push]}\n    end:")),
+    c("after-action-kind", "validate bad.yaml", "Error: bad.yaml:6:37: stages.0.caregiver.0.when.after_action.kind: unknown action 'poke' for the icub scene; expected one of: reach, press, grasp, release", bad__yaml=_rule("{say: {words: hi}}", "{after_action: {kind: poke}}")),
+    c("generalised-reach", "validate bad.yaml", "Error: bad.yaml:5:52: stages.0.end.condition.generalised_schema.action: no generalised schema of the icub scene has action 'reach' ('reach' has parameters, so its generalised schemas have action 'target'); one of: target, press, grasp, release", bad__yaml=_with(GOOD, "all_actions_tried: true,", "condition: {generalised_schema: {action: reach}},")),
+    c("generalised-unknown", "validate bad.yaml", "Error: bad.yaml:5:52: stages.0.end.condition.generalised_schema.action: no generalised schema of the icub scene has action 'wave'; one of: target, press, grasp, release", bad__yaml=_with(GOOD, "all_actions_tried: true,", "condition: {generalised_schema: {action: wave}},")),
+    c("generalised-not-in-stage", "validate bad.yaml", "Error: bad.yaml:6:52: stages.0.end.condition.generalised_schema.action: action 'grasp' cannot be generalised in this stage: none of its constraints.actions (press) produces it", bad__yaml=_with(GOOD, "    end: {all_actions_tried: true,", "    constraints: {actions: [press]}\n    end: {condition: {generalised_schema: {action: grasp}},")),
+    c("adept-reach", "validate bad.yaml", "Error: bad.yaml:5:52: stages.0.end.condition.generalised_schema.action: no generalised schema of the adept scene has action 'move' ('move' has parameters, so its generalised schemas have action 'target'); one of: target", bad__yaml=_with(ADEPT, "all_actions_tried: true,", "condition: {generalised_schema: {action: move}},")),
+    # ---- run / compare options --------------------------------------------------------
+    c("seed-negative", "run good.yaml --seed -1", "Error: --seed must be 0 or more, not -1", good__yaml=GOOD),
+    c("set-seed-negative", "run good.yaml --set seed=-1", "Error: --set seed=-1: seed: Input should be greater than or equal to 0", good__yaml=GOOD),
+    c("print-config-seed-negative", "run good.yaml --seed -3 --print-config", "Error: --seed must be 0 or more, not -3", good__yaml=GOOD),
+    c("perception", "run good.yaml --perception camera", "Error: --perception must be 'rendered' or 'state', not 'camera'", good__yaml=GOOD),
+    c("out-is-a-file", "run good.yaml --out good.yaml", "Error: --out good.yaml: is a file, not a folder", good__yaml=GOOD),
+    c("out-missing-parent", "run good.yaml --out nowhere/runs", "Error: --out nowhere/runs: folder nowhere does not exist; create it first (only the last folder of the path is created)", good__yaml=GOOD),
+    c("run-missing-curriculum", "run nope.yaml", "Error: nope.yaml: cannot read: No such file or directory"),
+    c("run-from-memory-missing", "run good.yaml --from-memory nope.json", "Error: nope.json: cannot read memory file (No such file or directory)", good__yaml=GOOD),
+    c("compare-executor", "compare good.yaml --executor threads", "Error: unknown executor 'threads'; expected one of: process, ray, serial", good__yaml=GOOD),
+    c("compare-jobs", "compare good.yaml --jobs 0 --executor process", "Error: --jobs must be at least 1, not 0", good__yaml=GOOD),
+    c("compare-seeds", "compare good.yaml --seeds 0", "Error: --seeds must be at least 1, not 0", good__yaml=GOOD),
+    c("compare-format", "compare good.yaml --format xml", "Error: unknown format 'xml'; expected one of: csv, json, markdown, table", good__yaml=GOOD),
+    c("compare-two-yaml", "compare good.yaml other.yaml", "Error: give one curriculum file, or only run directories / logs (got 2 YAML file(s) among 2 inputs)", good__yaml=GOOD, other__yaml=GOOD),
+    c("compare-ablate-twice", "compare good.yaml --ablate no_generalisation --ablate no_generalisation", "Error: ablation 'no_generalisation' given twice", good__yaml=GOOD),
+    c("compare-bad-variant", "compare good.yaml --ablate no_stagez", f"Error: --ablate no_stagez: unknown ablation 'no_stagez'; did you mean 'no_stages'? (looked in {ROOT}/curricula/ablations)", good__yaml=GOOD),
+    c("compare-out-file", "compare good.yaml --out good.yaml", "Error: --out good.yaml: is a file, not a folder", good__yaml=GOOD),
+    c("compare-seeds-on-runs", "compare sub --seeds 3", "Error: --seeds needs a curriculum file; runs given as directories or logs are only tabulated", sub__keep="x"),
+    c("compare-perception", "compare good.yaml --perception camera", "Error: --perception must be 'rendered' or 'state', not 'camera'", good__yaml=GOOD),
+    c("compare-seed-set-negative", "compare good.yaml --set seed=-2", "Error: --set seed=-2: seed: Input should be greater than or equal to 0", good__yaml=GOOD),
+    # ---- memory files -----------------------------------------------------------------
+    c("memory-invalid-json", "run good.yaml --from-memory mem.json", "Error: mem.json:1:12: invalid JSON (Expecting value)", good__yaml=GOOD, mem__json="{\"format\": "),
+    c("memory-not-pschema", "run good.yaml --from-memory mem.json", "Error: mem.json: not a pschema memory file (no format: 'pschema.memory')", good__yaml=GOOD, mem__json="[1, 2]"),
+    c("memory-newer", "run good.yaml --from-memory mem.json", "Error: mem.json: memory format version 9 is newer than this pschema understands (1); upgrade pschema", setup=_memory(_set("version", 9)), good__yaml=GOOD),
+    c("memory-missing-post", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas[2].post: missing", setup=_memory(_set("schemas.2.post", _DEL)), good__yaml=GOOD),
+    c("memory-dangling-parent", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas[1].parent: no schema 999 to derive from (the file has schemas 0..29)", setup=_memory(_set("schemas.1.parent", 999)), good__yaml=GOOD),
+    c("memory-action-name", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas[0].action.name: input should be a valid string, not 42", setup=_memory(_set("schemas.0.action.name", 42)), good__yaml=GOOD),
+    c("memory-schemas-oops", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas: input should be a valid list, not \"oops\"", setup=_memory(_set("schemas", "oops")), good__yaml=GOOD),
+    c("memory-id-gap", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas[1].id: is 7, expected 1", setup=_memory(_set("schemas.1.id", 7)), good__yaml=GOOD),
+    c("memory-negative-count", "run good.yaml --from-memory mem.json", "Error: mem.json: schemas[0].trials: input should be greater than or equal to 0", setup=_memory(_set("schemas.0.trials", -1)), good__yaml=GOOD),
+    c("memory-other-robot", "run arm.yaml --from-memory mem.json", "Error: mem.json: a memory of the icub robot cannot be used with 'arm', whose robot is adept", setup=_memory(lambda d: None), arm__yaml=ADEPT),
+    c("memory-other-ontology", "run arm.yaml --from-memory mem.json", "Error: mem.json: a memory of the icub robot's ontology cannot be used with 'arm', whose robot is adept", setup=_memory(_set("robot", _DEL)), arm__yaml=ADEPT),
+    c("memory-directory", "run good.yaml --from-memory sub", "Error: sub: cannot read memory file (is a directory)", good__yaml=GOOD, sub__keep="x"),
+    # ---- logs and replay --------------------------------------------------------------
+    c("replay-missing", "replay nope.mcap", "Error: nope.mcap: no such file"),
+    c("replay-not-mcap", "replay good.yaml", "Error: good.yaml: not an MCAP file", good__yaml=GOOD),
+    c("replay-not-pschema", "replay other.mcap", "Error: other.mcap: an MCAP file without pschema.run metadata (not written by pschema)", setup=_plain_mcap),
+    c("replay-dir-without-log", "replay sub", "Error: sub/log.mcap: no such file", sub__keep="x"),
+    c("replay-partial-hint", "replay run/log.mcap", "Error: run/log.mcap: no such file; log.mcap.partial exists (an unfinished run): replay run/log.mcap.partial to recover what it recorded", setup=_partial_log),
+    c("replay-from-after-to", "replay log.mcap --from 50 --to 10", "Error: --from 50 is after --to 10: give --from <= --to", setup=_log_copy),
+    c("replay-at-negative", "replay log.mcap --at -3", "Error: --at -3: a step is 0 or more (0: before the first step)", setup=_log_copy),
+    c("replay-at-beyond", "replay log.mcap --at 5000", "Error: log.mcap: step 5000 is beyond the end of the log (steps 1..6)", setup=_log_copy),
+    c("replay-from-text", "replay log.mcap --from soon", "Error: --from 'soon': expected a step (e.g. 120) or seconds (e.g. 12.5s)", setup=_log_copy),
+    c("replay-two-modes", "replay log.mcap --at 3 --topics", "Error: use only one of --at, --topics", setup=_log_copy),
+    c("replay-plot-no-o", "replay log.mcap --plot excitation", "Error: --plot needs -o FILE.png", setup=_log_copy),
+    c("replay-o-no-plot", "replay log.mcap -o x.png", "Error: -o is only used with --plot", setup=_log_copy),
+    c("replay-plot-txt", "replay log.mcap --plot excitation -o x.txt", "Error: -o x.txt: a plot is written as .png, .pdf, .svg, .jpg, .jpeg, not '.txt'; e.g. -o x.png", setup=_log_copy),
+    c("replay-plot-missing-dir", "replay log.mcap --plot excitation -o nodir/x.png", "Error: -o nodir/x.png: folder nodir does not exist; create it first", setup=_log_copy),
+    c("replay-plot-is-dir", "replay log.mcap --plot excitation -o sub.png", "Error: -o sub.png: is a folder; give a file name such as sub.png/plot.png", setup=_log_copy, sub__png__keep="x"),
+    c("replay-format", "replay log.mcap --format xml", "Error: Invalid value for '--format': 'xml' is not one of 'table', 'json', 'ndjson'. (see pschema replay --help)", setup=_log_copy),
+    c("replay-truncated", "replay cut.mcap --topics", "Error: cut.mcap: truncated log (the run stopped mid-chunk): recovered 60 messages; the rest is lost", code=3, setup=_truncated_log),
+]
+
+
+@pytest.fixture(scope="session")
+def valid_memory(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    from pschema.run.api import execute, prepare
+
+    d = tmp_path_factory.mktemp("memory")
+    (d / "good.yaml").write_text(_with(GOOD, "all_actions_tried: true, max_steps: 5",
+                                       "max_steps: 30"))
+    res = execute(prepare(d / "good.yaml"), d / "runs")
+    return res.run_dir / "memory.json"
+
+
+def _tree(folder: Path) -> dict[str, int]:
+    return {str(p.relative_to(folder)): p.stat().st_size for p in sorted(folder.rglob("*"))}
+
+
+def _run(argv: tuple[str, ...], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    capsys.readouterr()
+    try:
+        main(list(argv))
+        code = 0
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _prepare(case: Case, folder: Path, valid_memory: Path) -> None:
+    for name, content in case.files:
+        if name.endswith(".keep"):
+            (folder / name.removesuffix(".keep")).mkdir(parents=True)
+            continue
+        p = folder / name
+        p.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(content, bytes):
+            p.write_bytes(content)
+        else:
+            p.write_text(content)
+    if case.setup is not None:
+        case.setup(folder, valid_memory)
+
+
+def test_the_table_has_at_least_60_bad_inputs() -> None:
+    assert len(CASES) >= 60
+    assert len({k.id for k in CASES}) == len(CASES)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[k.id for k in CASES])
+def test_bad_input_gives_one_error_line_its_exit_code_and_creates_nothing(
+    case: Case, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str], valid_memory: Path,
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("PSCHEMA_FULL_ERROR", raising=False)
+    _prepare(case, tmp_path, valid_memory)
+    before = _tree(tmp_path)
+    code, out, err = _run(case.argv, capsys)
+    lines = err.strip().splitlines()
+    assert code == case.code, err
+    assert lines and lines[0] == case.first_line, err
+    if case.code == 2:
+        assert len(lines) == 1 and "Traceback" not in err, err
+    assert _tree(tmp_path) == before  # nothing created, nothing changed
