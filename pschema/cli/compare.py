@@ -98,8 +98,21 @@ def _sweep(  # type: ignore[no-untyped-def]
         extra = f": {o.error}" if o.error else ""
         print(f"[{done}/{total}] {o.key} {o.status} {o.seconds:.1f} s{extra}", file=sys.stderr)
 
-    res = run_sweep(plan, out, executor=executor, jobs=jobs, ray_address=ray_address,
-                    progress=progress)
+    from pschema.run.launchers import SweepInterrupted
+
+    try:
+        res = run_sweep(plan, out, executor=executor, jobs=jobs, ray_address=ray_address,
+                        progress=progress)
+    except SweepInterrupted as stop:
+        # what finished is kept and shown; the sweep directory says what each job did
+        sweep_dir = getattr(stop, "sweep_dir", None)
+        counts: dict[str, int] = {}
+        for o in stop.outcomes:
+            counts[o.status] = counts.get(o.status, 0) + 1
+        states = ", ".join(f"{n} {st.lower()}" for st, n in sorted(counts.items()))
+        print(f"sweep interrupted ({states}); the finished jobs: pschema compare {sweep_dir}",
+              file=sys.stderr)
+        raise KeyboardInterrupt from None
     print(f"sweep directory: {res.sweep_dir}", file=sys.stderr)
     records = records_from_outcomes(plan.curriculum_id, res.outcomes)
     return records, f"{plan.curriculum_id} ({res.sweep_dir})", len(res.failed)

@@ -89,7 +89,9 @@ def _load_run_dir(d: Path, variant: str = "") -> RunRecord:
             curriculum=str(s["curriculum"]), variant=variant, seed=int(s.get("seed", 0)),
             status=str(s.get("status", man.get("status", "UNKNOWN"))),
             rows=list(s.get("stages", [])), source=str(d),
-            config_hash=str(man.get("config_hash", "")), error=man.get("failure"),
+            # the seed is part of the config hash: group seeds by the hash without it
+            config_hash=str(man.get("variant_hash") or man.get("config_hash", "")),
+            error=man.get("failure"),
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise UsageError(f"{summary}: not a pschema summary ({exc})") from None
@@ -108,7 +110,7 @@ def _load_log(path: Path, variant: str = "") -> RunRecord:
         curriculum=meta.get("curriculum", "?"), variant=variant,
         seed=int(meta.get("seed", "0") or 0),
         status="COMPLETED" if status == "complete" else status.upper(), rows=rows,
-        source=str(path), config_hash=meta.get("config_hash", ""),
+        source=str(path), config_hash=meta.get("variant_hash") or meta.get("config_hash", ""),
     )
 
 

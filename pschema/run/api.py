@@ -60,6 +60,8 @@ class RunResult:
     status: str
     rows: list[dict[str, Any]]
     seconds: float
+    #: a Ctrl-C came after the last step: the run completed, but the caller should stop
+    stop_requested: bool = False
 
 
 def known_scenes() -> list[str]:
@@ -248,7 +250,7 @@ def execute(
                 if callable(close):
                     close()
                 interrupt.restore()
-    return RunResult(run_dir, status, rows, seconds)
+    return RunResult(run_dir, status, rows, seconds, stop_requested=interrupt.requested())
 
 
 class _Interrupt:

@@ -2,19 +2,31 @@
 
 A job is plain data (:class:`JobSpec`: the resolved curriculum as text, a seed, a perception
 mode and the directory its run goes into) run by the module-level :func:`run_job`, so it
-pickles for a process pool and for Ray without dragging live objects along (STYLE.md: parallel
-sweeps failing on pickling). Each worker builds its own scene and writes its own log.
+pickles for a process pool and for Ray without dragging live objects along (parallel sweeps
+must not fail on pickling, docs/ARCHITECTURE.md). Each worker builds its own scene and writes
+its own log.
 
 A job that fails is returned as a :class:`JobOutcome` with ``status == "FAILED"``; it never
 stops the other jobs.
+
+Ctrl-C stops a sweep on every executor the same way: jobs not started are not started
+(``CANCELLED``), running jobs finish the step under way and close their run as
+``INTERRUPTED``, and :class:`SweepInterrupted` carries every job's real outcome to the caller.
+Process-pool workers run in their own process group, so a terminal's Ctrl-C reaches only the
+main process, which passes exactly one SIGINT on to each worker; under Ray the running tasks
+are cancelled (Ray raises the interrupt in them) and their outcome is read from their run
+directory.
 """
 
 from __future__ import annotations
 
+import json
 import os
+import signal
 import time
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import Future
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -46,7 +58,7 @@ class JobOutcome:
     key: str
     variant: str
     seed: int
-    status: str  # COMPLETED | FAILED | INTERRUPTED
+    status: str  # COMPLETED | FAILED | INTERRUPTED | CANCELLED (never started)
     run_dir: str | None
     rows: list[dict[str, Any]] = field(default_factory=list)
     seconds: float = 0.0
@@ -57,10 +69,30 @@ class JobOutcome:
         return asdict(self)
 
 
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C stopped a sweep; ``outcomes`` (in the order of the specs) say what each job did."""
+
+    def __init__(self, outcomes: list[JobOutcome]) -> None:
+        super().__init__("interrupted")
+        self.outcomes = outcomes
+
+
+#: set in a worker (or the serial main process) once a SIGINT stopped a job: start no other
+_STOP = False
+
+
+def _cancelled(spec: JobSpec) -> JobOutcome:
+    return JobOutcome(spec.key, spec.variant, spec.seed, "CANCELLED", None,
+                      error="not started: the sweep was interrupted")
+
+
 def run_job(spec: JobSpec) -> JobOutcome:
     """Run one job in this process (the function every executor ships to its workers)."""
+    global _STOP
     from pschema.run.api import RunFailed, execute, prepare_yaml
 
+    if _STOP:
+        return _cancelled(spec)
     os.environ.setdefault("MUJOCO_GL", "egl")
     worker = f"{os.uname().nodename}:{os.getpid()}"
     t0 = time.perf_counter()
@@ -69,8 +101,13 @@ def run_job(spec: JobSpec) -> JobOutcome:
         job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception)
         job.source = spec.source
         res = execute(job, out)
+        if res.stop_requested:
+            _STOP = True
         return JobOutcome(spec.key, spec.variant, spec.seed, res.status, str(res.run_dir),
                           res.rows, round(res.seconds, 3), worker=worker)
+    except KeyboardInterrupt:
+        _STOP = True
+        return _from_disk(spec, out, round(time.perf_counter() - t0, 3), worker)
     except Exception as exc:  # a failed job is a result, not the end of the sweep
         cause = exc.__cause__ if isinstance(exc, RunFailed) and exc.__cause__ else exc
         msg = f"{type(cause).__name__}: {cause}".splitlines()[0]
@@ -78,6 +115,31 @@ def run_job(spec: JobSpec) -> JobOutcome:
             msg += "\n" + traceback.format_exc()
         return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out),
                           _partial_rows(out), round(time.perf_counter() - t0, 3), msg, worker)
+
+
+def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
+               wait: float = 0.0) -> JobOutcome:
+    """An interrupted job's outcome, as its run directory records it (``CANCELLED`` when it
+    has none: it never started). ``wait``: seconds to wait for a RUNNING manifest to close."""
+    deadline = time.monotonic() + wait
+    while True:
+        d = _latest_run_dir(out)
+        status = "CANCELLED"
+        if d is not None:
+            try:
+                status = str(json.loads((Path(d) / "manifest.json").read_text())["status"])
+            except (OSError, ValueError, KeyError):
+                status = "RUNNING"
+        if status != "RUNNING" or time.monotonic() >= deadline:
+            break
+        time.sleep(0.1)
+    if d is None:
+        return _cancelled(spec)
+    if status == "RUNNING":  # the worker died before closing its run: say so
+        status = "INTERRUPTED"
+    error = None if status == "COMPLETED" else "interrupted (Ctrl-C / SIGINT)"
+    return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out),
+                      seconds, error, worker)
 
 
 def _latest_run_dir(out: Path) -> str | None:
@@ -119,33 +181,96 @@ def run_jobs(
 
 
 def _serial(specs: Sequence[JobSpec], progress: Progress | None) -> list[JobOutcome]:
-    out = []
-    for spec in specs:
-        out.append(run_job(spec))
-        if progress:
-            progress(out[-1], len(out), len(specs))
+    global _STOP
+    _STOP = False
+    out: list[JobOutcome] = []
+    try:
+        for spec in specs:
+            out.append(run_job(spec))
+            if progress:
+                progress(out[-1], len(out), len(specs))
+            if _STOP:  # the job stopped on Ctrl-C (or finished just as it came)
+                raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        done = {o.key for o in out}
+        raise SweepInterrupted(out + [_cancelled(s) for s in specs if s.key not in done]) from None
+    finally:
+        _STOP = False
     return out
+
+
+def _worker_init() -> None:
+    """A process-pool worker: its own process group (a terminal's Ctrl-C goes to the main
+    process only, which passes one on), and a SIGINT between jobs just stops new ones."""
+    os.setpgrp()
+
+    def stop(signum: int, frame: object) -> None:
+        global _STOP
+        _STOP = True
+
+    signal.signal(signal.SIGINT, stop)
+
+
+def _as_completed(futs: Iterable[Future[JobOutcome]]) -> Iterator[Future[JobOutcome]]:
+    """Futures as they finish, waking twice a second: a blocked lock wait would not see a
+    SIGINT delivered to another thread of this process (Ctrl-C must stop the sweep)."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    pending = set(futs)
+    while pending:
+        done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+        yield from done
 
 
 def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) -> list[JobOutcome]:
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import Future, ProcessPoolExecutor
 
     # spawn: a fresh interpreter per worker, no inherited MuJoCo / GL state
     ctx = mp.get_context("spawn")
     results: dict[str, JobOutcome] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+
+    def collect(fut: Future[JobOutcome], spec: JobSpec) -> None:
+        try:
+            res = fut.result()
+        except Exception as exc:  # the worker died (e.g. killed): report, go on
+            res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
+                             error=f"worker died: {type(exc).__name__}: {exc}")
+        results[spec.key] = res
+        if progress:
+            progress(res, len(results), len(specs))
+
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
+    futs: dict[Future[JobOutcome], JobSpec] = {}
+    try:
         futs = {pool.submit(run_job, s): s for s in specs}
-        for fut in as_completed(futs):
-            spec = futs[fut]
+        for fut in _as_completed(futs):
+            collect(fut, futs[fut])
+    except KeyboardInterrupt:
+        for fut in futs:
+            fut.cancel()  # queued: never started
+        pids = list(getattr(pool, "_processes", {}) or {})
+        for pid in pids:
             try:
-                res = fut.result()
-            except Exception as exc:  # the worker died (e.g. killed): report, go on
-                res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
-                                 error=f"worker died: {type(exc).__name__}: {exc}")
-            results[spec.key] = res
-            if progress:
-                progress(res, len(results), len(specs))
+                os.kill(pid, signal.SIGINT)  # running: finish the step, close the run
+            except OSError:
+                pass
+        running = [f for f in futs if not f.cancelled() and futs[f].key not in results]
+        try:
+            for fut in _as_completed(running):
+                collect(fut, futs[fut])
+        except KeyboardInterrupt:  # a second Ctrl-C: stop the runs mid-step
+            for pid in pids:
+                try:
+                    os.kill(pid, signal.SIGINT)
+                except OSError:
+                    pass
+        outcomes = [results.get(s.key) or _from_disk(s, Path(s.out_dir), wait=30.0)
+                    for s in specs]
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise SweepInterrupted(outcomes) from None
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return [results[s.key] for s in specs]
 
 
@@ -158,31 +283,57 @@ def _ray(
         raise UsageError(
             "--executor ray needs Ray: pip install 'pschema[ray]' (or 'ray[default]')"
         ) from exc
+    import logging
+
     started = False
     if not ray.is_initialized():
+        # Ray's own log lines stay off the terminal: the sweep reports its jobs itself
+        quiet: dict[str, Any] = {"log_to_driver": False, "logging_level": logging.ERROR,
+                                 "configure_logging": True}
         if address:
-            ray.init(address=address, log_to_driver=False)
+            ray.init(address=address, **quiet)
         else:
-            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+            ray.init(num_cpus=jobs, include_dashboard=False, **quiet)
         started = True
+    results: dict[str, JobOutcome] = {}
+    refs: dict[Any, JobSpec] = {}
+
+    def collect(ref: Any) -> None:
+        spec = refs[ref]
+        try:
+            res = ray.get(ref)
+        except ray.exceptions.TaskCancelledError:
+            res = _from_disk(spec, Path(spec.out_dir), wait=60.0)
+        except Exception as exc:  # the task or its worker died
+            res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
+                             error=f"ray task failed: {type(exc).__name__}: "
+                                   f"{str(exc).splitlines()[0] if str(exc) else ''}")
+        results[spec.key] = res
+        if progress:
+            progress(res, len(results), len(specs))
+
     try:
         remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
         refs = {remote.remote(s): s for s in specs}
-        results: dict[str, JobOutcome] = {}
         pending = list(refs)
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            for ref in done:
-                spec = refs[ref]
-                try:
-                    res = ray.get(ref)
-                except Exception as exc:  # the task or its worker died
-                    res = JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", None,
-                                     error=f"ray task failed: {type(exc).__name__}: "
-                                           f"{str(exc).splitlines()[0] if str(exc) else ''}")
-                results[spec.key] = res
-                if progress:
-                    progress(res, len(results), len(specs))
+        try:
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1)
+                for ref in done:
+                    collect(ref)
+        except KeyboardInterrupt:
+            for ref in pending:
+                ray.cancel(ref, force=False)  # queued: dropped; running: interrupted
+            try:
+                while pending:
+                    done, pending = ray.wait(pending, num_returns=len(pending), timeout=1.0)
+                    for ref in done:
+                        collect(ref)
+            except KeyboardInterrupt:  # a second Ctrl-C: stop waiting
+                pass
+            outcomes = [results.get(s.key) or _from_disk(s, Path(s.out_dir), wait=30.0)
+                        for s in specs]
+            raise SweepInterrupted(outcomes) from None
         return [results[s.key] for s in specs]
     finally:
         if started:

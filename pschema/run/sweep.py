@@ -4,7 +4,9 @@
 validate the whole sweep before launching any job); a typo in the third ablation fails the
 sweep before the first run starts. Each job carries the resolved curriculum as text, so
 editing the YAML mid-sweep cannot change later jobs. :func:`run_sweep` creates
-``<out>/<base-id>/<UTC-ts>/`` with ``sweep.yaml`` and one run directory per job inside.
+``<out>/<base-id>/<UTC-ts>/`` with ``sweep.yaml`` and one run directory per job inside;
+``sweep.yaml`` is rewritten as each job ends, and on Ctrl-C closed as ``INTERRUPTED`` with every
+job's real state (COMPLETED, FAILED, INTERRUPTED, or CANCELLED for one never started).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from typing import Any
 import yaml
 
 from pschema.curriculum import resolved_yaml
-from pschema.run.launchers import JobOutcome, JobSpec, Progress, run_jobs
+from pschema.run.launchers import JobOutcome, JobSpec, Progress, SweepInterrupted, run_jobs
 
 BASE = "base"
 
@@ -122,14 +124,35 @@ def run_sweep(
     ]
     plan.specs = specs
     write_sweep_yaml(sweep_dir, plan, None, executor=executor)
-    outcomes = run_jobs(specs, executor, jobs=jobs, ray_address=ray_address, progress=progress)
+    finished: list[JobOutcome] = []
+
+    def each(o: JobOutcome, done: int, total: int) -> None:
+        # sweep.yaml follows the sweep: rewritten as each job ends
+        finished.append(o)
+        write_sweep_yaml(sweep_dir, plan, finished, executor=executor, status="RUNNING")
+        if progress is not None:
+            progress(o, done, total)
+
+    try:
+        outcomes = run_jobs(specs, executor, jobs=jobs, ray_address=ray_address, progress=each)
+    except SweepInterrupted as stop:
+        write_sweep_yaml(sweep_dir, plan, stop.outcomes, executor=executor,
+                         status="INTERRUPTED")
+        stop.sweep_dir = sweep_dir  # type: ignore[attr-defined]
+        raise
+    except BaseException:
+        write_sweep_yaml(sweep_dir, plan, finished, executor=executor, status="FAILED")
+        raise
     write_sweep_yaml(sweep_dir, plan, outcomes, executor=executor)
     return SweepResult(sweep_dir, plan, outcomes)
 
 
 def write_sweep_yaml(
-    sweep_dir: Path, plan: SweepPlan, outcomes: Sequence[JobOutcome] | None, *, executor: str
+    sweep_dir: Path, plan: SweepPlan, outcomes: Sequence[JobOutcome] | None, *, executor: str,
+    status: str | None = None,
 ) -> None:
+    """``sweep.yaml``: the plan and each job's state (PENDING until it ends); ``status`` is
+    RUNNING, COMPLETED, PARTIAL (a job failed), INTERRUPTED or FAILED (the sweep itself)."""
     by_key = {o.key: o for o in outcomes or ()}
     jobs: list[dict[str, Any]] = []
     for s in plan.specs:
@@ -152,8 +175,8 @@ def write_sweep_yaml(
         "overrides": plan.overrides,
         "variants": [{"name": v.name, "ablations": list(v.ablations)} for v in plan.variants],
         "seeds": plan.seeds,
-        "status": "RUNNING" if outcomes is None else (
-            "COMPLETED" if all(o.status == "COMPLETED" for o in outcomes) else "PARTIAL"),
+        "status": status or ("RUNNING" if outcomes is None else (
+            "COMPLETED" if all(o.status == "COMPLETED" for o in outcomes) else "PARTIAL")),
         "jobs": jobs,
     }
     tmp = sweep_dir / "sweep.yaml.tmp"
