@@ -20,6 +20,7 @@ directory.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -211,6 +212,12 @@ def _worker_init() -> None:
     signal.signal(signal.SIGINT, stop)
 
 
+def _signal_all(pids: Iterable[int]) -> None:
+    for pid in pids:
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGINT)
+
+
 def _as_completed(futs: Iterable[Future[JobOutcome]]) -> Iterator[Future[JobOutcome]]:
     """Futures as they finish, waking twice a second: a blocked lock wait would not see a
     SIGINT delivered to another thread of this process (Ctrl-C must stop the sweep)."""
@@ -224,7 +231,7 @@ def _as_completed(futs: Iterable[Future[JobOutcome]]) -> Iterator[Future[JobOutc
 
 def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) -> list[JobOutcome]:
     import multiprocessing as mp
-    from concurrent.futures import Future, ProcessPoolExecutor
+    from concurrent.futures import ProcessPoolExecutor
 
     # spawn: a fresh interpreter per worker, no inherited MuJoCo / GL state
     ctx = mp.get_context("spawn")
@@ -250,21 +257,13 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
         for fut in futs:
             fut.cancel()  # queued: never started
         pids = list(getattr(pool, "_processes", {}) or {})
-        for pid in pids:
-            try:
-                os.kill(pid, signal.SIGINT)  # running: finish the step, close the run
-            except OSError:
-                pass
+        _signal_all(pids)  # running: finish the step, close the run
         running = [f for f in futs if not f.cancelled() and futs[f].key not in results]
         try:
             for fut in _as_completed(running):
                 collect(fut, futs[fut])
         except KeyboardInterrupt:  # a second Ctrl-C: stop the runs mid-step
-            for pid in pids:
-                try:
-                    os.kill(pid, signal.SIGINT)
-                except OSError:
-                    pass
+            _signal_all(pids)
         outcomes = [results.get(s.key) or _from_disk(s, Path(s.out_dir), wait=30.0)
                     for s in specs]
         pool.shutdown(wait=True, cancel_futures=True)

@@ -106,14 +106,23 @@ def test_csv_and_markdown_formats_have_one_row_per_stage_and_variant(sweep, caps
 
 
 def test_a_failing_job_is_reported_and_exit_code_is_3_while_the_others_complete(
-    tmp_path, capsys
+    tmp_path, capsys, monkeypatch
 ):
-    bad = tmp_path / "bad_place.yaml"  # valid as a curriculum; the scene has no such place
-    bad.write_text(
-        'stages:\n  "learning to touch":\n    caregiver:\n'
-        "      - when: {stage_start: true}\n"
-        "        do: {place: {object: blue, at: nowhere, region: reachable}}\n"
-    )
+    # a job that fails at run time (input errors are caught before any job starts): the
+    # runner of the variant marked below raises, as a body refusing a placement would
+    from pschema.errors import EmbodimentError
+    from pschema.run.loop import Runner
+
+    real = Runner.run
+
+    def run(self):  # type: ignore[no-untyped-def]
+        if self.cur.description == "fails":
+            raise EmbodimentError("no placement 'nowhere' in this scene")
+        return real(self)
+
+    monkeypatch.setattr(Runner, "run", run)
+    bad = tmp_path / "bad_place.yaml"
+    bad.write_text("description: fails\n")
     code, out, err = cli(capsys, "compare", ADEPT, "--ablate", bad, "--perception", "state",
                          "--format", "csv", "--out", tmp_path / "runs")
     assert code == 3
