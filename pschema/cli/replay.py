@@ -239,7 +239,9 @@ def replay(
 
     The timeline shows per step: stage, action, selected schema, its excitation, schemas created (g = generalised, c = counter-example), caregiver acts and words heard.
 
-    Exit codes: 0 ok, 1 --verify found a difference, 2 not a pschema log or a step beyond the end, 3 truncated log (what could be read is shown).
+    --verify re-runs with the options the run was recorded with (perception, --record-images, --from-memory) or says why it cannot.
+
+    Exit codes: 0 ok, 1 --verify found a difference, 2 not a pschema log or a step beyond the end, 3 truncated log (what could be read is shown; it cannot be verified).
 
     Example:
 
@@ -309,7 +311,10 @@ def replay(
         diff, n = run_verify(log)
         if diff is not None:
             raise PschemaError(f"not reproduced: first difference at {diff}")
-        typer.echo(f"reproduced: {n} messages identical")
+        status = (log.status or {}).get("status", "complete")
+        early = "" if status == "complete" else (
+            f" (the recorded run was {status}: compared with the re-run's first {n})")
+        typer.echo(f"reproduced: {n} messages identical{early}")
     elif fmt is Format.json:
         from pschema.log.timeline import dump
 

@@ -28,6 +28,14 @@ from pschema.messages import StageMsg, SummaryRow
 from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
 
 
+class StepLimit(KeyboardInterrupt):
+    """The run reached the ``stop_after_step`` it was given; it is closed as interrupted."""
+
+    def __init__(self, run_dir: Path) -> None:
+        super().__init__("step limit")
+        self.run_dir = run_dir
+
+
 class RunFailed(PschemaError):
     """The run stopped on an error; its directory holds what was recorded."""
 
@@ -139,8 +147,12 @@ def execute(
     out_root: Path = Path("runs"),
     *,
     progress: Callable[[str, int, int], None] | None = None,
+    stop_after_step: int | None = None,
 ) -> RunResult:
-    """Run ``job`` into a new run directory under ``out_root``."""
+    """Run ``job`` into a new run directory under ``out_root``.
+
+    ``stop_after_step``: stop (as an interrupt would, :class:`StepLimit`) once that many steps
+    are done — ``replay --verify`` of a run that was interrupted re-runs only as far."""
     from pschema.body.registry import make_embodiment
     from pschema.log.writer import Recorder
     from pschema.run.loop import Runner, memory_config
@@ -178,7 +190,7 @@ def execute(
         "variant_hash": job.variant_hash,
         "perception": job.perception,
         "record_images": str(job.record_images).lower(),
-        "from_memory": str(job.from_memory) if job.from_memory else "",
+        "from_memory": str(Path(job.from_memory).resolve()) if job.from_memory else "",
         "git_commit": str(git.get("commit")),
         "pschema": __version__,
         "versions": ",".join(f"{k}={v}" for k, v in sorted(versions().items())),
@@ -191,6 +203,8 @@ def execute(
         # called by the runner when a step is complete: the place to stop on Ctrl-C
         if stop():
             raise KeyboardInterrupt
+        if stop_after_step is not None and runner.state.step >= stop_after_step:
+            raise StepLimit(run_dir)
         if progress is not None:
             progress(stage, step, budget)
 
@@ -298,9 +312,16 @@ def run_to_dir(
     seed: int,
     out: Path,
     perception: str | None = None,
+    record_images: bool = False,
+    from_memory: Path | None = None,
+    stop_after_step: int | None = None,
     quiet: bool = True,
 ) -> Path:
     """Run a resolved curriculum (text) with ``seed`` into a run directory under ``out``."""
-    job = prepare_yaml(config_yaml, seed=seed, perception=perception)
-    return execute(job, out).run_dir
+    job = prepare_yaml(config_yaml, seed=seed, perception=perception,
+                       record_images=record_images, from_memory=from_memory)
+    try:
+        return execute(job, out, stop_after_step=stop_after_step).run_dir
+    except StepLimit as limit:
+        return limit.run_dir
 

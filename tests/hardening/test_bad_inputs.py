@@ -96,6 +96,18 @@ def _partial_log(folder: Path, _: Path) -> None:
     shutil.copy(GOLDEN_LOG, folder / "run" / "log.mcap.partial")
 
 
+def _log_from_lost_memory(folder: Path, _: Path) -> None:
+    """A log whose metadata says it started from a memory file that is gone."""
+    from pschema.log.reader import read_log
+    from pschema.log.writer import Recorder
+
+    log = read_log(GOLDEN_LOG)
+    rec = Recorder(folder / "log.mcap", metadata={**log.metadata,
+                                                  "from_memory": "/nowhere/memory.json"},
+                   attachments=log.attachments)
+    rec.close("complete")
+
+
 def _plain_mcap(folder: Path, _: Path) -> None:
     from mcap.writer import Writer
 
@@ -205,6 +217,8 @@ CASES = [
     c("replay-plot-missing-dir", "replay log.mcap --plot excitation -o nodir/x.png", "Error: -o nodir/x.png: folder nodir does not exist; create it first", setup=_log_copy),
     c("replay-plot-is-dir", "replay log.mcap --plot excitation -o sub.png", "Error: -o sub.png: is a folder; give a file name such as sub.png/plot.png", setup=_log_copy, sub__png__keep="x"),
     c("replay-format", "replay log.mcap --format xml", "Error: Invalid value for '--format': 'xml' is not one of 'table', 'json', 'ndjson'. (see pschema replay --help)", setup=_log_copy),
+    c("verify-truncated", "replay cut.mcap --verify", "Error: cut.mcap: truncated log (the run stopped mid-chunk): cannot verify it; 60 messages recovered", code=3, setup=_truncated_log),
+    c("verify-memory-gone", "replay log.mcap --verify", "Error: log.mcap: recorded with --from-memory /nowhere/memory.json, which is not there any more; cannot re-run", setup=_log_from_lost_memory),
     c("replay-truncated", "replay cut.mcap --topics", "Error: cut.mcap: truncated log (the run stopped mid-chunk): recovered 60 messages; the rest is lost", code=3, setup=_truncated_log),
 ]
 

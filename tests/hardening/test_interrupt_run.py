@@ -118,3 +118,44 @@ def test_sigint_at_twenty_random_moments(tmp_path: Path, moment: float) -> None:
     code, err = _interrupt_at(tmp_path, moment)
     assert code == 130, err
     _check_agreement(tmp_path)
+
+
+def test_an_interrupted_run_verifies_against_a_re_run_stopped_at_the_same_step(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from pschema.cli import main
+
+    code, err = _interrupt_at(tmp_path, 1.5)
+    assert code == 130, err
+    (log,) = (tmp_path / "runs").rglob("log.mcap")
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
+        main(["replay", str(log), "--verify"])
+        raise SystemExit(0)
+    out = capsys.readouterr().out.strip()
+    assert info.value.code in (0, None), out
+    n = len(read_log(log).entries)
+    assert out == (f"reproduced: {n} messages identical (the recorded run was interrupted: "
+                   f"compared with the re-run's first {n})")
+
+
+def test_verify_re_runs_with_the_recorded_memory_and_images(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from pschema.cli import main
+    from pschema.run.api import execute
+
+    cur = tmp_path / "short.yaml"
+    cur.write_text(LONG.replace("max_steps: 100000", "max_steps: 8"))
+    first = execute(prepare(cur), tmp_path / "a")
+    second = execute(prepare(cur, from_memory=first.run_dir / "memory.json",
+                             record_images=True), tmp_path / "b")
+    log = second.run_dir / "log.mcap"
+    assert any(t.startswith("/camera/") or t == "/scene" for t in read_log(log).channels)
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
+        main(["replay", str(log), "--verify"])
+        raise SystemExit(0)
+    out = capsys.readouterr().out.strip()
+    assert info.value.code in (0, None), out
+    assert out == f"reproduced: {len(read_log(log).entries)} messages identical"
