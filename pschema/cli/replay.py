@@ -289,7 +289,7 @@ def replay(
     if at is not None:
         wanted = ("/agent/schemas", "/agent/action", "/agent/excitation", "/world/state")
     elif plot is not None:
-        wanted = ("/agent/excitation", "/agent/action")
+        wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
         wanted = TIMELINE_TOPICS
     log = read_log(log_path, topics=wanted)

@@ -32,6 +32,8 @@ def register(app: typer.Typer) -> None:
         print_config: Annotated[bool, typer.Option(help="Print the resolved curriculum and exit.")] = False,
         record_images: Annotated[bool, typer.Option(help="Also log camera frames (JPEG).")] = False,
         quiet: Annotated[bool, typer.Option(help="No progress bars.")] = False,
+        fmt: Annotated[str, typer.Option(
+            "--format", help="table (a plain text table when piped) | json | csv")] = "table",
     ) -> None:
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
@@ -40,6 +42,10 @@ def register(app: typer.Typer) -> None:
 
         if perception is not None and perception not in ("rendered", "state"):
             raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
+        if fmt not in FORMATS:
+            from pschema.errors import UnknownNameError
+
+            raise UnknownNameError("format", fmt, FORMATS)
         if not print_config:
             check_out_root(out)
         job = prepare(file, ablations=ablate, overrides=set_, seed=seed, perception=perception,
@@ -49,7 +55,7 @@ def register(app: typer.Typer) -> None:
             return
         show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
         result = _run_with_progress(job, out, show, execute)
-        _print_summary(result)
+        _print_summary(result, fmt)
 
 
 def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
@@ -76,25 +82,73 @@ def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
         return result
 
 
-def _print_summary(result) -> None:  # type: ignore[no-untyped-def]
+COLUMNS = ("stage", "schemas", "generalised", "actions", "placements", "steps", "ended by")
+FORMATS = ("table", "json", "csv")
+
+
+def _cells(r: dict) -> list[str]:  # type: ignore[type-arg]
+    t = r.get("thesis")
+
+    def cell(key: str) -> str:
+        ours = r[key]
+        if t and key in t:
+            mark = "" if t[key] == ours else " *"
+            return f"{ours} ({t[key]}){mark}"
+        return str(ours)
+
+    return [r["stage"], cell("schemas"), cell("generalised"), cell("actions"),
+            cell("placements"), str(r["steps"]), r["end_reason"]]
+
+
+def _print_summary(result, fmt: str = "table") -> None:  # type: ignore[no-untyped-def]
+    """The per-stage table: rich on a terminal; plain aligned text when piped (never cut to
+    80 columns); or json / csv for programs."""
+    title = f"{result.run_dir}  ({result.status}, {result.seconds:.1f} s)"
+    if fmt == "json":
+        import json
+
+        sys.stdout.write(json.dumps({"run_dir": str(result.run_dir), "status": result.status,
+                                     "seconds": round(result.seconds, 3),
+                                     "stages": result.rows}, indent=2) + "\n")
+        return
+    if fmt == "csv":
+        import csv
+
+        w = csv.writer(sys.stdout, lineterminator="\n")
+        w.writerow(["stage", "schemas", "generalised", "actions", "placements", "steps",
+                    "end_reason", "thesis_schemas", "thesis_generalised", "thesis_actions",
+                    "thesis_placements"])
+        for r in result.rows:
+            t = r.get("thesis") or {}
+            w.writerow([r["stage"], r["schemas"], r["generalised"], r["actions"],
+                        r["placements"], r["steps"], r["end_reason"],
+                        *(t.get(k, "") for k in ("schemas", "generalised", "actions",
+                                                 "placements"))])
+        return
+    note = ("(thesis value in brackets; * marks a difference, see docs/REPRODUCTION.md)"
+            if any(r.get("thesis") for r in result.rows) else "")
+    rows = [_cells(r) for r in result.rows]
+    if not sys.stdout.isatty():
+        widths = [max([len(c)] + [len(row[i]) for row in rows]) for i, c in enumerate(COLUMNS)]
+
+        def line(cells: list[str]) -> str:
+            return "  ".join(c.ljust(w) if i in (0, 6) else c.rjust(w)
+                             for i, (c, w) in enumerate(zip(cells, widths, strict=True))).rstrip()
+
+        out = [title, line(list(COLUMNS)), line(["-" * w for w in widths])]
+        out += [line(row) for row in rows]
+        if note:
+            out.append(note)
+        sys.stdout.write("\n".join(out) + "\n")
+        return
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{result.run_dir}  ({result.status}, {result.seconds:.1f} s)")
-    for col in ("stage", "schemas", "generalised", "actions", "placements", "steps", "ended by"):
+    table = Table(title=title)
+    for col in COLUMNS:
         table.add_column(col, justify="left" if col in ("stage", "ended by") else "right")
-
-    def cell(ours: int, thesis: dict | None, key: str) -> str:
-        if thesis and key in thesis:
-            mark = "" if thesis[key] == ours else " *"
-            return f"{ours} ({thesis[key]}){mark}"
-        return str(ours)
-
-    for r in result.rows:
-        t = r.get("thesis")
-        table.add_row(r["stage"], cell(r["schemas"], t, "schemas"),
-                      cell(r["generalised"], t, "generalised"), cell(r["actions"], t, "actions"),
-                      cell(r["placements"], t, "placements"), str(r["steps"]), r["end_reason"])
+    for row in rows:
+        table.add_row(*row)
     Console().print(table)
-    if any(r.get("thesis") for r in result.rows):
-        Console().print("(thesis value in brackets; * marks a difference, see docs/REPRODUCTION.md)")
+    if note:
+        Console().print(note)

@@ -10,8 +10,8 @@ from pydantic import BaseModel
 
 from pschema.errors import LogError
 from pschema.log.reader import LogData
-from pschema.log.views import ExcitationPeakView, ExcitationView
-from pschema.messages import ActionMsg
+from pschema.log.views import ExcitationPeakView, ExcitationView, StepView
+from pschema.messages import ActionMsg, StageMsg
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -35,10 +35,47 @@ def _keep(steps: set[int] | None, step: int) -> bool:
     return steps is None or step in steps
 
 
+def _stage_spans(log: LogData) -> list[tuple[str, int, int]]:
+    """(stage, first step, last step) of each stage, from ``/curriculum/stage``."""
+    if "/curriculum/stage" not in log.channels:
+        return []
+    spans: list[tuple[str, int, int]] = []
+    start: dict[str, int] = {}
+    for m in log.messages("/curriculum/stage", StageMsg):
+        if m.event == "start":
+            start[m.stage] = m.step + 1
+        elif m.stage in start:
+            spans.append((m.stage, start.pop(m.stage), m.step))
+    last = max((e.step for e in _views(log, StepView, "/agent/action")), default=0)
+    spans += [(st, first, max(first, last)) for st, first in start.items()]  # unfinished
+    return spans
+
+
+def _with_gaps(xs: list[int]) -> tuple[list[float], list[int]]:
+    """x positions with NaN where steps are missing, so a line breaks instead of bridging."""
+    out: list[float] = []
+    idx: list[int] = []
+    for i, x in enumerate(xs):
+        if out and x - xs[i - 1] > 1:
+            out.append(float("nan"))
+            idx.append(-1)
+        out.append(float(x))
+        idx.append(i)
+    return out, idx
+
+
+def _title(log: LogData, what: str) -> str:
+    meta = log.metadata
+    run = log.path.parent.name if log.path.name.startswith("log.mcap") else log.path.stem
+    return f"{what} — {meta.get('curriculum', '?')} seed {meta.get('seed', '?')} ({run})"
+
+
 def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     """Fig. 5.30: the most excited schema's excitation per step (top) and whether the executed
-    schema was a touching one (bottom). Returns the number of steps plotted."""
+    schema was a touching one (bottom). Stages are shaded, steps that heard words are marked,
+    and steps without data are gaps, not lines across them. Returns the steps plotted."""
     top: dict[int, float] = {}
+    heard: dict[int, list[str]] = {}
     for m in _views(log, ExcitationPeakView):
         if not _keep(steps, m.step):
             continue
@@ -47,6 +84,8 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
             values.append(m.selected.excitation)
         if values:
             top[m.step] = max(values)
+        if m.words:
+            heard[m.step] = list(m.words)
     kinds: dict[int, int] = {}
     for a in _views(log, ActionMsg, "/agent/action"):
         if _keep(steps, a.step):
@@ -55,16 +94,41 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
         raise LogError(f"{log.path}: no excitation or action messages to plot")
     plt = _pyplot()
     fig, (ax1, ax2) = plt.subplots(
-        2, 1, sharex=True, figsize=(9, 4.5), gridspec_kw={"height_ratios": [3, 1]}
+        2, 1, sharex=True, figsize=(9, 4.8), gridspec_kw={"height_ratios": [3, 1]}
     )
+    lo = min([*top, *kinds])
+    hi = max([*top, *kinds])
+    shades = ("#f0f0f0", "#dde6f0", "#e8f0dc")
+    for i, (stage, first, last) in enumerate(_stage_spans(log)):
+        if last < lo or first > hi:
+            continue
+        a, b = max(first, lo) - 0.5, min(last, hi) + 0.5
+        for ax in (ax1, ax2):
+            ax.axvspan(a, b, color=shades[i % len(shades)], zorder=0, linewidth=0)
+        ax1.text(a + 0.5, 0.98, stage, transform=ax1.get_xaxis_transform(), ha="left",
+                 va="top", fontsize="x-small", rotation=90 if b - a < (hi - lo) / 8 else 0)
     xs = sorted(top)
-    ax1.plot(xs, [top[s] for s in xs], color="tab:blue", linewidth=1)
-    ax1.set_ylabel("excitation")
-    ax1.set_title("Most excited schema per step")
+    gx, gi = _with_gaps(xs)
+    ax1.plot(gx, [top[xs[i]] if i >= 0 else float("nan") for i in gi], color="tab:blue",
+             linewidth=1, label="most excited schema")
+    if heard:
+        ws = [s for s in sorted(heard) if s in top]
+        ax1.scatter(ws, [top[s] for s in ws], marker="v", color="tab:orange", s=18, zorder=3,
+                    label="words heard")
+        if len(ws) <= 30:
+            for s in ws:
+                ax1.annotate(" ".join(heard[s]), (s, top[s]), textcoords="offset points",
+                             xytext=(0, 6), ha="center", fontsize="xx-small")
+    ax1.set_ylabel("excitation (eq. 3.3)")
+    ax1.legend(fontsize="x-small", loc="lower right")
+    ax1.set_title(_title(log, "Most excited schema per step"), fontsize="small")
     ks = sorted(kinds)
-    ax2.step(ks, [kinds[s] for s in ks], where="post", color="tab:red", linewidth=1)
+    kx, ki = _with_gaps(ks)
+    ax2.step(kx, [kinds[ks[i]] if i >= 0 else float("nan") for i in ki], where="post",
+             color="tab:red", linewidth=1)
     ax2.set_yticks([0, 1], ["other", "touching"])
     ax2.set_ylim(-0.2, 1.2)
+    ax2.set_ylabel("schema executed")
     ax2.set_xlabel("step")
     fig.tight_layout()
     fig.savefig(out, dpi=100)
@@ -104,7 +168,7 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
         ax.set_xticks(pos, [str(s) for s in xs])
     ax.set_xlabel("step")
     ax.set_ylabel("contribution to excitation")
-    ax.set_title("Word contributions to the selected schema")
+    ax.set_title(_title(log, "Word contributions to the selected schema"), fontsize="small")
     ax.legend(fontsize="small")
     fig.tight_layout()
     fig.savefig(out, dpi=100)
