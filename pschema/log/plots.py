@@ -102,11 +102,11 @@ def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> i
     for i, (stage, first, last) in enumerate(_stage_spans(log)):
         if last < lo or first > hi:
             continue
-        a, b = max(first, lo) - 0.5, min(last, hi) + 0.5
+        x0, x1 = max(first, lo) - 0.5, min(last, hi) + 0.5
         for ax in (ax1, ax2):
-            ax.axvspan(a, b, color=shades[i % len(shades)], zorder=0, linewidth=0)
-        ax1.text(a + 0.5, 0.98, stage, transform=ax1.get_xaxis_transform(), ha="left",
-                 va="top", fontsize="x-small", rotation=90 if b - a < (hi - lo) / 8 else 0)
+            ax.axvspan(x0, x1, color=shades[i % len(shades)], zorder=0, linewidth=0)
+        ax1.text(x0 + 0.5, 0.98, stage, transform=ax1.get_xaxis_transform(), ha="left",
+                 va="top", fontsize="x-small", rotation=90 if x1 - x0 < (hi - lo) / 8 else 0)
     xs = sorted(top)
     gx, gi = _with_gaps(xs)
     ax1.plot(gx, [top[xs[i]] if i >= 0 else float("nan") for i in gi], color="tab:blue",
