@@ -2,7 +2,7 @@
 
 A vertex is a predicted world state; an edge is an applicable schema instance, whose
 successor state replaces the observations of the same identity with the instance's predicted
-post-conditions (DESIGN.md §4). The cost of an edge is one step plus ``-log p`` of the
+post-conditions (docs/ALGORITHMS.md). The cost of an edge is one step plus ``-log p`` of the
 *relevant* predicted observations only — those the goal asks for (§3.2.2) — so an unreliable
 side effect (the pointing schema's arrival place) does not make a plan look worse than it is.
 

@@ -45,7 +45,7 @@ class Resolution:
 
 @dataclass
 class Agent:
-    """SchemaMemory + intrinsic motivation + planner (DESIGN.md §2)."""
+    """SchemaMemory + intrinsic motivation + planner (docs/ARCHITECTURE.md §2)."""
 
     memory: SchemaMemory
     planner: Planner = field(init=False)

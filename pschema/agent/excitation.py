@@ -1,6 +1,6 @@
 """Schema excitation (§3.4, Alg. 1; 2011 paper eq. 1) — the direct form and an indexed pass.
 
-For a candidate instance *I* of schema *S* in world state *W* (DESIGN.md §4)::
+For a candidate instance *I* of schema *S* in world state *W* (docs/ALGORITHMS.md)::
 
     E(I) = ( Σ_{w∈W} Σ_{p∈post(I)} sim(w, p) / N(w)
            + ω Σ_{w∈W} Σ_{p∈post(I)} Σ_{a~p} sim(w, a) · r(p, a) / N(w)

@@ -7,7 +7,7 @@ type, which properties identify the thing observed (``visual.id``), which observ
 robot's own body (never pre-conditions, chapter 5 intro) and which types are only ever
 *associated* (words, §3.2.4) rather than pre- or post-conditions.
 
-This module is pure: no MuJoCo, OpenCV or CLI imports (DESIGN.md §2).
+This module is pure: no MuJoCo, OpenCV or CLI imports (docs/ARCHITECTURE.md §1).
 """
 
 from __future__ import annotations

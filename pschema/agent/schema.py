@@ -7,7 +7,7 @@ alternative is ``count / trials`` where ``trials`` is the number of outcomes rec
 schema, so it is always within [0, 1].
 
 Binding a generalised schema never mutates it: :meth:`Schema.instantiate` returns an
-:class:`Instance` holding bound copies (a known defect of the public port, DESIGN.md §4).
+:class:`Instance` holding bound copies (a known defect of the public port, docs/ARCHITECTURE.md §10).
 """
 
 from __future__ import annotations

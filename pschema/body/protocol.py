@@ -1,4 +1,4 @@
-"""The platform-agnostic embodiment interface the runner and caregiver use (DESIGN.md §5)."""
+"""The platform-agnostic embodiment interface the runner and caregiver use (docs/ARCHITECTURE.md §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Log topics and their JSON Schemas (DESIGN.md §7, docs/LOG_FORMAT.md).
+"""Log topics and their JSON Schemas (docs/ARCHITECTURE.md §7, docs/LOG_FORMAT.md).
 
 The pschema topics take their schemas from the pydantic models in :mod:`pschema.messages`
 (one definition for run, log and replay). The optional Foxglove topics (``/camera/<name>``,

@@ -1,10 +1,10 @@
-"""Recording a run as an MCAP log (DESIGN.md §7, docs/LOG_FORMAT.md).
+"""Recording a run as an MCAP log (docs/ARCHITECTURE.md §7, docs/LOG_FORMAT.md).
 
 :class:`Recorder` writes JSON messages with JSON Schemas generated from the pydantic models of
 :mod:`pschema.messages`. Log time is simulated time from a fixed epoch, so two runs with the
 same seed write the same messages. The file is written as ``<name>.partial`` and renamed when
 finished; used as a context manager it finishes and renames even when the block raises, so what
-was recorded survives Ctrl-C and exceptions (STYLE.md complaint 9).
+was recorded survives Ctrl-C and exceptions (docs/ARCHITECTURE.md §7).
 """
 
 from __future__ import annotations

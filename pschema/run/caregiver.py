@@ -6,7 +6,7 @@ say words and sentences (§5.9–5.13), move an object while the robot reaches (
 target state (§5.6) and act as another agent (§5.14). This module does those things to an
 :class:`~pschema.body.protocol.Embodiment` when a stage's rules say so.
 
-Phases of a time step (DESIGN.md §5 "the caregiver acts between steps except where a rule says
+Phases of a time step (docs/ARCHITECTURE.md §6: "the caregiver acts between steps except where a rule says
 otherwise"):
 
 * ``stage_start`` / ``between`` — after the robot's step was perceived and learnt from;

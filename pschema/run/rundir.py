@@ -3,8 +3,8 @@
 ``runs/<curriculum-id>/<UTC-timestamp>-<confighash8>/`` is made with an exclusive ``mkdir``
 (never reused; a suffix is added if two runs start in the same second). The manifest says
 RUNNING while the run goes and COMPLETED / FAILED / INTERRUPTED at the end, with the reason,
-the seed, argv, git commit and dirty flag, package versions and start/stop times (STYLE.md:
-Hydra/Sacred habits).
+the seed, argv, git commit and dirty flag, package versions and start/stop times
+(docs/ARCHITECTURE.md §8).
 """
 
 from __future__ import annotations
