@@ -90,3 +90,16 @@ def test_the_excitation_plot_has_the_stages_and_is_written(run_dir, capsys) -> N
     code, _, err = _main(capsys, "replay", str(run), "--plot", "excitation", "-o", "e.png")
     assert code == 0, err
     assert (run_dir / "e.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_foxglove_doc_names_the_scene_entity_ids_and_cameras_the_log_has(run_dir) -> None:
+    from pschema.run.api import execute, prepare
+
+    res = execute(prepare(run_dir / "two.yaml", record_images=True), run_dir / "runs")
+    log = read_log(res.run_dir / "log.mcap")
+    ids = {e["id"] for m in log.entries if m.topic == "/scene" for e in m.json()["entities"]}
+    cams = {t for t in log.channels if t.startswith("/camera/")}
+    assert ids == {"effector", "blue"} and cams == {"/camera/left_eye", "/camera/right_eye"}
+    doc = (Path(__file__).resolve().parents[2] / "docs/FOXGLOVE.md").read_text()
+    for name in (*ids, *cams):
+        assert f"`{name}`" in doc, name
