@@ -134,11 +134,12 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
     for si, stage in enumerate(cur.stages):
         sp: tuple[str | int, ...] = ("stages", si)
         allowed = stage.constraints.actions
+        known = tuple(dict.fromkeys((*facts.actions, *facts.generalisable)))
         for ai, name in enumerate(allowed or ()):
-            if name not in facts.actions:
+            if name not in known:  # a primitive, or 'target' (generalised target actions)
                 yield (*sp, "constraints", "actions", ai), (
                     f"unknown action {name!r} for the {robot.scene} scene"
-                    f"{suggest(name, facts.actions)}")
+                    f"{suggest(name, known)}")
         for ri, rule in enumerate(stage.caregiver):
             rp = (*sp, "caregiver", ri)
             kind = rule.when.after_action.kind if rule.when.after_action else None
@@ -167,6 +168,8 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
             elif allowed is not None:
                 usable = [a for a in allowed if a == name or (
                     name == "target" and a in facts.actions and a not in facts.generalisable)]
+                # 'grasp' generalises only from grasping, 'target' from an action with
+                # parameters (or from target actions themselves)
                 if not usable:
                     yield path, (
                         f"action {name!r} cannot be generalised in this stage: none of its "
