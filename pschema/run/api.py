@@ -87,13 +87,15 @@ def prepare(
     perception: str | None = None,
     from_memory: Path | None = None,
     record_images: bool = False,
+    check_scene: bool = True,
 ) -> Job:
     """Load and check everything; raise a UsageError (exit 2) before anything runs.
 
     The curriculum is checked against its scene too (parameters, colours, locations,
     generalisable actions: :mod:`pschema.run.scenecheck`). A ``seed`` given here replaces the
     curriculum's, so ``config.resolved.yaml``, ``--print-config`` and the config hash (and
-    with it the run directory's name) all carry the seed that runs.
+    with it the run directory's name) all carry the seed that runs. ``check_scene=False``
+    skips the scene checks for a job already validated (a sweep's jobs, by ``plan_sweep``).
     """
     from pschema.run.scenecheck import scene_problems
 
@@ -103,7 +105,7 @@ def prepare(
         raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
     cur = load_curriculum(
         Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes(),
-        checks=scene_problems,
+        checks=scene_problems if check_scene else None,
     )
     if seed is not None and seed != cur.seed:
         cur = cur.model_copy(update={"seed": seed})

@@ -99,7 +99,9 @@ def run_job(spec: JobSpec) -> JobOutcome:
     t0 = time.perf_counter()
     out = Path(spec.out_dir)
     try:
-        job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception)
+        # validated with its scene by plan_sweep before any job started
+        job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception,
+                           check_scene=False)
         job.source = spec.source
         res = execute(job, out)
         if res.stop_requested:
