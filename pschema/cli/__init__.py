@@ -39,10 +39,13 @@ def _root(
 
 
 def _register() -> None:
-    """Attach the command modules (imported lazily so ``--help`` stays fast)."""
+    """Attach the command modules (imported lazily so ``--help`` stays fast), once."""
     from importlib import import_module
 
+    registered = {c.name for c in app.registered_commands}
     for mod in ("validate", "run", "replay", "compare", "inspect"):
+        if mod in registered:
+            continue
         try:
             m = import_module(f"pschema.cli.{mod}")
         except ModuleNotFoundError as exc:  # a command module not written yet

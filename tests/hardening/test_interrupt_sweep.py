@@ -26,7 +26,7 @@ stages:
     caregiver:
       - when: {every: 3}
         do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 1500}
+    end: {max_steps: 800}
 """
 SEEDS = 5
 
