@@ -46,10 +46,8 @@ def _learn(e):
 def test_block_at_reachable_location_is_touched_by_the_configuration_of_its_field(mode, adept_state, adept_rendered):
     e = adept_state if mode == "state" else adept_rendered
     _learn(e)
-    by_field = {}
-    for a in e.actions():
-        by_field.setdefault(e.fields.finger(e.finger_uv[a]), a)
-    for loc in e.locations("reachable")[::5]:
+    by_field = e.field_config  # the configuration whose finger made the field (initial learning)
+    for loc in e.locations("reachable"):  # every spot: a block there is seen in its field (§5.2)
         e.place("blue", loc)
         obj = next(o for o in e.perceive().of_type("visual") if o.get("id") == 1)
         assert obj.get("field") == loc.label
@@ -65,7 +63,7 @@ def test_block_beyond_the_envelope_is_not_touched_but_shares_the_raised_fingers_
     e = adept_rendered
     _learn(e)
     pointing = [a for a in e.actions() if e._by_action[a].pointing]
-    for a, loc in zip(pointing[::3], e.locations("unreachable")[::3]):
+    for loc in e.locations("unreachable")[::3]:
         e.place("green", loc)
         e.execute(next(p for p in pointing if e.fields.finger(e.finger_uv[p]) == loc.label))
         ws = e.perceive()
@@ -91,7 +89,7 @@ def test_rendered_and_state_perception_agree_on_layouts(adept_state, adept_rende
         for e in (adept_state, adept_rendered):
             for o in e.present_objects():
                 e.remove(o)
-            for name, i in zip(["blue", "red", "green"], picks):
+            for name, i in zip(["blue", "red", "green"], picks, strict=False):
                 e.place(name, locs[int(i)])
             states.append(e.perceive())
             e.execute(a)
