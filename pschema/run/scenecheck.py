@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
-from pschema.curriculum.models import RANDOM, RANDOM_UNUSED, Curriculum, Weighted
+from pschema.curriculum.models import RANDOM, RANDOM_UNUSED, RANDOM_USED, Curriculum, Weighted
 from pschema.errors import PschemaError, suggest
 
 Problem = tuple[tuple[str | int, ...], str]
@@ -183,7 +183,7 @@ def _location_problems(
         for name in at.weighted:
             if name not in facts.locations:
                 yield (*path, "weighted", name), _unknown_location(name, facts, scene)
-    elif isinstance(at, str) and at not in (RANDOM, RANDOM_UNUSED) and \
+    elif isinstance(at, str) and at not in (RANDOM, RANDOM_UNUSED, RANDOM_USED) and \
             at not in facts.locations:
         yield path, _unknown_location(at, facts, scene)
 
@@ -198,4 +198,4 @@ def _unknown_location(name: str, facts: SceneFacts, scene: str) -> str:
         span.append(f"far-1..far-{len(far)}")
     known = " and ".join(span) or ", ".join(facts.locations)
     return (f"unknown location {name!r} in the {scene} scene (it has {known}, "
-            f"'{RANDOM}' and '{RANDOM_UNUSED}')")
+            f"'{RANDOM}', '{RANDOM_UNUSED}' and '{RANDOM_USED}')")
