@@ -38,10 +38,17 @@ def _root(
     """pschema: run, compare and replay developmental curricula."""
 
 
+_REGISTERED = False
+
+
 def _register() -> None:
-    """Attach the command modules (imported lazily so ``--help`` stays fast)."""
+    """Attach the command modules (imported lazily so ``--help`` stays fast), once."""
     from importlib import import_module
 
+    global _REGISTERED
+    if _REGISTERED:
+        return
+    _REGISTERED = True
     for mod in ("validate", "run", "replay", "compare", "inspect", "init", "listing"):
         try:
             m = import_module(f"pschema.cli.{mod}")
@@ -54,9 +61,10 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
-    _register()
+    _watch_sigint()
     try:
-        rv = app(args=argv, standalone_mode=False)
+        _register()
+        rv = app(args=argv, standalone_mode=False, prog_name="pschema")
         # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
         if isinstance(rv, int) and not isinstance(rv, bool) and rv:
             if rv == 130:
@@ -79,9 +87,34 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except Exception as exc:  # click usage errors arrive here in non-standalone mode
         if _is_click_exception(exc):
-            exc.show()  # type: ignore[attr-defined]
-            sys.exit(2)
+            if type(exc).__name__ == "NoArgsIsHelpError" or not hasattr(exc, "format_message"):
+                exc.show()  # type: ignore[attr-defined]
+                sys.exit(2)
+            # one line, like every other error (click's usage block is what --help is for)
+            ctx = getattr(exc, "ctx", None)
+            where = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+            message = " ".join(exc.format_message().replace("Value error, ", "").split())
+            print(f"Error: {message}{where}", file=sys.stderr)
+            sys.exit(getattr(exc, "exit_code", 2))
+        if _SIGINT_SEEN:  # Ctrl-C inside a C extension (an import, OpenGL) arrives disguised
+            print("Error: interrupted", file=sys.stderr)
+            sys.exit(130)
         raise
+
+
+_SIGINT_SEEN: list[int] = []
+
+
+def _watch_sigint() -> None:
+    """Behave as Python does on Ctrl-C (KeyboardInterrupt), remembering that it happened."""
+    import signal
+
+    def handle(signum: int, frame: object) -> None:
+        _SIGINT_SEEN.append(signum)
+        raise KeyboardInterrupt
+
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, handle)
 
 
 def _is_click_exception(exc: BaseException) -> bool:

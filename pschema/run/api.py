@@ -8,7 +8,10 @@ a readable log, the memory and summary so far, and a manifest saying what happen
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -17,11 +20,20 @@ from typing import Any
 
 from pschema import __version__
 from pschema.agent.memory import SchemaMemory
-from pschema.agent.persist import load_memory, save_memory
+from pschema.agent.persist import load_memory, load_memory_file, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
-from pschema.errors import PschemaError
+from pschema.errors import MemoryFileError, PschemaError, UsageError
+from pschema.messages import StageMsg, SummaryRow
 from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
+
+
+class StepLimit(KeyboardInterrupt):
+    """The run reached the ``stop_after_step`` it was given; it is closed as interrupted."""
+
+    def __init__(self, run_dir: Path) -> None:
+        super().__init__("step limit")
+        self.run_dir = run_dir
 
 
 class RunFailed(PschemaError):
@@ -44,6 +56,11 @@ class Job:
     def config_hash(self) -> str:
         return config_hash(self.curriculum)
 
+    @property
+    def variant_hash(self) -> str:
+        """The hash of the configuration without its seed: equal for the seeds of a variant."""
+        return config_hash(self.curriculum.model_copy(update={"seed": 0}))
+
 
 @dataclass
 class RunResult:
@@ -51,6 +68,8 @@ class RunResult:
     status: str
     rows: list[dict[str, Any]]
     seconds: float
+    #: a Ctrl-C came after the last step: the run completed, but the caller should stop
+    stop_requested: bool = False
 
 
 def known_scenes() -> list[str]:
@@ -68,15 +87,53 @@ def prepare(
     perception: str | None = None,
     from_memory: Path | None = None,
     record_images: bool = False,
+    check_scene: bool = True,
 ) -> Job:
-    """Load and check everything; raise a UsageError (exit 2) before anything runs."""
+    """Load and check everything; raise a UsageError (exit 2) before anything runs.
+
+    The curriculum is checked against its scene too (parameters, colours, locations,
+    generalisable actions: :mod:`pschema.run.scenecheck`). A ``seed`` given here replaces the
+    curriculum's, so ``config.resolved.yaml``, ``--print-config`` and the config hash (and
+    with it the run directory's name) all carry the seed that runs. ``check_scene=False``
+    skips the scene checks for a job already validated (a sweep's jobs, by ``plan_sweep``).
+    """
+    from pschema.run.scenecheck import scene_problems
+
+    if seed is not None and seed < 0:
+        raise UsageError(f"--seed must be 0 or more, not {seed}")
+    if perception is not None and perception not in ("rendered", "state"):
+        raise UsageError(f"--perception must be 'rendered' or 'state', not {perception!r}")
     cur = load_curriculum(
-        Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes()
+        Path(path), ablations=ablations, overrides=overrides, known_scenes=known_scenes(),
+        checks=scene_problems if check_scene else None,
     )
+    if seed is not None and seed != cur.seed:
+        cur = cur.model_copy(update={"seed": seed})
     if from_memory is not None:
-        load_memory(Path(from_memory))  # readable and valid, or a clear error now
+        check_memory_for(Path(from_memory), cur)
     p = perception or str(getattr(cur.robot.perception, "value", cur.robot.perception))
-    return Job(cur, str(path), cur.seed if seed is None else seed, p, from_memory, record_images)
+    return Job(cur, str(path), cur.seed, p, from_memory, record_images)
+
+
+def check_memory_for(path: Path, cur: Curriculum) -> None:
+    """A memory learnt by another robot (another ontology) cannot go on learning here."""
+    from pschema.run.scenecheck import scene_of_ontology, scene_ontology
+
+    memory, robot = load_memory_file(path)
+    scene = cur.robot.scene
+    if robot is not None and robot != scene:
+        raise MemoryFileError(
+            f"{path}: a memory of the {robot} robot cannot be used with {cur.id!r}, whose "
+            f"robot is {scene}"
+        )
+    mine = scene_ontology(scene, dict(cur.robot.params))
+    theirs = memory.ontology.to_json()
+    if mine is not None and theirs != mine:
+        other = scene_of_ontology(theirs) or "another"
+        raise MemoryFileError(
+            f"{path}: a memory of the {other} robot's ontology cannot be used with "
+            f"{cur.id!r}, whose robot is {scene}"
+        )
 
 
 def prepare_yaml(config_yaml: str, **kw: Any) -> Job:
@@ -92,8 +149,12 @@ def execute(
     out_root: Path = Path("runs"),
     *,
     progress: Callable[[str, int, int], None] | None = None,
+    stop_after_step: int | None = None,
 ) -> RunResult:
-    """Run ``job`` into a new run directory under ``out_root``."""
+    """Run ``job`` into a new run directory under ``out_root``.
+
+    ``stop_after_step``: stop (as an interrupt would, :class:`StepLimit`) once that many steps
+    are done — ``replay --verify`` of a run that was interrupted re-runs only as far."""
     from pschema.body.registry import make_embodiment
     from pschema.log.writer import Recorder
     from pschema.run.loop import Runner, memory_config
@@ -109,60 +170,133 @@ def execute(
         memory = load_memory(job.from_memory)
     else:
         memory = SchemaMemory(body.ontology, memory_config(cur))
-    run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+    interrupt = _Interrupt()
+    try:
+        run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+    except BaseException:
+        interrupt.restore()
+        raise
     resolved = resolved_yaml(cur)
     (run_dir / "config.resolved.yaml").write_text(resolved)
     manifest = Manifest(
         run_dir, curriculum=cur.id, source=job.source, seed=job.seed, perception=job.perception,
-        config_hash=job.config_hash, from_memory=str(job.from_memory) if job.from_memory else None,
+        config_hash=job.config_hash, variant_hash=job.variant_hash,
+        from_memory=str(job.from_memory) if job.from_memory else None,
+        record_images=job.record_images,
     )
     git = git_info()
     meta = {
         "seed": str(job.seed),
         "curriculum": cur.id,
         "config_hash": job.config_hash,
+        "variant_hash": job.variant_hash,
         "perception": job.perception,
+        "record_images": str(job.record_images).lower(),
+        "from_memory": str(Path(job.from_memory).resolve()) if job.from_memory else "",
         "git_commit": str(git.get("commit")),
         "pschema": __version__,
         "versions": ",".join(f"{k}={v}" for k, v in sorted(versions().items())),
     }
     recorder = Recorder(run_dir / "log.mcap", metadata=meta,
                         attachments={"config.resolved.yaml": resolved.encode()})
-    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=progress,
+    stop = interrupt.requested
+
+    def tick(stage: str, step: int, budget: int) -> None:
+        # called by the runner when a step is complete: the place to stop on Ctrl-C
+        if stop():
+            raise KeyboardInterrupt
+        if stop_after_step is not None and runner.state.step >= stop_after_step:
+            raise StepLimit(run_dir)
+        if progress is not None:
+            progress(stage, step, budget)
+
+    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
                     record_images=job.record_images)
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
     try:
+        if stop():
+            raise KeyboardInterrupt
         runner.run()
     except KeyboardInterrupt:
-        status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+        status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
         raise
     except BaseException as exc:
         if _is_interrupt(exc):  # Ctrl-C inside a C call (OpenGL) arrives wrapped by ctypes
-            status, failure, log_status = "INTERRUPTED", "interrupted (Ctrl-C / SIGINT)", "interrupted"
+            status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
             raise KeyboardInterrupt from exc
         status, log_status = "FAILED", "failed"
         failure = f"{type(exc).__name__}: {exc}"
         raise RunFailed(f"run failed: {failure} (see {run_dir}/manifest.json)") from exc
     finally:
+        interrupt.finishing = True  # a Ctrl-C now waits: the bookkeeping below must be whole
         seconds = time.perf_counter() - t0
-        rows = [r.model_dump() for r in runner.state.rows]
+        st = runner.state
+        if status != "COMPLETED" and st.stage and (not st.rows or st.rows[-1].stage != st.stage):
+            # the stage under way: its row so far, in the summary and (as its end) in the log
+            row = SummaryRow(
+                stage=st.stage, schemas=runner.memory.counts()["schemas"],
+                generalised=runner.memory.counts()["generalised"], actions=st.actions,
+                placements=st.placements, steps=getattr(runner, "_stage_step", 0),
+                end_reason=status.lower(), thesis=runner.thesis_rows.get(st.stage),
+            )
+            st.rows.append(row)
+            index = next(i for i, sg in enumerate(cur.stages) if sg.name == st.stage)
+            with contextlib.suppress(Exception):  # the log must still be closed below
+                recorder.write("/curriculum/stage", StageMsg(
+                    step=st.step, stage=st.stage, event="end", index=index, summary=row,
+                ), body.sim_time)
+        rows = [r.model_dump() for r in st.rows]
         try:
-            save_memory(runner.memory, run_dir / "memory.json")
+            save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene)
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
+                "actions": st.actions, "steps": st.step,
                 "observations": getattr(runner, "observations", []),
                 "memory_counts": runner.memory.counts(),
             })
         finally:
-            recorder.close(log_status)  # type: ignore[arg-type]
-            manifest.finish(status, failure, seconds=round(seconds, 3),
-                            actions=runner.state.actions, steps=runner.state.step)
-            close = getattr(body, "close", None)
-            if callable(close):
-                close()
-    return RunResult(run_dir, status, rows, seconds)
+            try:
+                recorder.close(log_status)  # type: ignore[arg-type]
+                manifest.finish(status, failure, seconds=round(seconds, 3),
+                                actions=st.actions, steps=st.step)
+            finally:
+                close = getattr(body, "close", None)
+                if callable(close):
+                    close()
+                interrupt.restore()
+    return RunResult(run_dir, status, rows, seconds, stop_requested=interrupt.requested())
+
+
+class _Interrupt:
+    """SIGINT while a run goes: the first finishes the step under way (so the log, the
+    manifest and the summary agree), a second stops at once. Only in the main thread."""
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.finishing = False
+        self._old: Any = None
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handle)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        self.count += 1
+        if self.count > 1 and not self.finishing:
+            raise KeyboardInterrupt
+
+    def requested(self) -> bool:
+        return self.count > 0
+
+    def reason(self) -> str:
+        if self.count > 1:
+            return "interrupted (a second Ctrl-C / SIGINT: stopped mid-step)"
+        return "interrupted (Ctrl-C / SIGINT, after the step under way)"
+
+    def restore(self) -> None:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
 
 
 def _is_interrupt(exc: BaseException) -> bool:
@@ -180,9 +314,16 @@ def run_to_dir(
     seed: int,
     out: Path,
     perception: str | None = None,
+    record_images: bool = False,
+    from_memory: Path | None = None,
+    stop_after_step: int | None = None,
     quiet: bool = True,
 ) -> Path:
     """Run a resolved curriculum (text) with ``seed`` into a run directory under ``out``."""
-    job = prepare_yaml(config_yaml, seed=seed, perception=perception)
-    return execute(job, out).run_dir
+    job = prepare_yaml(config_yaml, seed=seed, perception=perception,
+                       record_images=record_images, from_memory=from_memory)
+    try:
+        return execute(job, out, stop_after_step=stop_after_step).run_dir
+    except StepLimit as limit:
+        return limit.run_dir
 

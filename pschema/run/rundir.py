@@ -3,8 +3,8 @@
 ``runs/<curriculum-id>/<UTC-timestamp>-<confighash8>/`` is made with an exclusive ``mkdir``
 (never reused; a suffix is added if two runs start in the same second). The manifest says
 RUNNING while the run goes and COMPLETED / FAILED / INTERRUPTED at the end, with the reason,
-the seed, argv, git commit and dirty flag, package versions and start/stop times (STYLE.md:
-Hydra/Sacred habits).
+the seed, argv, git commit and dirty flag, package versions and start/stop times
+(docs/ARCHITECTURE.md §8).
 """
 
 from __future__ import annotations
@@ -40,6 +40,23 @@ def make_unique_dir(parent: Path, base: str) -> Path:
 
 def utc_stamp() -> str:
     return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+
+
+def check_out_root(root: Path, option: str = "--out") -> None:
+    """The root of run/sweep directories: a folder, or a new one in a folder that exists
+    (a typo in a path should not silently create a tree of folders)."""
+    from pschema.errors import UsageError
+
+    root = Path(root)
+    if root.exists() and not root.is_dir():
+        raise UsageError(f"{option} {root}: is a file, not a folder")
+    if not root.exists() and not root.absolute().parent.is_dir():
+        raise UsageError(
+            f"{option} {root}: folder {root.parent} does not exist; create it "
+            "first (only the last folder of the path is created)"
+        )
+    if root.exists() and not os.access(root, os.W_OK):
+        raise UsageError(f"{option} {root}: folder is not writable")
 
 
 def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
