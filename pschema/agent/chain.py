@@ -21,6 +21,8 @@ from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from pschema.agent.matching import bind_all
 from pschema.agent.observation import Observation, WorldState, is_variable
 
@@ -97,56 +99,134 @@ def apply_prediction(memory: SchemaMemory, state: State, post: Iterable[Observat
 
 
 class _Index:
-    """Lookup tables over the memory for fast applicability and relevance (rebuilt on change).
+    """Lookup tables over the memory for fast applicability and relevance.
 
     ``by_pre`` maps an observation to the specific schemas needing it, ``no_pre`` lists the
     specific schemas applicable anywhere, ``posts`` maps each distinct non-self predicted
-    observation to the schemas predicting it, and ``pre_obs`` is every concrete pre-condition.
+    observation to the schemas predicting it (``__self__`` for the body's), ``gen_posts`` groups
+    the generalised effects by shape and concrete values, ``suppressed`` holds the contexts of
+    each generalised schema's counter-examples. Id collections are dicts used as ordered sets
+    (``gen_posts`` counts, as two patterns of a schema may share a key); every consumer treats
+    them as sets.
+
+    Kept up to date from the memory's change log (:meth:`SchemaMemory.changes`): a new schema
+    is added, a changed one has its effects moved when what it predicts changed; a new epoch
+    rebuilds. :attr:`structure` counts the changes that can alter a chain (a new schema or a
+    new prediction), so results over an unchanged structure can be reused.
     """
 
-    def __init__(self, memory: SchemaMemory) -> None:
-        self.version = memory.version
+    def __init__(self) -> None:
+        self.epoch = -1
+        self.cursor = 0
+        self.n_ids = 0
         self.by_pre: dict[Observation, list[int]] = {}
         self.no_pre: list[int] = []
         self.general: list[int] = []
-        self.posts: dict[str, dict[Observation, list[int]]] = {}
-        self.target_schemas: list[int] = []
-        onto = memory.ontology
-        for s in memory.schemas:
-            if s.generalised:
-                self.general.append(s.id)
-            elif not s.pre:
-                self.no_pre.append(s.id)
-            else:
-                for o in s.pre:
-                    self.by_pre.setdefault(o, []).append(s.id)
-            pre = set(s.pre)
-            for p in s.predicted():
-                if p in pre:
-                    continue  # unchanged context is not an effect of the schema
-                if not onto.is_self(p):
-                    self.posts.setdefault(p.type, {}).setdefault(p, []).append(s.id)
-                else:
-                    self.posts.setdefault("__self__", {}).setdefault(p, []).append(s.id)
+        self.posts: dict[str, dict[Observation, dict[int, None]]] = {}
         # generalised effects grouped by (pool, type, property names): a concrete observation
         # can only unify with patterns of its own shape
         # ...and within a shape by the values of their concrete properties, so a concrete
         # observation finds the patterns it unifies with by dictionary lookups
         self.gen_posts: dict[
             tuple[str, str, tuple[str, ...]],
-            dict[tuple[str, ...], dict[tuple[Any, ...], list[int]]],
+            dict[tuple[str, ...], dict[tuple[Any, ...], dict[int, int]]],
         ] = {}
-        for t, pool in self.posts.items():
-            for p, ids in pool.items():
-                if p.generalised:
-                    shape = (t, p.type, tuple(k for k, _ in p.props))
-                    names = tuple(k for k, v in p.props if not is_variable(v))
-                    vals = tuple((type(v), v) for k, v in p.props if not is_variable(v))
-                    by_names = self.gen_posts.setdefault(shape, {}).setdefault(names, {})
-                    by_names.setdefault(vals, []).extend(ids)
-        self.pre_obs = frozenset(self.by_pre)
-        self.known_types = frozenset(o.type for s in memory.schemas for o in s.predicted())
-        self.general_pre = [o for i in self.general for o in memory.schemas[i].pre]
+        self.known_types: set[str] = set()
+        #: (schema id, is new) for every change that can alter a chain, in order
+        self.structural: list[tuple[int, bool]] = []
+        self.general_pre: list[Observation] = []
+        self.suppressed: dict[int, set[State]] = {}
+        self._predicted: dict[int, tuple[Observation, ...]] = {}
+        self._effects: dict[int, list[tuple[str, Observation]]] = {}
+
+    @property
+    def pre_obs(self) -> frozenset[Observation]:
+        return frozenset(self.by_pre)
+
+    def sync(self, memory: SchemaMemory) -> None:
+        if self.epoch != memory.change_epoch:
+            self.__init__()  # type: ignore[misc]
+            self.epoch = memory.change_epoch
+            changed: Iterable[int] = range(len(memory.schemas))
+        else:
+            log = memory.changes
+            if self.cursor == len(log):
+                return
+            changed = dict.fromkeys(log[self.cursor :])
+        self.cursor = len(memory.changes)
+        onto = memory.ontology
+        for sid in changed:
+            s = memory.schemas[sid]
+            if sid >= self.n_ids:
+                self.n_ids = sid + 1
+                self._add(s)
+            predicted = s.predicted()
+            if predicted == self._predicted.get(sid):
+                continue
+            self.structural.append((sid, False))
+            self._predicted[sid] = predicted
+            for key, p in self._effects.pop(sid, ()):
+                self._unpost(key, p, sid)
+            pre = s.pre_set
+            effects = []
+            for p in predicted:
+                self.known_types.add(p.type)
+                if p in pre:
+                    continue  # unchanged context is not an effect of the schema
+                key = p.type if not onto.is_self(p) else "__self__"
+                effects.append((key, p))
+                self._post(key, p, sid)
+            self._effects[sid] = effects
+
+    @property
+    def structure(self) -> int:
+        return len(self.structural)
+
+    def _add(self, s: Schema) -> None:
+        self.structural.append((s.id, True))
+        if s.generalised:
+            self.general.append(s.id)
+            self.general_pre.extend(s.pre)
+        elif not s.pre:
+            self.no_pre.append(s.id)
+        else:
+            for o in s.pre:
+                self.by_pre.setdefault(o, []).append(s.id)
+        if s.kind == "counter_example" and s.parent is not None:
+            self.suppressed.setdefault(s.parent, set()).add(frozenset(s.pre))
+
+    @staticmethod
+    def _gen_key(key: str, p: Observation) -> tuple[tuple, tuple[str, ...], tuple]:
+        shape = (key, p.type, tuple(k for k, _ in p.props))
+        names = tuple(k for k, v in p.props if not is_variable(v))
+        vals = tuple((type(v), v) for k, v in p.props if not is_variable(v))
+        return shape, names, vals
+
+    def _post(self, key: str, p: Observation, sid: int) -> None:
+        self.posts.setdefault(key, {}).setdefault(p, {})[sid] = None
+        if p.generalised:
+            shape, names, vals = self._gen_key(key, p)
+            ids = self.gen_posts.setdefault(shape, {}).setdefault(names, {}).setdefault(vals, {})
+            ids[sid] = ids.get(sid, 0) + 1
+
+    def _unpost(self, key: str, p: Observation, sid: int) -> None:
+        pool = self.posts[key]
+        pool[p].pop(sid, None)
+        if not pool[p]:
+            del pool[p]
+        if p.generalised:
+            shape, names, vals = self._gen_key(key, p)
+            by_names = self.gen_posts[shape]
+            ids = by_names[names][vals]
+            ids[sid] -= 1
+            if not ids[sid]:
+                del ids[sid]
+            if not ids:
+                del by_names[names][vals]
+            if not by_names[names]:
+                del by_names[names]
+            if not by_names:
+                del self.gen_posts[shape]
 
 
 class Planner:
@@ -164,12 +244,12 @@ class Planner:
         self.max_depth = max_depth
         self.max_expansions = max_expansions
         self.step_cost = step_cost
-        self._idx: _Index | None = None
+        self._idx = _Index()
         self.regression_truncated = False
+        self._dist_cache: _Sweep | None = None
 
     def index(self) -> _Index:
-        if self._idx is None or self._idx.version != self.memory.version:
-            self._idx = _Index(self.memory)
+        self._idx.sync(self.memory)
         return self._idx
 
     # -- relevance -------------------------------------------------------------------------
@@ -286,7 +366,7 @@ class Planner:
         # The robot's body is never a pre-condition, so a step that changes only the self can
         # enable nothing else: it is worth taking only when the goal is about the self.
         goal_mentions_self = any(onto.is_self(g) or g.generalised for g in goal)
-        suppressed = _suppressed(memory)
+        suppressed = idx.suppressed
         counter = itertools.count()
         heap: list[tuple[float, int, int, State, list[PlanStep]]] = [
             (0.0, next(counter), 0, start, [])
@@ -360,16 +440,55 @@ class Planner:
         memory = self.memory
         onto = memory.ontology
         start: State = frozenset(o for o in state if onto.is_condition(o))
-        suppressed = _suppressed(memory)
         idx = self.index()
-        if not idx.pre_obs and not idx.general:
+        if not idx.by_pre and not idx.general:
             return {}
+        # The sweep depends only on the schemas and what they predict, the state and the
+        # bounds: reuse it between steps that changed nothing it depended on (most learning
+        # steps only count; a new schema needing nothing the sweep added is never reached).
+        key = (idx.epoch, start, frozenset(exclude), self.max_depth, self.max_expansions)
+        c = self._dist_cache
+        if c is None or c.key != key or not c.still_valid(self.memory, idx):
+            c = self._dist_cache = self._sweep(key, start, frozenset(exclude), idx)
+        return dict(c.out)
+
+    def _sweep(
+        self, key: tuple[Any, ...], start: State, exclude: frozenset[int], idx: _Index
+    ) -> _Sweep:
+        memory = self.memory
+        onto = memory.ontology
         mem = memory.schemas
+        suppressed = idx.suppressed
         general = [mem[i] for i in idx.general if i not in exclude]
-        now = [i for i in self._edges(start, None, suppressed) if i.schema.id not in exclude]
-        applicable_now = {i.key for i in now}
+        cond = WorldState(start).conditions(onto)
+        # The instances applicable now, in schema id order (as _edges lists them). A specific
+        # schema predicting nothing new here starts no chain, so only those that add something
+        # are listed; which specific schemas apply, and what they add, comes from the
+        # excitation index at numpy speed.
+        spec = memory.specific_index()
+        app = spec.applicable(spec.present(cond))
+        adds_now = spec.adds(memory, spec.present(start))
+        starters = [
+            int(i) for i in spec.schema_ids[np.flatnonzero(app & (adds_now > 0))]
+            if int(i) not in exclude
+        ]
+        general_now: dict[int, list[Instance]] = {}
+        for g in general:
+            insts = [i for i in g.instances(cond) if i.pre not in suppressed.get(g.id, ())]
+            if insts:
+                general_now[g.id] = insts
+        applicable_general = {i.key for insts in general_now.values() for i in insts}
+        row_of = spec.row_of
+
+        frontier: list[tuple[State, Instance]] = []
+        for sid in heapq.merge(starters, sorted(general_now)):
+            if sid in general_now:
+                frontier += [(start, i) for i in general_now[sid]]
+            else:
+                frontier.append((start, mem[sid].instantiate()))
         out: dict[tuple[int, BindingKey], int] = {}
-        frontier: list[tuple[State, Instance]] = [(start, i) for i in now]
+        looked_up: set[Observation] = set()
+        sweep = _Sweep(key, idx.structure, cond, looked_up, out)
         budget = self.max_expansions
         for depth in range(2, self.max_depth + 1):
             nxt_frontier: list[tuple[State, Instance]] = []
@@ -387,30 +506,65 @@ class Planner:
                     break
                 cand_ids: set[int] = set()
                 for p in adds:
+                    looked_up.add(p)
                     cand_ids.update(idx.by_pre.get(p, ()))
                 cands = [mem[i] for i in sorted(cand_ids) if i not in exclude]
                 cands += [g for g in general if any(unify(p, q) for p in adds for q in g.pre)]
                 if not cands:
                     continue
-                cond = WorldState(nxt).conditions(onto)
+                cond2 = WorldState(nxt).conditions(onto)
                 for s in cands:
-                    for inst2 in s.instances(cond):
-                        if s.generalised and inst2.pre in suppressed.get(s.id, ()):
-                            continue
-                        k = inst2.key
-                        if k in applicable_now or k in out:
+                    if not s.generalised:
+                        if s.pre_set <= cond2 and not (
+                            (s.id, ()) in out or app[row_of[s.id]]
+                        ):
+                            out[(s.id, ())] = depth
+                            nxt_frontier.append((nxt, s.instantiate()))
+                        continue
+                    sup = suppressed.get(s.id, ())
+                    for b in s.bindings(cond2):
+                        k = (s.id, tuple(sorted(b.items())))
+                        if k in out or k in applicable_general:
+                            continue  # known already: no instance needed
+                        inst2 = s.instantiate(b)
+                        if inst2.pre in sup:
                             continue
                         out[k] = depth
                         nxt_frontier.append((nxt, inst2))
             frontier = nxt_frontier
             if not frontier or budget < 0:
                 break
-        return out
+        return sweep
 
 
-def _suppressed(memory: SchemaMemory) -> dict[int, set[State]]:
-    out: dict[int, set[State]] = {}
-    for s in memory.schemas:
-        if s.kind == "counter_example" and s.parent is not None:
-            out.setdefault(s.parent, set()).add(frozenset(s.pre))
-    return out
+
+
+
+@dataclass
+class _Sweep:
+    """A chain-distance sweep and what it depended on, to tell whether it still holds."""
+
+    key: tuple[Any, ...]
+    structure: int  # the index's structural changes when it was made
+    cond: State  # the condition state it started from
+    looked_up: set[Observation]  # every observation a step added (schemas needing one count)
+    out: dict[tuple[int, BindingKey], int]
+
+    def still_valid(self, memory: SchemaMemory, idx: _Index) -> bool:
+        """Did no structural change since the sweep touch anything it visited?
+
+        A new specific schema that does not apply at the start and needs none of the added
+        observations is never a candidate; a specific schema whose prediction changed matters
+        only if it applies at the start or was reached (it is then expanded). Anything else
+        (generalised schemas, counter-examples) redoes the sweep.
+        """
+        for sid, _new in idx.structural[self.structure :]:
+            s = memory.schemas[sid]
+            if s.generalised or s.kind == "counter_example":
+                return False
+            if s.pre_set <= self.cond or (sid, ()) in self.out:
+                return False
+            if any(o in self.looked_up for o in s.pre):
+                return False
+        self.structure = idx.structure
+        return True

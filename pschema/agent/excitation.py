@@ -28,7 +28,7 @@ from pschema.agent.observation import Observation, Scalar
 
 if TYPE_CHECKING:
     from pschema.agent.memory import SchemaMemory
-    from pschema.agent.schema import Instance
+    from pschema.agent.schema import Instance, Schema
 
 
 def similarity(
@@ -147,28 +147,69 @@ class _WorldWeights:
         return total / (1 + len(o.props))
 
 
+class _Grow:
+    """A growable numpy array (amortised appends; :attr:`view` is the filled part)."""
+
+    __slots__ = ("a", "n")
+
+    def __init__(self, dtype: type) -> None:
+        self.a = np.zeros(64, dtype=dtype)
+        self.n = 0
+
+    def extend(self, values: Sequence[float] | Sequence[int]) -> int:
+        """Append ``values``; return the index of the first one."""
+        k = len(values)
+        first = self.n
+        if self.n + k > len(self.a):
+            bigger = np.zeros(max(2 * len(self.a), self.n + k), dtype=self.a.dtype)
+            bigger[: self.n] = self.a[: self.n]
+            self.a = bigger
+        self.a[self.n : self.n + k] = values
+        self.n += k
+        return first
+
+    @property
+    def view(self) -> np.ndarray:
+        return self.a[: self.n]
+
+
 class SpecificIndex:
     """Sparse schema × observation incidence for an all-at-once excitation of specific schemas.
 
-    Rows are specific schemas; columns are distinct observations. ``post`` holds each
-    schema's predicted post-conditions, ``pre`` its pre-conditions and ``assoc`` its schema
-    associations with their co-occurrence ratios. The memory marks the index dirty whenever a
-    schema changes; rebuilding is linear in the number of entries.
+    Rows are specific schemas in id order; columns are distinct observations. ``post`` holds
+    each schema's predicted post-conditions, ``pre`` its pre-conditions and ``assoc`` its schema
+    associations with their counts (the co-occurrence ratio count / total is taken when
+    evaluating, since a word's total changes with every schema it is heard with).
+
+    The index follows the memory's change log (:meth:`SchemaMemory.changes`): a new schema
+    appends a row, a changed one has its activation count updated and, when what it predicts or
+    its associations changed, its entries rewritten — old entries are moved to the dead row 0
+    (entry rows are ``row + 1``), so each row's entries keep their order and every sum is the
+    same, bit for bit, as after a full rebuild (tests/agent/test_incremental.py). A new epoch
+    (:meth:`SchemaMemory.touched`: anything may have changed) rebuilds from scratch.
     """
 
     def __init__(self) -> None:
-        self.dirty = True
+        self._reset()
+        self.epoch = -1
+
+    def _reset(self) -> None:
+        self.cursor = 0
+        self.n_ids = 0  # schema ids seen so far (ids are dense)
         self.obs_ids: dict[Observation, int] = {}
         self.obs: list[Observation] = []
-        self.schema_ids = np.zeros(0, dtype=np.int64)
-        self.executions = np.zeros(0)
-        self.pre_len = np.zeros(0)
-        self.post_rows = self.post_cols = np.zeros(0, dtype=np.int64)
-        self.pre_rows = self.pre_cols = np.zeros(0, dtype=np.int64)
-        self.assoc_rows = self.assoc_cols = np.zeros(0, dtype=np.int64)
-        self.assoc_w = np.zeros(0)
+        self._ids = _Grow(np.int64)
+        self._exec = _Grow(np.float64)
+        self._pre_len = _Grow(np.float64)
+        self._post_rows, self._post_cols = _Grow(np.int64), _Grow(np.int64)
+        self._pre_rows, self._pre_cols = _Grow(np.int64), _Grow(np.int64)
+        self._assoc_rows, self._assoc_cols = _Grow(np.int64), _Grow(np.int64)
+        self._assoc_n = _Grow(np.float64)
         self.action_names: list[str] = []
         self.row_of: dict[int, int] = {}
+        #: per row: the predicted post-conditions and associations its entries hold, and where
+        self._row_post: list[tuple[tuple[Observation, ...], int]] = []
+        self._row_assoc: list[tuple[tuple[tuple[Observation, int], ...], int]] = []
         self.counter_examples: list[tuple[int, frozenset[Observation]]] = []
         self._allowed_cache: dict[frozenset[str] | None, np.ndarray] = {}
         # observation -> elements (type / property triples / symbols) as a sparse matrix
@@ -177,15 +218,34 @@ class SpecificIndex:
         self._obs_cols: list[int] = []
         self._n_obs_done = 0
         self.obs_rows = self.obs_cols = np.zeros(0, dtype=np.int64)
+        self.obs_size = np.zeros(0)
+        self._self_cache: tuple[int, np.ndarray] | None = None
+
+    # -- the rows ------------------------------------------------------------------------------
+    @property
+    def schema_ids(self) -> np.ndarray:
+        return self._ids.view
+
+    @property
+    def executions(self) -> np.ndarray:
+        return self._exec.view
+
+    @property
+    def pre_len(self) -> np.ndarray:
+        return self._pre_len.view
 
     def allowed(self, actions: Collection[str] | None) -> np.ndarray:
         key = None if actions is None else frozenset(actions)
+        n = len(self.action_names)
         a = self._allowed_cache.get(key)
-        if a is None:
+        if a is None or len(a) != n:
+            done = 0 if a is None else len(a)
+            names = self.action_names[done:]
             if key is None:
-                a = np.ones(len(self.schema_ids), dtype=bool)
+                more = np.ones(len(names), dtype=bool)
             else:
-                a = np.array([n == "target" or n in key for n in self.action_names], dtype=bool)
+                more = np.array([m == "target" or m in key for m in names], dtype=bool)
+            a = more if a is None else np.concatenate([a, more])
             self._allowed_cache[key] = a
         return a
 
@@ -195,6 +255,8 @@ class SpecificIndex:
         return [("type", o.type)] + [(o.type, k, (type(v), v)) for k, v in o.props]
 
     def _index_new_obs(self, symbolic: frozenset[str]) -> None:
+        if self._n_obs_done == len(self.obs):
+            return
         for i in range(self._n_obs_done, len(self.obs)):
             for e in self._elements(self.obs[i], symbolic):
                 j = self._elem_ids.get(e)
@@ -202,10 +264,11 @@ class SpecificIndex:
                     j = self._elem_ids[e] = len(self._elem_ids)
                 self._obs_rows.append(i)
                 self._obs_cols.append(j)
+        self.obs_size = np.concatenate([self.obs_size, np.asarray(
+            [1 if o.type in symbolic else 1 + len(o.props) for o in self.obs[self._n_obs_done:]],
+            dtype=np.float64,
+        )])
         self._n_obs_done = len(self.obs)
-        self.obs_size = np.asarray(
-            [1 if o.type in symbolic else 1 + len(o.props) for o in self.obs], dtype=np.float64
-        )
         self.obs_rows = np.asarray(self._obs_rows, dtype=np.int64)
         self.obs_cols = np.asarray(self._obs_cols, dtype=np.int64)
 
@@ -216,56 +279,120 @@ class SpecificIndex:
             self.obs.append(o)
         return i
 
-    def rebuild(self, memory: SchemaMemory) -> None:
-        ids, ex, pl, names = [], [], [], []
-        pr, pc, qr, qc, ar, ac, aw = [], [], [], [], [], [], []
-        totals = memory.schema_assoc_totals
-        row = 0
-        for s in memory.schemas:
-            if s.generalised:
-                continue
-            ids.append(s.id)
-            ex.append(max(1, s.repeats))
-            pl.append(len(s.pre))
-            names.append(s.action_name)
-            for o in s.predicted():
-                pr.append(row)
-                pc.append(self._oid(o))
-            for o in s.pre:
-                qr.append(row)
-                qc.append(self._oid(o))
-            for a, n in s.associations.items():
-                t = totals.get(a)
-                if t:
-                    ar.append(row)
-                    ac.append(self._oid(a))
-                    aw.append(n / t)
-            row += 1
-        self.schema_ids = np.asarray(ids, dtype=np.int64)
-        self.executions = np.asarray(ex, dtype=np.float64)
-        self.pre_len = np.asarray(pl, dtype=np.float64)
-        self.action_names = names
-        self.post_rows, self.post_cols = np.asarray(pr, np.int64), np.asarray(pc, np.int64)
-        self.pre_rows, self.pre_cols = np.asarray(qr, np.int64), np.asarray(qc, np.int64)
-        self.assoc_rows, self.assoc_cols = np.asarray(ar, np.int64), np.asarray(ac, np.int64)
-        self.assoc_w = np.asarray(aw, dtype=np.float64)
-        self.row_of = {int(sid): r for r, sid in enumerate(ids)}
-        self.counter_examples = [
-            (s.parent, frozenset(s.pre))
-            for s in memory.schemas
-            if s.kind == "counter_example" and s.parent is not None
-        ]
-        self._allowed_cache = {}
+    def _write_post(self, row: int, predicted: tuple[Observation, ...]) -> None:
+        first = self._post_rows.extend([row + 1] * len(predicted))
+        self._post_cols.extend([self._oid(o) for o in predicted])
+        if row == len(self._row_post):
+            self._row_post.append((predicted, first))
+        self._row_post[row] = (predicted, first)
+
+    def _write_assoc(self, row: int, items: tuple[tuple[Observation, int], ...]) -> None:
+        first = self._assoc_rows.n
+        if items:
+            self._assoc_rows.extend([row + 1] * len(items))
+            self._assoc_cols.extend([self._oid(a) for a, _ in items])
+            self._assoc_n.extend([float(n) for _, n in items])
+        if row == len(self._row_assoc):
+            self._row_assoc.append((items, first))
+        self._row_assoc[row] = (items, first)
+
+    def _add_row(self, s: Schema) -> None:
+        row = len(self.action_names)
+        self.row_of[s.id] = row
+        self._ids.extend([s.id])
+        self._exec.extend([max(1, s.repeats)])
+        self._pre_len.extend([len(s.pre)])
+        self.action_names.append(s.action_name)
+        self._write_post(row, s.predicted())
+        self._pre_rows.extend([row + 1] * len(s.pre))
+        self._pre_cols.extend([self._oid(o) for o in s.pre])
+        self._write_assoc(row, tuple(s.associations.items()))
+
+    def _update_row(self, s: Schema) -> None:
+        row = self.row_of[s.id]
+        self._exec.a[row] = max(1, s.repeats)
+        predicted = s.predicted()
+        old, first = self._row_post[row]
+        if predicted != old:
+            self._post_rows.a[first : first + len(old)] = 0  # to the dead row
+            self._write_post(row, predicted)
+        items = tuple(s.associations.items())
+        old_a, first_a = self._row_assoc[row]
+        if items != old_a:
+            self._assoc_rows.a[first_a : first_a + len(old_a)] = 0
+            self._write_assoc(row, items)
+
+    def sync(self, memory: SchemaMemory) -> None:
+        """Bring the index up to date with the memory's change log."""
+        if self.epoch != memory.change_epoch:
+            self._reset()
+            self.epoch = memory.change_epoch
+            changed: Iterable[int] = range(len(memory.schemas))
+        else:
+            log = memory.changes
+            if self.cursor == len(log):
+                return
+            changed = dict.fromkeys(log[self.cursor :])
+        self.cursor = len(memory.changes)
+        schemas = memory.schemas
+        for sid in changed:
+            s = schemas[sid]
+            if sid >= self.n_ids:
+                self.n_ids = sid + 1
+                if s.kind == "counter_example" and s.parent is not None:
+                    self.counter_examples.append((s.parent, s.pre_set))
+                if not s.generalised:
+                    self._add_row(s)
+            elif sid in self.row_of:
+                self._update_row(s)
         self._index_new_obs(memory.ontology.associative_types)
-        self.dirty = False
+
+    def rebuild(self, memory: SchemaMemory) -> None:
+        """Index every schema from scratch (what :meth:`sync` does in a new epoch)."""
+        self.epoch = -1
+        self.sync(memory)
+
+    def self_mask(self, memory: SchemaMemory) -> np.ndarray:
+        """Per observation column: is it the robot's own body?"""
+        done = 0 if self._self_cache is None else self._self_cache[0]
+        if self._self_cache is None or done != len(self.obs):
+            onto = memory.ontology
+            more = np.array([onto.is_self(o) for o in self.obs[done:]], dtype=bool)
+            prev = np.zeros(0, dtype=bool) if self._self_cache is None else self._self_cache[1]
+            self._self_cache = (len(self.obs), np.concatenate([prev, more]))
+        return self._self_cache[1]
+
+    def present(self, obs: Iterable[Observation]) -> np.ndarray:
+        """Per observation column: 1.0 when it is among ``obs``."""
+        present = np.zeros(len(self.obs))
+        for o in set(obs):
+            k = self.obs_ids.get(o)
+            if k is not None:
+                present[k] = 1.0
+        return present
+
+    def applicable(self, present: np.ndarray) -> np.ndarray:
+        """Per row: do all its pre-conditions hold (``present`` from :meth:`present`)?"""
+        n_rows = len(self.action_names)
+        have = np.bincount(
+            self._pre_rows.view, weights=present[self._pre_cols.view], minlength=n_rows + 1
+        )[1:]
+        return have >= self.pre_len
+
+    def adds(self, memory: SchemaMemory, present: np.ndarray) -> np.ndarray:
+        """Per row: how many predicted observations, not the body's, are absent from the state
+        ``present`` describes (what executing the schema there would add)."""
+        n_rows = len(self.action_names)
+        new = (present == 0) & ~self.self_mask(memory)
+        rows, cols = self._post_rows.view, self._post_cols.view
+        return np.bincount(rows, weights=new[cols].astype(np.float64), minlength=n_rows + 1)[1:]
 
     def evaluate(
         self, memory: SchemaMemory, world: Sequence[Observation]
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return (raw excitation, applicable mask, executions) per row."""
-        if self.dirty:
-            self.rebuild(memory)
-        n_rows = len(self.schema_ids)
+        self.sync(memory)
+        n_rows = len(self.action_names)
         if n_rows == 0:
             z = np.zeros(0)
             return z, z.astype(bool), z
@@ -296,25 +423,27 @@ class SpecificIndex:
                 for a, ratio in oa.associated_with(o):
                     extra += ww.sim_sum(a) * ratio
                 v[i] += omega * extra
-        va = np.zeros(len(self.obs))
-        if len(self.assoc_cols):
-            for i in np.unique(self.assoc_cols):
-                va[i] = ww.sim_sum(self.obs[i])
         raw = np.bincount(
-            self.post_rows, weights=v[self.post_cols], minlength=n_rows
-        ).astype(np.float64)
-        if len(self.assoc_rows):
-            raw += omega * np.bincount(
-                self.assoc_rows, weights=self.assoc_w * va[self.assoc_cols], minlength=n_rows
-            )
-        present = np.zeros(len(self.obs))
-        world_set = set(world)
-        for o in world_set:
-            k = self.obs_ids.get(o)
-            if k is not None:
-                present[k] = 1.0
-        have = np.bincount(self.pre_rows, weights=present[self.pre_cols], minlength=n_rows)
-        applicable = have >= self.pre_len
+            self._post_rows.view, weights=v[self._post_cols.view], minlength=n_rows + 1
+        ).astype(np.float64)[1:]
+        a_rows, a_cols = self._assoc_rows.view, self._assoc_cols.view
+        if len(a_rows):
+            # the co-occurrence ratio count / total of each association (2011 paper eq. 1);
+            # a word with no total yet (or a dead entry's) weighs nothing
+            totals = memory.schema_assoc_totals
+            cols = np.unique(a_cols[a_rows > 0])
+            va = np.zeros(len(self.obs))
+            tot = np.zeros(len(self.obs))
+            for i in cols:
+                va[i] = ww.sim_sum(self.obs[i])
+                tot[i] = totals.get(self.obs[i], 0)
+            t = tot[a_cols]
+            w = np.divide(self._assoc_n.view, t, out=np.zeros(len(t)), where=t > 0)
+            if (w[a_rows > 0] > 0).any():
+                raw += omega * np.bincount(
+                    a_rows, weights=w * va[a_cols], minlength=n_rows + 1
+                )[1:]
+        applicable = self.applicable(self.present(world))
         return raw, applicable, self.executions
 
 

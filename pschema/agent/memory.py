@@ -145,6 +145,16 @@ class SchemaMemory:
         self._index = SpecificIndex()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
+        # The change log derived indexes follow to update incrementally (:meth:`changes`):
+        # ids of schemas added or changed, in order, since the epoch began; :meth:`touched`
+        # starts a new epoch (anything may have changed: rebuild from scratch).
+        self._epoch = 0
+        self._changes: list[int] = []
+        # specific schemas with a primitive action by pre-condition (and those with none), for
+        # :meth:`tried_in`; its answer for the last condition state asked about
+        self._tried_by_pre: dict[Observation, list[Schema]] = {}
+        self._tried_no_pre: list[Schema] = []
+        self._tried_cache: tuple[frozenset[Observation], int, set[Action]] | None = None
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
@@ -169,8 +179,38 @@ class SchemaMemory:
         return None if i is None else self.schemas[i]
 
     def tried_in(self, action: Action, cond: frozenset[Observation]) -> bool:
-        """Has ``action`` been tried in a context like ``cond`` (a schema with it applies)?"""
-        return any(s.pre_set <= cond for s in self._by_action.get(action, ()))
+        """Has ``action`` been tried in a context like ``cond`` (a schema with it applies)?
+
+        The actions tried in ``cond`` are found once per condition state and number of schemas
+        (a decision asks about every action of the repertoire), from the specific schemas
+        whose pre-conditions are all in ``cond``.
+        """
+        c = self._tried_cache
+        if c is None or c[1] != len(self.schemas) or c[0] != cond:
+            tried = {s.action for s in self._tried_no_pre}
+            for o in cond:
+                for s in self._tried_by_pre.get(o, ()):
+                    if s.pre_set <= cond:
+                        tried.add(s.action)  # type: ignore[arg-type]
+            c = self._tried_cache = (cond, len(self.schemas), tried)
+        return action in c[2]
+
+    @property
+    def change_epoch(self) -> int:
+        """Bumped by :meth:`touched`: derived indexes must then rebuild from scratch."""
+        return self._epoch
+
+    @property
+    def changes(self) -> list[int]:
+        """Ids of the schemas added or changed since the epoch began, in order (a derived index
+        keeps how far it has read; do not modify)."""
+        return self._changes
+
+    def changed(self, *schemas: Schema) -> None:
+        """Tell derived indexes that these schemas' contents changed (outcomes, counts or
+        associations; pre-conditions and actions never change)."""
+        self._changes.extend(s.id for s in schemas)
+        self.version += 1
 
     def add(self, schema: Schema) -> Schema:
         """Add a schema (its id must be the next free one)."""
@@ -184,7 +224,13 @@ class SchemaMemory:
                 self._by_action.setdefault(schema.action, []).append(schema)
         if not schema.generalised:
             self._by_key.setdefault((frozenset(schema.pre), schema.action), schema.id)
-        self._index.dirty = True
+            if isinstance(schema.action, Action):
+                if schema.pre:
+                    for o in schema.pre_set:
+                        self._tried_by_pre.setdefault(o, []).append(schema)
+                else:
+                    self._tried_no_pre.append(schema)
+        self._changes.append(schema.id)
         self.version += 1
         return schema
 
@@ -212,9 +258,16 @@ class SchemaMemory:
             )
         )
 
+    def specific_index(self) -> SpecificIndex:
+        """The excitation index over the specific schemas, brought up to date."""
+        self._index.sync(self)
+        return self._index
+
     def touched(self) -> None:
-        """Tell the excitation index that schema contents changed."""
-        self._index.dirty = True
+        """Tell derived indexes that anything may have changed: they rebuild from scratch
+        (use :meth:`changed` when it is known which schemas changed)."""
+        self._epoch += 1
+        self._changes = []
         self.version += 1
 
     # -- excitation (§3.4) -----------------------------------------------------------------
@@ -351,7 +404,7 @@ class SchemaMemory:
             executed = s.instantiate({})
             self._attend(executed, before, after)
             events += self._associate(s, before, after)
-            self.touched()
+            self.changed(s)
             return events
 
         s = executed.schema
@@ -387,6 +440,7 @@ class SchemaMemory:
             existing = self.find(b_cond, primitive)
             if existing is not None:
                 existing.record(a_all - (b_all - frozenset(existing.predicted())))
+                self.changed(existing)
                 events.append(SchemaEvent("updated", existing.id, {"schema": existing.to_json()}))
             else:
                 kind = "counter_example" if s.generalised else "specific"
@@ -402,7 +456,7 @@ class SchemaMemory:
             s.count_repeat(executed.binding)  # nothing new came of it (§3.4.1)
         self._attend(executed, before, after)
         events += self._associate(s, before, after)
-        self.touched()
+        self.changed(s)
         return events
 
     def _created(self, new: Schema) -> list[SchemaEvent]:

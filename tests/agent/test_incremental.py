@@ -1,0 +1,125 @@
+"""Incremental indexes give exactly what a full rebuild gives (issue 13).
+
+A learning step updates the excitation index, the planner's index, the chain-distance sweep
+cache and the tried-actions cache from the memory's change log instead of rebuilding them. At
+every step of randomised play (objects moved, words said, generalisation on, search bounds
+small enough to be hit) a deep copy of the memory is told that anything may have changed
+(:meth:`SchemaMemory.touched`, a full rebuild) and everything the decision uses is compared:
+raw excitation bit for bit, candidates, chain distances, tried actions and the decision.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from pschema.agent import Observation, WorldState
+from pschema.agent.chain import _Index
+from pschema.agent.controller import Agent
+from pschema.agent.excitation import SpecificIndex
+from pschema.agent.memory import MemoryConfig, SchemaMemory
+from tests.agent.toyworld import ToyAdept, obj, play_step
+
+
+def _index_contents(idx: _Index) -> dict[str, object]:
+    gen = {
+        (shape, names, vals): frozenset(ids)
+        for shape, by_names in idx.gen_posts.items()
+        for names, by_vals in by_names.items()
+        for vals, ids in by_vals.items()
+    }
+    return {
+        "by_pre": {o: frozenset(ids) for o, ids in idx.by_pre.items()},
+        "no_pre": frozenset(idx.no_pre),
+        "general": frozenset(idx.general),
+        "posts": {
+            (k, p): frozenset(ids) for k, pool in idx.posts.items() for p, ids in pool.items()
+        },
+        "gen_posts": gen,
+        "known_types": frozenset(idx.known_types),
+        "suppressed": idx.suppressed,
+    }
+
+
+def _rebuilt(agent: Agent) -> Agent:
+    fresh: SchemaMemory = copy.deepcopy(agent.memory)
+    fresh.touched()
+    return Agent(fresh, max_depth=agent.max_depth, max_expansions=agent.max_expansions)
+
+
+def _check_same(agent: Agent, world: WorldState, repertoire: list) -> None:
+    ref = _rebuilt(agent)
+    mem, fmem = agent.memory, ref.memory
+    wl = mem._exciting(world)
+    raw, app, ex = mem.specific_index().evaluate(mem, wl)
+    fresh_index = SpecificIndex()
+    fraw, fapp, fex = fresh_index.evaluate(fmem, wl)
+    assert np.array_equal(mem.specific_index().schema_ids, fresh_index.schema_ids)
+    assert raw.tobytes() == fraw.tobytes()  # bit for bit
+    assert np.array_equal(app, fapp) and np.array_equal(ex, fex)
+    assert set(mem.specific_index().counter_examples) == set(fresh_index.counter_examples)
+    cond = frozenset(o for o in wl if mem.ontology.is_condition(o))
+    assert agent.planner.distances(cond) == ref.planner.distances(cond)
+    assert _index_contents(agent.planner.index()) == _index_contents(ref.planner.index())
+    e1, e2 = agent.excite(world), ref.excite(world)
+    assert e1.candidates == e2.candidates
+    assert e1.selected == e2.selected
+    conds = world.conditions(mem.ontology)
+    assert [mem.tried_in(a, conds) for a in repertoire] == [
+        fmem.tried_in(a, conds) for a in repertoire
+    ]
+    d1, d2 = agent.decide(world, repertoire), ref.decide(world, repertoire)
+    assert (d1.reason, d1.primitive) == (d2.reason, d2.primitive)
+    assert (d1.instance.key if d1.instance else None) == (
+        d2.instance.key if d2.instance else None
+    )
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    n_fields=st.integers(3, 7),
+    n_objects=st.integers(1, 2),
+    max_expansions=st.sampled_from([3, 40, 2000]),
+    with_words=st.booleans(),
+)
+def test_incremental_indexes_match_a_full_rebuild(
+    seed: int, n_fields: int, n_objects: int, max_expansions: int, with_words: bool
+) -> None:
+    rng = np.random.default_rng(seed)
+    fields = [int(f) for f in rng.choice(np.arange(1, 40), size=n_fields, replace=False)]
+    far = {fields[-1]} if n_fields > 3 else set()
+    world = ToyAdept(fields, far=far, fetch_to=[fields[0]])
+    for i in range(1, n_objects + 1):
+        world.objects[i] = int(rng.choice(fields))
+    agent = Agent(SchemaMemory(config=MemoryConfig()), max_expansions=max_expansions)
+    for step in range(45):
+        if rng.random() < 0.15:  # the caregiver moves a block
+            oid = int(rng.integers(1, n_objects + 1))
+            world.objects[oid] = int(rng.choice(fields))
+        world.words = [str(rng.choice(["touch", "blue", "this"]))] if (
+            with_words and rng.random() < 0.4) else []
+        if step % 3 == 0 or step > 35:
+            _check_same(agent, world.perceive(), world.repertoire())
+        play_step(agent, world)
+    _check_same(agent, world.perceive(), world.repertoire())
+
+
+def test_a_changed_prediction_rewrites_only_that_row() -> None:
+    """The row of a schema whose predicted outcome changes is rewritten (its old entries go to
+    the dead row) and the sums equal a fresh index's."""
+    m = SchemaMemory()
+    a = m.new_schema([obj(1, 3)], ToyAdept([1]).repertoire()[0], [obj(1, 3), Observation("touch")])
+    m.new_schema([obj(1, 4)], ToyAdept([1]).repertoire()[0], [obj(1, 5)])
+    world = [obj(1, 3), Observation("touch")]
+    before = m.specific_index().evaluate(m, world)[0].copy()
+    for _ in range(3):
+        a.record([obj(1, 5)])
+    m.changed(a)
+    after, _, _ = m.specific_index().evaluate(m, world)
+    fresh, _, _ = SpecificIndex().evaluate(m, world)
+    assert after.tobytes() == fresh.tobytes()
+    assert after[0] != before[0] and after[1] == before[1]
