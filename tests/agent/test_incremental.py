@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pschema.agent import Observation, WorldState
-from pschema.agent.chain import _Index
+from pschema.agent.chain import Planner, State, _Index
 from pschema.agent.controller import Agent
 from pschema.agent.excitation import SpecificIndex
 from pschema.agent.memory import MemoryConfig, SchemaMemory
@@ -50,8 +50,14 @@ def _rebuilt(agent: Agent) -> Agent:
     return Agent(fresh, max_depth=agent.max_depth, max_expansions=agent.max_expansions)
 
 
-def _check_same(agent: Agent, world: WorldState, repertoire: list) -> None:
+def _check_same(
+    agent: Agent, world: WorldState, repertoire: list, probes: list[tuple[Planner, State]]
+) -> None:
     ref = _rebuilt(agent)
+    # planners kept across steps, each asked about one fixed state: their reused sweeps must
+    # still equal a fresh sweep after whatever was learnt elsewhere
+    for planner, state in probes:
+        assert planner.distances(state) == ref.planner.distances(state)
     mem, fmem = agent.memory, ref.memory
     wl = mem._exciting(world)
     raw, app, ex = mem.specific_index().evaluate(mem, wl)
@@ -96,6 +102,11 @@ def test_incremental_indexes_match_a_full_rebuild(
     for i in range(1, n_objects + 1):
         world.objects[i] = int(rng.choice(fields))
     agent = Agent(SchemaMemory(config=MemoryConfig()), max_expansions=max_expansions)
+    probes: list[tuple[Planner, State]] = []
+    for f in fields:
+        for extra in ([], [Observation("touch")]):
+            state = frozenset([obj(1, f), *extra])
+            probes.append((Planner(agent.memory, max_expansions=max_expansions), state))
     for step in range(45):
         if rng.random() < 0.15:  # the caregiver moves a block
             oid = int(rng.integers(1, n_objects + 1))
@@ -103,9 +114,9 @@ def test_incremental_indexes_match_a_full_rebuild(
         world.words = [str(rng.choice(["touch", "blue", "this"]))] if (
             with_words and rng.random() < 0.4) else []
         if step % 3 == 0 or step > 35:
-            _check_same(agent, world.perceive(), world.repertoire())
+            _check_same(agent, world.perceive(), world.repertoire(), probes)
         play_step(agent, world)
-    _check_same(agent, world.perceive(), world.repertoire())
+    _check_same(agent, world.perceive(), world.repertoire(), probes)
 
 
 def test_a_changed_prediction_rewrites_only_that_row() -> None:
