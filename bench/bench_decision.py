@@ -31,7 +31,10 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+# ``--code DIR`` runs the benchmark against another copy of pschema (e.g. a ``git archive`` of
+# the commit before incremental indexes): the baseline of the replay, measured the same way
+CODE = Path(sys.argv[sys.argv.index("--code") + 1]) if "--code" in sys.argv else ROOT
+sys.path.insert(0, str(CODE))
 
 from pschema.agent import Action, Observation, WorldState  # noqa: E402
 from pschema.agent.controller import Agent  # noqa: E402
@@ -155,14 +158,152 @@ def synthetic(sizes: list[int], repeats: int) -> None:
               f"{full:>23.1f}")
 
 
+# -- replay: a real run's memory and world states ----------------------------------------------
+def _world(msg) -> WorldState:
+    return WorldState(Observation(o.type, dict(o.props)) for o in msg.observations)
+
+
+def replay_times(run_dir: Path, *, rebuild: bool, limit: int | None) -> tuple[list[float], int, int]:
+    """Feed a run's logged world states and actions back through a fresh agent: time every
+    play decision with the memory as it was at that step, then learn from the logged outcome.
+    ``rebuild`` makes every cache rebuild from scratch after each learning step (the old path).
+    Returns (decision times, decisions matching the log, decisions)."""
+    from pschema.agent.observation import action_from_json
+    from pschema.body.registry import make_embodiment
+    from pschema.log.reader import read_log
+    from pschema.run.api import prepare
+    from pschema.run.events import ActionMsg, WorldStateMsg
+    from pschema.run.loop import memory_config
+
+    job = prepare(run_dir / "config.resolved.yaml")
+    cur = job.curriculum
+    log = read_log(run_dir / "log.mcap", topics=["/world/state", "/agent/action"])
+    seed = int(log.metadata.get("seed", cur.seed))
+    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), "state", seed)
+    repertoire = body.actions()
+    stage_actions = {
+        st.name: (set(st.constraints.actions) if st.constraints.actions is not None else None)
+        for st in cur.stages
+    }
+    memory = SchemaMemory(body.ontology, memory_config(cur))
+    planner = cur.agent.planner
+    agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
+    worlds: dict[tuple[int, str], WorldStateMsg] = {}
+    for w in log.messages("/world/state", WorldStateMsg):
+        worlds[(w.step, w.phase)] = w
+    times: list[float] = []
+    same = 0
+    for a in log.messages("/agent/action", ActionMsg):
+        if limit is not None and a.step > limit:
+            break
+        before, after = _world(worlds[(a.step, "before")]), _world(worlds[(a.step, "after")])
+        if a.reason != "goal":
+            t = time.perf_counter()
+            d = agent.decide(before, repertoire, stage_actions.get(a.stage))
+            times.append(time.perf_counter() - t)
+            got = (d.instance.schema.id, dict(d.instance.binding)) if d.instance else (None, {})
+            same += got == (a.schema_id, a.binding)
+        prim = action_from_json(a.action.model_dump())
+        inst = None if a.schema_id is None else memory.schemas[a.schema_id].instantiate(a.binding)
+        memory.learn(before, after, inst, prim)  # type: ignore[arg-type]
+        if rebuild:
+            memory.touched()
+    return times, same, len(times)
+
+
+def _record_scenario3(out: Path) -> Path:
+    import subprocess
+
+    subprocess.run(
+        [sys.executable, "-m", "pschema", "run", str(ROOT / "curricula/experiments/exp03_scenario3.yaml"),
+         "--seed", "0", "--perception", "state", "--out", str(out), "--quiet"],
+        check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
+    )
+    return sorted(out.glob("*/*/log.mcap"))[-1].parent
+
+
+def pct(xs: list[float], q: float) -> float:
+    return float(np.percentile(np.asarray(xs), q)) * 1e3
+
+
+def replay(run_dir: Path | None, limit: int | None, baseline_code: Path | None) -> None:
+    if run_dir is None:
+        run_dir = _record_scenario3(Path("/tmp/pschema_bench_decision"))
+    rows = []
+    for label, rebuild in (("incremental", False), ("rebuild every cache after learning", True)):
+        times, same, n = replay_times(run_dir, rebuild=rebuild, limit=limit)
+        rows.append((label, n, same, statistics.median(times) * 1e3, pct(times, 95),
+                     max(times) * 1e3, sum(times)))
+    if baseline_code is not None:
+        import json
+        import subprocess
+
+        r = subprocess.run(
+            [sys.executable, __file__, "replay-json", "--run", str(run_dir), "--code",
+             str(baseline_code)] + (["--limit", str(limit)] if limit else []),
+            check=True, capture_output=True, text=True,
+        )
+        times, same, n = json.loads(r.stdout.strip().splitlines()[-1])
+        rows.append((f"code at {baseline_code}", n, same, statistics.median(times) * 1e3,
+                     pct(times, 95), max(times) * 1e3, sum(times)))
+    print(f"Replay of {run_dir} (decision step per logged play step, ms)")
+    print(f"{'path':>36} | {'decisions':>9} | {'as logged':>9} | {'median':>7} | {'p95':>7} | "
+          f"{'max':>8} | {'total s':>7}")
+    print("-" * 100)
+    for label, n, same, med, p95, mx, tot in rows:
+        print(f"{label:>36} | {n:>9} | {same:>9} | {med:>7.2f} | {p95:>7.2f} | {mx:>8.1f} | "
+              f"{tot:>7.1f}")
+
+
+# -- thesis scale: Exp. 3 scenario 3 with ~100 reachable fields ---------------------------------
+def thesis(out: Path) -> None:
+    import json
+    import subprocess
+
+    cur = ROOT / "curricula/experiments/exp03_scenario3_thesis_scale.yaml"
+    t = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "pschema", "run", str(cur), "--perception", "state", "--out",
+         str(out), "--quiet"],
+        check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
+    )
+    wall = time.perf_counter() - t
+    run = sorted(out.glob("*/*/summary.json"))[-1]
+    summary = json.loads(run.read_text())
+    manifest = json.loads((run.parent / "manifest.json").read_text())
+    counts = summary["memory_counts"]
+    print("Thesis-scale Exp. 3 scenario 3 (state perception, end to end)")
+    print(f"{'run':>50} | {'steps':>6} | {'schemas':>7} | {'generalised':>11} | {'wall s':>7} | "
+          f"thesis schemas")
+    print("-" * 110)
+    print(f"{str(run.parent):>50} | {manifest.get('steps', 0):>6} | {counts['schemas']:>7} | "
+          f"{counts['generalised']:>11} | {wall:>7.1f} | 19244")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "all"])
+    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "all", "replay-json"])
     ap.add_argument("--sizes", default="1000,20000,100000")
     ap.add_argument("--repeats", type=int, default=9)
+    ap.add_argument("--run", type=Path, default=None, help="run directory to replay")
+    ap.add_argument("--limit", type=int, default=None, help="replay only up to this step")
+    ap.add_argument("--baseline-code", type=Path, default=None,
+                    help="also replay with this copy of pschema (e.g. the previous commit)")
+    ap.add_argument("--code", type=Path, default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--out", type=Path, default=Path("/tmp/pschema_bench_thesis"))
     args = ap.parse_args()
+    if args.part == "replay-json":
+        import json
+
+        times, same, n = replay_times(args.run, rebuild=False, limit=args.limit)
+        print(json.dumps([times, same, n]))
+        return
     if args.part in ("synthetic", "all"):
         synthetic([int(s) for s in args.sizes.split(",")], args.repeats)
+    if args.part in ("replay", "all"):
+        replay(args.run, args.limit, args.baseline_code)
+    if args.part in ("thesis", "all"):
+        thesis(args.out)
 
 
 if __name__ == "__main__":
