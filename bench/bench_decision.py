@@ -142,12 +142,22 @@ def synthetic(sizes: list[int], repeats: int) -> None:
         assert d.reason == "excitation" and d.excitation is not None
         n_app = sum(1 for c in d.excitation.candidates if c.distance == 1)
         reps = repeats if n <= 20000 else max(3, repeats // 2)
-        warm = time_decide(agent, world, actions, lambda i: None, reps)
-        upd = time_decide(agent, world, actions, lambda i, a=agent: _learn_update(a, world, i),
-                          reps)
-        new = time_decide(agent, world, actions, lambda i, a=agent: _learn_create(a, world, i),
-                          reps)
-        full = time_decide(agent, world, actions, lambda i, m=m: m.touched(), reps)
+        def nothing(i: int) -> None:
+            pass
+
+        def update(i: int, a: Agent = agent) -> None:
+            _learn_update(a, world, i)
+
+        def create(i: int, a: Agent = agent) -> None:
+            _learn_create(a, world, i)
+
+        def rebuild(i: int, m: SchemaMemory = m) -> None:
+            m.touched()
+
+        warm = time_decide(agent, world, actions, nothing, reps)
+        upd = time_decide(agent, world, actions, update, reps)
+        new = time_decide(agent, world, actions, create, reps)
+        full = time_decide(agent, world, actions, rebuild, reps)
         rows.append((n, n_app, warm, upd, new, full))
     print("Decision step, every schema applicable (median ms)")
     print(f"{'schemas':>8} | {'applicable':>10} | {'warm':>8} | {'after update':>12} | "

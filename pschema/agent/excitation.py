@@ -153,7 +153,7 @@ class _Grow:
     __slots__ = ("a", "n")
 
     def __init__(self, dtype: type) -> None:
-        self.a = np.zeros(64, dtype=dtype)
+        self.a: np.ndarray = np.zeros(64, dtype=dtype)
         self.n = 0
 
     def extend(self, values: Sequence[float] | Sequence[int]) -> int:

@@ -154,7 +154,7 @@ class SchemaMemory:
         # :meth:`tried_in`; its answer for the last condition state asked about
         self._tried_by_pre: dict[Observation, list[Schema]] = {}
         self._tried_no_pre: list[Schema] = []
-        self._tried_cache: tuple[frozenset[Observation], int, set[Action]] | None = None
+        self._tried_cache: tuple[frozenset[Observation], int, set[AnyAction]] | None = None
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
@@ -187,11 +187,11 @@ class SchemaMemory:
         """
         c = self._tried_cache
         if c is None or c[1] != len(self.schemas) or c[0] != cond:
-            tried = {s.action for s in self._tried_no_pre}
+            tried: set[AnyAction] = {s.action for s in self._tried_no_pre}
             for o in cond:
                 for s in self._tried_by_pre.get(o, ()):
                     if s.pre_set <= cond:
-                        tried.add(s.action)  # type: ignore[arg-type]
+                        tried.add(s.action)
             c = self._tried_cache = (cond, len(self.schemas), tried)
         return action in c[2]
 
