@@ -268,9 +268,11 @@ def replay(run_dir: Path | None, limit: int | None, baseline_code: Path | None) 
 # -- thesis scale: Exp. 3 scenario 3 with ~100 reachable fields ---------------------------------
 def thesis(out: Path) -> None:
     import json
+    import resource
     import subprocess
 
     cur = ROOT / "curricula/experiments/exp03_scenario3_thesis_scale.yaml"
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     subprocess.run(
         [sys.executable, "-m", "pschema", "run", str(cur), "--perception", "state", "--out",
@@ -278,16 +280,19 @@ def thesis(out: Path) -> None:
         check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
     )
     wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     run = sorted(out.glob("*/*/summary.json"))[-1]
     summary = json.loads(run.read_text())
     manifest = json.loads((run.parent / "manifest.json").read_text())
     counts = summary["memory_counts"]
     print("Thesis-scale Exp. 3 scenario 3 (state perception, end to end)")
     print(f"{'run':>50} | {'steps':>6} | {'schemas':>7} | {'generalised':>11} | {'wall s':>7} | "
-          f"thesis schemas")
-    print("-" * 110)
+          f"{'CPU s':>7} | thesis schemas")
+    print("-" * 120)
     print(f"{str(run.parent):>50} | {manifest.get('steps', 0):>6} | {counts['schemas']:>7} | "
-          f"{counts['generalised']:>11} | {wall:>7.1f} | 19244")
+          f"{counts['generalised']:>11} | {wall:>7.1f} | {cpu:>7.1f} | 19244")
+    print("(wall time depends on the machine's load; CPU time is what the run itself used)")
 
 
 def main() -> None:
