@@ -1,0 +1,325 @@
+"""Benchmark: the decision step on real workloads and at thesis scale (issue 13).
+
+Three parts, each printing a table with a baseline measured in the same run:
+
+* ``synthetic`` — memories of N = 1k, 20k, 100k schemas *all* applicable in the world state
+  (the workload of a side-by-side comparison with the original PSchema code), the decision step
+  (:meth:`Agent.decide`) timed right after a learning step and warm; the baseline is the same
+  decision after :meth:`SchemaMemory.touched` (every cache rebuilt from scratch, as every
+  ``learn`` did before incremental updates).
+* ``replay`` — a real run's log (default: Exp. 3 scenario 3, recorded first with
+  ``--perception state`` if no run directory is given): its world states and actions are fed
+  back through the agent step by step, so the memory is exactly as it was at every logged step;
+  each decision is timed (median, p95) and checked against the logged one. Baseline: the same
+  replay rebuilding every cache after each learning step.
+* ``thesis`` — ``curricula/experiments/exp03_scenario3_thesis_scale.yaml`` (about 100
+  reachable fields) end to end with ``--perception state``; reports wall time and schemas.
+
+Run: ``python bench/bench_decision.py synthetic|replay|thesis|all``. The machine may be shared:
+the figures are medians; compare the columns of one run rather than runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+# ``--code DIR`` runs the benchmark against another copy of pschema (e.g. a ``git archive`` of
+# the commit before incremental indexes): the baseline of the replay, measured the same way
+CODE = Path(sys.argv[sys.argv.index("--code") + 1]) if "--code" in sys.argv else ROOT
+sys.path.insert(0, str(CODE))
+
+from pschema.agent import Action, Observation, WorldState  # noqa: E402
+from pschema.agent.controller import Agent  # noqa: E402
+from pschema.agent.memory import SchemaMemory  # noqa: E402
+
+
+# -- synthetic: every schema applicable ------------------------------------------------------
+def finger(f: int) -> Observation:
+    return Observation("visual", id="finger", colour="green", field=f)
+
+
+def block(i: int, f: int) -> Observation:
+    colours = ["blue", "red", "green", "orange", "purple", "white", "cyan", "yellow"]
+    return Observation("visual", id=i, colour=colours[i % len(colours)], field=f)
+
+
+def synthetic_world() -> WorldState:
+    """Eight blocks, three touches and the finger: 11 condition observations."""
+    obs = [finger(0)] + [block(i, 10 * i) for i in range(1, 9)]
+    obs += [Observation("touch", id=i) for i in (1, 2, 3)]
+    return WorldState(obs)
+
+
+def synthetic_memory(n: int, seed: int = 0) -> tuple[SchemaMemory, list[Action]]:
+    """``n`` specific schemas (plus 3 generalised), every one applicable in
+    :func:`synthetic_world`: pre-conditions are 1-3 of its observations, actions one of 200
+    arm movements, post-conditions the finger's arrival field, the context, and for a third
+    a block pushed to a new field (so chain distances have something to find)."""
+    rng = np.random.default_rng(seed)
+    m = SchemaMemory()
+    world = sorted(synthetic_world().conditions(m.ontology), key=Observation.sort_key)
+    actions = [Action.of("move", j1=j1, j2=j2) for j1 in range(20) for j2 in range(10)]
+    pat = Observation("visual", id="$a", colour="$c", field="$f")
+    n_general = 3  # as in the real runs (0-3, Table 5.1)
+    for g in range(n_general):
+        post = [finger(0).replace(field="$f"), Observation("touch", id="$a")]
+        m.new_schema([pat], actions[g % len(actions)], post, kind="generalised")
+    seen: set[tuple] = set()
+    while len(m) < n:
+        k = int(rng.integers(1, 4))
+        pre = [world[int(i)] for i in rng.choice(len(world), size=k, replace=False)]
+        act = actions[int(rng.integers(len(actions)))]
+        key = (frozenset(pre), act)
+        if key in seen:
+            continue
+        seen.add(key)
+        post = [finger(int(rng.integers(1, 120)))] + pre
+        if rng.random() < 0.3:
+            b = next((o for o in pre if o.type == "visual"), None)
+            if b is not None:
+                post.append(b.replace(field=int(rng.integers(200, 260))))
+        s = m.new_schema(pre, act, post)
+        s.repeats = int(rng.integers(0, 4))
+    m.touched()
+    return m, actions
+
+
+def _learn_update(agent: Agent, world: WorldState, i: int) -> None:
+    """One learning step as most are in a run: a schema ran and did what it predicted."""
+    m = agent.memory
+    s = m.schemas[len(m.schemas) // 2 + i % 97]
+    inst = s.instantiate()
+    after = WorldState(frozenset(apply_post(m, world, inst.post)))
+    assert isinstance(s.action, Action)
+    m.learn(world, after, inst, s.action)
+
+
+def apply_post(m: SchemaMemory, world: WorldState, post) -> set[Observation]:
+    keys = {m.ontology.identity_key(p) for p in post}
+    return {o for o in world.observations if m.ontology.identity_key(o) not in keys} | set(post)
+
+
+def _learn_create(agent: Agent, world: WorldState, i: int) -> None:
+    """A learning step that creates a schema: an action tried with a block somewhere new (as
+    every step of Exp. 3 scenario 3 is); the generaliser runs on it too."""
+    m = agent.memory
+    before = WorldState([finger(0), block(9, 300 + i)])
+    act = Action.of("move", j1=i % 20, j2=i // 20 % 10)
+    after = WorldState([finger(1 + i % 100), block(9, 300 + i)])
+    m.learn(before, after, None, act)
+
+
+def median_ms(xs: list[float]) -> float:
+    return statistics.median(xs) * 1e3
+
+
+def time_decide(agent: Agent, world: WorldState, actions: list[Action],
+                before: Callable[[int], None], repeats: int) -> float:
+    times = []
+    for i in range(repeats):
+        before(i)
+        t = time.perf_counter()
+        agent.decide(world, actions)
+        times.append(time.perf_counter() - t)
+    return median_ms(times)
+
+
+def synthetic(sizes: list[int], repeats: int) -> None:
+    world = synthetic_world()
+    rows = []
+    for n in sizes:
+        m, actions = synthetic_memory(n)
+        agent = Agent(m)
+        d = agent.decide(world, actions)
+        assert d.reason == "excitation" and d.excitation is not None
+        n_app = sum(1 for c in d.excitation.candidates if c.distance == 1)
+        reps = repeats if n <= 20000 else max(3, repeats // 2)
+        def nothing(i: int) -> None:
+            pass
+
+        def update(i: int, a: Agent = agent) -> None:
+            _learn_update(a, world, i)
+
+        def create(i: int, a: Agent = agent) -> None:
+            _learn_create(a, world, i)
+
+        def rebuild(i: int, m: SchemaMemory = m) -> None:
+            m.touched()
+
+        warm = time_decide(agent, world, actions, nothing, reps)
+        upd = time_decide(agent, world, actions, update, reps)
+        new = time_decide(agent, world, actions, create, reps)
+        full = time_decide(agent, world, actions, rebuild, reps)
+        rows.append((n, n_app, warm, upd, new, full))
+    print("Decision step, every schema applicable (median ms)")
+    print(f"{'schemas':>8} | {'applicable':>10} | {'warm':>8} | {'after update':>12} | "
+          f"{'after creation':>14} | {'full rebuild (baseline)':>23}")
+    print("-" * 92)
+    for n, n_app, warm, upd, new, full in rows:
+        print(f"{n:>8} | {n_app:>10} | {warm:>8.1f} | {upd:>12.1f} | {new:>14.1f} | "
+              f"{full:>23.1f}")
+
+
+# -- replay: a real run's memory and world states ----------------------------------------------
+def _world(msg) -> WorldState:
+    return WorldState(Observation(o.type, dict(o.props)) for o in msg.observations)
+
+
+def replay_times(run_dir: Path, *, rebuild: bool, limit: int | None) -> tuple[list[float], int, int]:
+    """Feed a run's logged world states and actions back through a fresh agent: time every
+    play decision with the memory as it was at that step, then learn from the logged outcome.
+    ``rebuild`` makes every cache rebuild from scratch after each learning step (the old path).
+    Returns (decision times, decisions matching the log, decisions)."""
+    from pschema.agent.observation import action_from_json
+    from pschema.body.registry import make_embodiment
+    from pschema.log.reader import read_log
+    from pschema.run.api import prepare
+    from pschema.run.events import ActionMsg, WorldStateMsg
+    from pschema.run.loop import memory_config
+
+    job = prepare(run_dir / "config.resolved.yaml")
+    cur = job.curriculum
+    log = read_log(run_dir / "log.mcap", topics=["/world/state", "/agent/action"])
+    seed = int(log.metadata.get("seed", cur.seed))
+    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), "state", seed)
+    repertoire = body.actions()
+    stage_actions = {
+        st.name: (set(st.constraints.actions) if st.constraints.actions is not None else None)
+        for st in cur.stages
+    }
+    memory = SchemaMemory(body.ontology, memory_config(cur))
+    planner = cur.agent.planner
+    agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
+    worlds: dict[tuple[int, str], WorldStateMsg] = {}
+    for w in log.messages("/world/state", WorldStateMsg):
+        worlds[(w.step, w.phase)] = w
+    times: list[float] = []
+    same = 0
+    for a in log.messages("/agent/action", ActionMsg):
+        if limit is not None and a.step > limit:
+            break
+        before, after = _world(worlds[(a.step, "before")]), _world(worlds[(a.step, "after")])
+        if a.reason != "goal":
+            t = time.perf_counter()
+            d = agent.decide(before, repertoire, stage_actions.get(a.stage))
+            times.append(time.perf_counter() - t)
+            got = (d.instance.schema.id, dict(d.instance.binding)) if d.instance else (None, {})
+            same += got == (a.schema_id, a.binding)
+        prim = action_from_json(a.action.model_dump())
+        inst = None if a.schema_id is None else memory.schemas[a.schema_id].instantiate(a.binding)
+        memory.learn(before, after, inst, prim)  # type: ignore[arg-type]
+        if rebuild:
+            memory.touched()
+    return times, same, len(times)
+
+
+def _record_scenario3(out: Path) -> Path:
+    import subprocess
+
+    subprocess.run(
+        [sys.executable, "-m", "pschema", "run", str(ROOT / "curricula/experiments/exp03_scenario3.yaml"),
+         "--seed", "0", "--perception", "state", "--out", str(out), "--quiet"],
+        check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
+    )
+    return sorted(out.glob("*/*/log.mcap"))[-1].parent
+
+
+def pct(xs: list[float], q: float) -> float:
+    return float(np.percentile(np.asarray(xs), q)) * 1e3
+
+
+def replay(run_dir: Path | None, limit: int | None, baseline_code: Path | None) -> None:
+    if run_dir is None:
+        run_dir = _record_scenario3(Path("/tmp/pschema_bench_decision"))
+    rows = []
+    for label, rebuild in (("incremental", False), ("rebuild every cache after learning", True)):
+        times, same, n = replay_times(run_dir, rebuild=rebuild, limit=limit)
+        rows.append((label, n, same, statistics.median(times) * 1e3, pct(times, 95),
+                     max(times) * 1e3, sum(times)))
+    if baseline_code is not None:
+        import json
+        import subprocess
+
+        r = subprocess.run(
+            [sys.executable, __file__, "replay-json", "--run", str(run_dir), "--code",
+             str(baseline_code)] + (["--limit", str(limit)] if limit else []),
+            check=True, capture_output=True, text=True,
+        )
+        times, same, n = json.loads(r.stdout.strip().splitlines()[-1])
+        rows.append((f"code at {baseline_code}", n, same, statistics.median(times) * 1e3,
+                     pct(times, 95), max(times) * 1e3, sum(times)))
+    print(f"Replay of {run_dir} (decision step per logged play step, ms)")
+    print(f"{'path':>36} | {'decisions':>9} | {'as logged':>9} | {'median':>7} | {'p95':>7} | "
+          f"{'max':>8} | {'total s':>7}")
+    print("-" * 100)
+    for label, n, same, med, p95, mx, tot in rows:
+        print(f"{label:>36} | {n:>9} | {same:>9} | {med:>7.2f} | {p95:>7.2f} | {mx:>8.1f} | "
+              f"{tot:>7.1f}")
+
+
+# -- thesis scale: Exp. 3 scenario 3 with ~100 reachable fields ---------------------------------
+def thesis(out: Path) -> None:
+    import json
+    import resource
+    import subprocess
+
+    cur = ROOT / "curricula/experiments/exp03_scenario3_thesis_scale.yaml"
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "pschema", "run", str(cur), "--perception", "state", "--out",
+         str(out), "--quiet"],
+        check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
+    )
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    run = sorted(out.glob("*/*/summary.json"))[-1]
+    summary = json.loads(run.read_text())
+    manifest = json.loads((run.parent / "manifest.json").read_text())
+    counts = summary["memory_counts"]
+    print("Thesis-scale Exp. 3 scenario 3 (state perception, end to end)")
+    print(f"{'run':>50} | {'steps':>6} | {'schemas':>7} | {'generalised':>11} | {'wall s':>7} | "
+          f"{'CPU s':>7} | thesis schemas")
+    print("-" * 120)
+    print(f"{str(run.parent):>50} | {manifest.get('steps', 0):>6} | {counts['schemas']:>7} | "
+          f"{counts['generalised']:>11} | {wall:>7.1f} | {cpu:>7.1f} | 19244")
+    print("(wall time depends on the machine's load; CPU time is what the run itself used)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "all", "replay-json"])
+    ap.add_argument("--sizes", default="1000,20000,100000")
+    ap.add_argument("--repeats", type=int, default=9)
+    ap.add_argument("--run", type=Path, default=None, help="run directory to replay")
+    ap.add_argument("--limit", type=int, default=None, help="replay only up to this step")
+    ap.add_argument("--baseline-code", type=Path, default=None,
+                    help="also replay with this copy of pschema (e.g. the previous commit)")
+    ap.add_argument("--code", type=Path, default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--out", type=Path, default=Path("/tmp/pschema_bench_thesis"))
+    args = ap.parse_args()
+    if args.part == "replay-json":
+        import json
+
+        times, same, n = replay_times(args.run, rebuild=False, limit=args.limit)
+        print(json.dumps([times, same, n]))
+        return
+    if args.part in ("synthetic", "all"):
+        synthetic([int(s) for s in args.sizes.split(",")], args.repeats)
+    if args.part in ("replay", "all"):
+        replay(args.run, args.limit, args.baseline_code)
+    if args.part in ("thesis", "all"):
+        thesis(args.out)
+
+
+if __name__ == "__main__":
+    main()
