@@ -16,6 +16,10 @@ EXIT_USAGE = 2
 EXIT_PARTIAL = 3
 EXIT_INTERRUPTED = 130
 
+#: SIGINTs the command line saw (``pschema.cli``): one that lands while a C extension imports or
+#: builds a scene can be swallowed there, so a run starting afterwards checks this record
+SIGINT_SEEN: list[int] = []
+
 
 class PschemaError(Exception):
     """Base of every error pschema raises on purpose; carries its exit code."""

@@ -8,7 +8,7 @@ import sys
 import typer
 
 from pschema import __version__
-from pschema.errors import PschemaError
+from pschema.errors import SIGINT_SEEN, PschemaError
 
 app = typer.Typer(
     name="pschema",
@@ -61,6 +61,7 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
+    SIGINT_SEEN.clear()  # a new command (in-process callers run several)
     _watch_sigint()
     try:
         _register()
@@ -102,7 +103,7 @@ def main(argv: list[str] | None = None) -> None:
         raise
 
 
-_SIGINT_SEEN: list[int] = []
+_SIGINT_SEEN = SIGINT_SEEN
 
 
 def _watch_sigint() -> None:

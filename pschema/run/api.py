@@ -23,7 +23,7 @@ from pschema.agent.memory import SchemaMemory
 from pschema.agent.persist import load_memory, load_memory_file, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
-from pschema.errors import MemoryFileError, PschemaError, UsageError
+from pschema.errors import SIGINT_SEEN, MemoryFileError, PschemaError, UsageError
 from pschema.messages import StageMsg, SummaryRow
 from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
 
@@ -274,7 +274,9 @@ class _Interrupt:
     manifest and the summary agree), a second stops at once. Only in the main thread."""
 
     def __init__(self) -> None:
-        self.count = 0
+        # a Ctrl-C already seen while the run was being prepared (it may have been swallowed
+        # by a C extension) counts as the first: the run stops after its first step
+        self.count = 1 if SIGINT_SEEN else 0
         self.finishing = False
         self._old: Any = None
         if threading.current_thread() is threading.main_thread():
