@@ -144,15 +144,13 @@ class _Index:
         return frozenset(self.by_pre)
 
     def sync(self, memory: SchemaMemory) -> None:
-        if self.epoch != memory.change_epoch:
+        pending = memory.changes_since(self.epoch, self.cursor)
+        if pending is None:
+            return
+        rebuild, changed = pending
+        if rebuild:
             self.__init__()  # type: ignore[misc]
             self.epoch = memory.change_epoch
-            changed: Iterable[int] = range(len(memory.schemas))
-        else:
-            log = memory.changes
-            if self.cursor == len(log):
-                return
-            changed = dict.fromkeys(log[self.cursor :])
         self.cursor = len(memory.changes)
         onto = memory.ontology
         for sid in changed:

@@ -324,15 +324,13 @@ class SpecificIndex:
 
     def sync(self, memory: SchemaMemory) -> None:
         """Bring the index up to date with the memory's change log."""
-        if self.epoch != memory.change_epoch:
+        pending = memory.changes_since(self.epoch, self.cursor)
+        if pending is None:
+            return
+        rebuild, changed = pending
+        if rebuild:
             self._reset()
             self.epoch = memory.change_epoch
-            changed: Iterable[int] = range(len(memory.schemas))
-        else:
-            log = memory.changes
-            if self.cursor == len(log):
-                return
-            changed = dict.fromkeys(log[self.cursor :])
         self.cursor = len(memory.changes)
         schemas = memory.schemas
         for sid in changed:

@@ -206,6 +206,15 @@ class SchemaMemory:
         keeps how far it has read; do not modify)."""
         return self._changes
 
+    def changes_since(self, epoch: int, cursor: int) -> tuple[bool, Iterable[int]] | None:
+        """What a derived index that has read ``changes[:cursor]`` of ``epoch`` must update:
+        None if nothing, else (rebuild from scratch?, the ids of the schemas to (re)index)."""
+        if epoch != self._epoch:
+            return True, range(len(self.schemas))
+        if cursor == len(self._changes):
+            return None
+        return False, dict.fromkeys(self._changes[cursor:])
+
     def changed(self, *schemas: Schema) -> None:
         """Tell derived indexes that these schemas' contents changed (outcomes, counts or
         associations; pre-conditions and actions never change)."""
