@@ -53,6 +53,7 @@ class Adept(MujocoEmbodiment):
         self.configs = self._grid()
         self.rest = JointConfig(-90.0, 0.0, (math.radians(-90.0), 0.0, 0.0), False)
         self._by_action = {c.action: c for c in self.configs}
+        self._actions = list(self._by_action)  # built once: actions() is called every step
         if len(self._by_action) != len(self.configs):
             raise EmbodimentError("joint grid rounds two configurations to the same action")
         self._locs = self._survey()
@@ -89,7 +90,7 @@ class Adept(MujocoEmbodiment):
         return bool(pos[1] >= self.params["workspace_min_y"])
 
     def actions(self) -> list[Action]:
-        return [c.action for c in self.configs]
+        return list(self._actions)
 
     # -- the canonical field layout and placement spots ----------------------------------------
     def _survey(self) -> dict[str, list[Location]]:
