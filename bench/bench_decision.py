@@ -61,12 +61,15 @@ def synthetic_world() -> WorldState:
 def synthetic_memory(n: int, seed: int = 0) -> tuple[SchemaMemory, list[Action]]:
     """``n`` specific schemas (plus 3 generalised), every one applicable in
     :func:`synthetic_world`: pre-conditions are 1-3 of its observations, actions one of 200
-    arm movements, post-conditions the finger's arrival field, the context, and for a third
+    arm movements (600 above 40k schemas), post-conditions the finger's arrival field, the context, and for a third
     a block pushed to a new field (so chain distances have something to find)."""
     rng = np.random.default_rng(seed)
     m = SchemaMemory()
     world = sorted(synthetic_world().conditions(m.ontology), key=Observation.sort_key)
-    actions = [Action.of("move", j1=j1, j2=j2) for j1 in range(20) for j2 in range(10)]
+    # 231 contexts (1-3 of the 11 observations) x 200 actions give 46,200 distinct schemas: a
+    # larger memory needs a larger repertoire (600 actions for 100k)
+    j2s = 10 if n <= 40000 else 30
+    actions = [Action.of("move", j1=j1, j2=j2) for j1 in range(20) for j2 in range(j2s)]
     pat = Observation("visual", id="$a", colour="$c", field="$f")
     n_general = 3  # as in the real runs (0-3, Table 5.1)
     for g in range(n_general):
@@ -266,32 +269,47 @@ def replay(run_dir: Path | None, limit: int | None, baseline_code: Path | None) 
 
 
 # -- thesis scale: Exp. 3 scenario 3 with ~100 reachable fields ---------------------------------
-def thesis(out: Path) -> None:
+def _thesis_run(code: Path, out: Path, max_steps: int | None) -> dict[str, object]:
+    """One end-to-end run of the thesis-scale curriculum with the pschema at ``code``."""
     import json
+    import os
     import resource
     import subprocess
 
     cur = ROOT / "curricula/experiments/exp03_scenario3_thesis_scale.yaml"
+    cmd = [sys.executable, "-m", "pschema", "run", str(cur), "--perception", "state", "--out",
+           str(out), "--quiet"]
+    if max_steps is not None:
+        cmd += ["--set", f"stages.0.end.max_steps={max_steps}"]
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    subprocess.run(
-        [sys.executable, "-m", "pschema", "run", str(cur), "--perception", "state", "--out",
-         str(out), "--quiet"],
-        check=True, env={**__import__("os").environ, "PYTHONPATH": str(CODE)},
-    )
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL,
+                   env={**os.environ, "PYTHONPATH": str(code)})
     wall = time.perf_counter() - t
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     run = sorted(out.glob("*/*/summary.json"))[-1]
     summary = json.loads(run.read_text())
-    manifest = json.loads((run.parent / "manifest.json").read_text())
     counts = summary["memory_counts"]
-    print("Thesis-scale Exp. 3 scenario 3 (state perception, end to end)")
-    print(f"{'run':>50} | {'steps':>6} | {'schemas':>7} | {'generalised':>11} | {'wall s':>7} | "
+    return {"steps": int(summary["steps"]), "schemas": counts["schemas"], "generalised": counts["generalised"],
+            "wall": wall, "cpu": cpu}
+
+
+def thesis(out: Path, baseline: Path | None, max_steps: int | None) -> None:
+    import shutil
+
+    shutil.rmtree(out, ignore_errors=True)
+    runs = [("this code", CODE)] + ([("baseline", baseline)] if baseline else [])
+    rows = [(name, _thesis_run(code, out / name.replace(" ", "_"), max_steps))
+            for name, code in runs]
+    cap = f", first {max_steps} steps" if max_steps else ""
+    print(f"Thesis-scale Exp. 3 scenario 3 (state perception, end to end{cap})")
+    print(f"{'code':>10} | {'steps':>6} | {'schemas':>7} | {'generalised':>11} | {'wall s':>7} | "
           f"{'CPU s':>7} | thesis schemas")
-    print("-" * 120)
-    print(f"{str(run.parent):>50} | {manifest.get('steps', 0):>6} | {counts['schemas']:>7} | "
-          f"{counts['generalised']:>11} | {wall:>7.1f} | {cpu:>7.1f} | 19244")
+    print("-" * 78)
+    for name, r in rows:
+        print(f"{name:>10} | {r['steps']:>6} | {r['schemas']:>7} | {r['generalised']:>11} | "
+              f"{r['wall']:>7.1f} | {r['cpu']:>7.1f} | 19244")
     print("(wall time depends on the machine's load; CPU time is what the run itself used)")
 
 
@@ -306,6 +324,8 @@ def main() -> None:
                     help="also replay with this copy of pschema (e.g. the previous commit)")
     ap.add_argument("--code", type=Path, default=None, help=argparse.SUPPRESS)
     ap.add_argument("--out", type=Path, default=Path("/tmp/pschema_bench_thesis"))
+    ap.add_argument("--max-steps", type=int, default=None,
+                    help="thesis: stop both runs after this many steps (the baseline is slow)")
     args = ap.parse_args()
     if args.part == "replay-json":
         import json
@@ -318,7 +338,7 @@ def main() -> None:
     if args.part in ("replay", "all"):
         replay(args.run, args.limit, args.baseline_code)
     if args.part in ("thesis", "all"):
-        thesis(args.out)
+        thesis(args.out, args.baseline_code, args.max_steps)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ change, record after, compare the ``/agent/action`` and ``/agent/schemas`` messa
 stricter check, ``/agent/excitation``) byte for byte.
 
     python bench/compare_decisions.py record OUT_DIR [--seeds 0-4] [--python PY] [--pythonpath DIR]
+        [--skip GLOB] [--jobs N]
     python bench/compare_decisions.py compare BEFORE_DIR AFTER_DIR
 
 ``record`` runs ``pschema run FILE --seed S --perception state`` for each ``curricula/*.yaml`` and
@@ -20,6 +21,8 @@ import os
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
+from fnmatch import fnmatch
 from pathlib import Path
 
 from pschema.log.reader import read_log
@@ -40,29 +43,39 @@ def parse_seeds(text: str) -> list[int]:
     return [int(s) for s in text.split(",")]
 
 
-def record(out: Path, seeds: list[int], python: str, pythonpath: str | None) -> int:
+def record(
+    out: Path, seeds: list[int], python: str, pythonpath: str | None,
+    skip: list[str] = (), jobs: int = 1,  # type: ignore[assignment]
+) -> int:
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", "egl")
     env.setdefault("PYOPENGL_PLATFORM", "egl")
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
-    failed = 0
-    for f in curricula(Path.cwd()):
-        for s in seeds:
-            dest = out / f.stem / f"s{s}"
-            if list(dest.glob("*/*/log.mcap")):
-                continue
-            t0 = time.perf_counter()
-            cmd = [python, "-m", "pschema", "run", str(f), "--seed", str(s)]
-            cmd += ["--perception", "state", "--out", str(dest), "--quiet"]
-            r = subprocess.run(cmd, env=env, capture_output=True, text=True)
-            dt = time.perf_counter() - t0
-            status = "ok" if r.returncode == 0 else f"exit {r.returncode}"
-            print(f"{f.stem:32s} s{s}  {dt:7.1f} s  {status}", flush=True)
-            if r.returncode != 0:
-                failed += 1
-                print(r.stderr[-2000:], file=sys.stderr)
-    return 1 if failed else 0
+    todo = [
+        (f, s) for f in curricula(Path.cwd()) if not any(fnmatch(f.stem, p) for p in skip)
+        for s in seeds
+        if not list((out / f.stem / f"s{s}").glob("*/*/log.mcap"))
+    ]
+
+    def one(item: tuple[Path, int]) -> bool:
+        f, s = item
+        dest = out / f.stem / f"s{s}"
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        t0 = time.perf_counter()
+        cmd = [python, "-m", "pschema", "run", str(f), "--seed", str(s)]
+        cmd += ["--perception", "state", "--out", str(dest), "--quiet"]
+        r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        dt = time.perf_counter() - t0
+        status = "ok" if r.returncode == 0 else f"exit {r.returncode}"
+        print(f"{f.stem:32s} s{s}  {dt:7.1f} s  {status}", flush=True)
+        if r.returncode != 0:
+            print(r.stderr[-2000:], file=sys.stderr)
+        return r.returncode == 0
+
+    with ThreadPoolExecutor(max(1, jobs)) as ex:
+        ok = list(ex.map(one, todo))
+    return 0 if all(ok) else 1
 
 
 def _log_of(run_root: Path) -> Path | None:
@@ -108,12 +121,16 @@ def main() -> int:
     r.add_argument("--seeds", default="0-4")
     r.add_argument("--python", default=sys.executable)
     r.add_argument("--pythonpath", default=None)
+    r.add_argument("--skip", action="append", default=[],
+                   help="curriculum stems to leave out (glob, repeatable), e.g. '*thesis_scale'")
+    r.add_argument("--jobs", type=int, default=1, help="runs at once")
     c = sub.add_parser("compare")
     c.add_argument("before", type=Path)
     c.add_argument("after", type=Path)
     args = ap.parse_args()
     if args.cmd == "record":
-        return record(args.out, parse_seeds(args.seeds), args.python, args.pythonpath)
+        return record(args.out, parse_seeds(args.seeds), args.python, args.pythonpath,
+                      args.skip, args.jobs)
     return compare(args.before, args.after)
 
 

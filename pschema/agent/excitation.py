@@ -114,6 +114,88 @@ def excite_direct(
     return bd.raw / (max(1, s.executions_of(inst.binding)) * distance), bd
 
 
+class PassTerms:
+    """One excitation pass's per-observation terms, computed once and shared by every
+    candidate instance scored against the same world state.
+
+    Generalised schemas are scored instance by instance (their bindings come from the state
+    and from chains), and many instances share post-conditions and associated observations:
+    ``sim(w, p) / N(w)`` and ``sim(w, a)`` are memoised per observation, so
+    :func:`excite_value` adds exactly the terms :func:`excite_direct` adds, in the same order —
+    the same floating-point result, without re-deriving each similarity.
+    """
+
+    def __init__(self, memory: SchemaMemory, world: Sequence[Observation]) -> None:
+        self.world = list(world)
+        self.nw = [memory.attention_of(w) for w in self.world]
+        self.sym = memory.ontology.associative_types
+        self.omega = memory.config.association_weight
+        self._assoc_of = memory.obs_assoc.associated_with
+        self._post: dict[Observation, list[float]] = {}
+        self._sim: dict[Observation, list[float]] = {}
+        self._assoc: dict[Observation, list[tuple[list[float], float]]] = {}
+
+    def post_terms(self, p: Observation) -> list[float]:
+        """``[sim(w, p) / N(w) for w in world]``."""
+        t = self._post.get(p)
+        if t is None:
+            t = self._post[p] = [
+                similarity(w, p, self.sym) / n for w, n in zip(self.world, self.nw, strict=True)
+            ]
+        return t
+
+    def assoc(self, p: Observation) -> list[tuple[list[float], float]]:
+        """``(sims(a), r(p, a))`` for each observation ``a`` associated with ``p``."""
+        t = self._assoc.get(p)
+        if t is None:
+            t = self._assoc[p] = [(self.sims(a), ratio) for a, ratio in self._assoc_of(p)]
+        return t
+
+    def sims(self, a: Observation) -> list[float]:
+        """``[sim(w, a) for w in world]``."""
+        t = self._sim.get(a)
+        if t is None:
+            t = self._sim[a] = [similarity(w, a, self.sym) for w in self.world]
+        return t
+
+
+def excite_value(
+    memory: SchemaMemory, inst: Instance, terms: PassTerms, distance: int = 1
+) -> tuple[float, float]:
+    """:func:`excite_direct`'s (excitation, raw sum) from memoised terms, bit for bit."""
+    s = inst.schema
+    omega = terms.omega
+    word_totals = memory.schema_assoc_totals
+    schema_assoc = [
+        (terms.sims(a), n / word_totals[a]) for a, n in s.associations.items() if word_totals.get(a)
+    ]
+    cols = [terms.post_terms(p) for p in inst.post]
+    post_assoc = [terms.assoc(p) for p in inst.post]
+    post = oa = sa = 0.0
+    if not schema_assoc and not any(post_assoc):
+        for i in range(len(terms.nw)):
+            c_post = 0.0
+            for col in cols:
+                c_post += col[i]
+            post += c_post
+    else:
+        for i, nw in enumerate(terms.nw):
+            c_post = c_oa = c_sa = 0.0
+            for col, assoc in zip(cols, post_assoc, strict=True):
+                c_post += col[i]
+                for sim_a, ratio in assoc:
+                    c_oa += omega * sim_a[i] * ratio / nw
+            for sim_a, ratio in schema_assoc:
+                c_sa += omega * sim_a[i] * ratio / nw
+            post += c_post
+            oa += c_oa
+            sa += c_sa
+    raw = post + oa + sa
+    if distance <= 0:
+        return 0.0, raw
+    return raw / (max(1, s.executions_of(inst.binding)) * distance), raw
+
+
 class _WorldWeights:
     """Per-pass weights of the world state for the indexed computation of Σ_w sim(w, o)/N(w)."""
 

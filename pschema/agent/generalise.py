@@ -79,7 +79,8 @@ def simplest_target(memory: SchemaMemory, new: Schema) -> tuple[Observation, ...
     best: Schema | None = None
     new_pre = frozenset(new.pre)
     new_post = frozenset(new.predicted())
-    for s in memory.schemas:
+    candidates = memory.specific_with(new.action) if isinstance(new.action, Action) else ()
+    for s in candidates:
         if s.generalised or s.action != new.action or not s.slots:
             continue
         if len(s.pre) >= len(new.pre):
@@ -175,17 +176,22 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     """Alg. 3: try to generalise ``new`` over the similar schemas; return those added."""
     if not memory.config.generalisation or new.generalised:
         return []
-    shape = new.shape()
-    similar_set = [s for s in memory.schemas if s.shape() == shape and not s.generalised]
-    if len(similar_set) < memory.evidence_threshold():
-        return []  # not enough evidence yet (eq. 3.1)
+    # Both checks below end Alg. 3 with nothing made and neither has side effects, so the
+    # cheaper one (the schemas of one action) runs first: with the block always present
+    # (Exp. 3 scenario 3) there is never a simplest context, and the similar set is the memory.
     target: tuple[Observation, ...] | None = None
     if isinstance(new.action, Action) and new.action.has_params:
         target = simplest_target(memory, new)
         if target is None:
             return []  # no simplest context to turn the action into a target (Fig. 3.10)
+    shape = new.shape()
+    similar_set = [
+        s for s in memory.same_context_shape(new) if s.shape() == shape and not s.generalised
+    ]
+    if len(similar_set) < memory.evidence_threshold():
+        return []  # not enough evidence yet (eq. 3.1)
     existing = {
-        _signature(g.pre, g.action, g.predicted()) for g in memory.schemas if g.generalised
+        _signature(g.pre, g.action, g.predicted()) for g in memory.generalised()
     }
     made: list[Schema] = []
     for other in similar_set:

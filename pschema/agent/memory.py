@@ -18,8 +18,10 @@ from pschema.agent.excitation import (
     Breakdown,
     Candidate,
     DistanceFn,
+    PassTerms,
     SpecificIndex,
     excite_direct,
+    excite_value,
     no_chains,
 )
 from pschema.agent.observation import (
@@ -142,6 +144,9 @@ class SchemaMemory:
         self.tried_actions: set[Action] = set()
         self._by_action: dict[Action, list[Schema]] = {}
         self._general: list[Schema] = []  # generalised schemas, in creation order
+        # every schema by what never changes of its Alg. 4 shape (pre-condition count and
+        # types, action kind), in creation order: the generaliser's candidates for "similar"
+        self._by_context: dict[tuple[Any, ...], list[Schema]] = {}
         self._index = SpecificIndex()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
@@ -169,6 +174,17 @@ class SchemaMemory:
     def generalised(self) -> list[Schema]:
         return list(self._general)
 
+    def same_context_shape(self, schema: Schema) -> list[Schema]:
+        """The schemas whose pre-conditions have the number and types of ``schema``'s and
+        whose action is of the same kind (its own included), in creation order: a superset of
+        those of the same Alg. 4 shape (which also counts post-condition slots, and those can
+        grow)."""
+        return self._by_context.get(_context_key(schema), [])
+
+    def specific_with(self, action: Action) -> list[Schema]:
+        """The specific schemas whose action is ``action``, in creation order."""
+        return self._by_action.get(action, [])
+
     def attention_of(self, obs: Observation) -> int:
         """N(o): how often ``obs`` was given attention (§3.4.1); starts at 1."""
         return self.attention.get(obs, 1)
@@ -186,13 +202,21 @@ class SchemaMemory:
         whose pre-conditions are all in ``cond``.
         """
         c = self._tried_cache
-        if c is None or c[1] != len(self.schemas) or c[0] != cond:
-            tried: set[AnyAction] = {s.action for s in self._tried_no_pre}
+        n = len(self.schemas)
+        if c is not None and c[1] != n and c[0] == cond:
+            # same context, schemas added since (never removed): look at the new ones only
+            tried = c[2]
+            for s in self.schemas[c[1]:]:
+                if not s.generalised and isinstance(s.action, Action) and s.pre_set <= cond:
+                    tried.add(s.action)
+            c = self._tried_cache = (cond, n, tried)
+        elif c is None or c[1] != n or c[0] != cond:
+            tried = {s.action for s in self._tried_no_pre}
             for o in cond:
                 for s in self._tried_by_pre.get(o, ()):
                     if s.pre_set <= cond:
                         tried.add(s.action)
-            c = self._tried_cache = (cond, len(self.schemas), tried)
+            c = self._tried_cache = (cond, n, tried)
         return action in c[2]
 
     @property
@@ -225,6 +249,7 @@ class SchemaMemory:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
         self.schemas.append(schema)
+        self._by_context.setdefault(_context_key(schema), []).append(schema)
         if schema.generalised:
             self._general.append(schema)
         if isinstance(schema.action, Action):
@@ -324,6 +349,7 @@ class SchemaMemory:
             exc = np.where(d > 0, raw_k / (execs[keep] * np.maximum(d, 1)), 0.0)
         extra: list[Candidate] = []
         excluded = set(exclude)
+        terms = PassTerms(self, wlist)
         for s in self._general:
             if s.id in excluded:
                 continue
@@ -332,8 +358,8 @@ class SchemaMemory:
             for inst in s.instances(cond):
                 if inst.pre in suppressed.get(s.id, ()):
                     continue  # a specific counter-example covers this context
-                e, bd = excite_direct(self, inst, wlist, 1)
-                extra.append(Candidate(s.id, inst.binding, e, bd.raw, 1))
+                e, r_sum = excite_value(self, inst, terms, 1)
+                extra.append(Candidate(s.id, inst.binding, e, r_sum, 1))
         for (sid, binding), dd in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
             s = self.schemas[sid]
             if not s.generalised or sid in excluded:
@@ -341,8 +367,8 @@ class SchemaMemory:
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
             inst = s.instantiate(dict(binding))
-            e, bd = excite_direct(self, inst, wlist, dd)
-            extra.append(Candidate(sid, binding, e, bd.raw, dd))
+            e, r_sum = excite_value(self, inst, terms, dd)
+            extra.append(Candidate(sid, binding, e, r_sum, dd))
         return Excitation(ids[keep], exc, raw_k, d, extra)
 
     def _exciting(self, world: WorldState | Iterable[Observation]) -> list[Observation]:
@@ -573,3 +599,8 @@ class SchemaMemory:
     def counts(self) -> dict[str, int]:
         gen = len(self._general)
         return {"schemas": len(self.schemas) - gen, "generalised": gen}
+
+
+def _context_key(s: Schema) -> tuple[Any, ...]:
+    # the parts of Schema.shape() fixed at creation (pre-conditions and action never change)
+    return (len(s.pre), s.action_name, tuple(sorted(o.type for o in s.pre)))

@@ -95,6 +95,7 @@ class Schema:
         "repeats",
         "instance_repeats",
         "_plain",
+        "_insts",
         "_shape",
         "pre_set",
         "_variables",
@@ -136,6 +137,9 @@ class Schema:
         # schema" once its variables are bound (§3.6): a new object in a new place is novel
         self.instance_repeats: dict[tuple[tuple[str, Scalar], ...], int] = {}
         self._plain: Instance | None = None  # cached instance of a specific schema
+        # cached instances of a generalised schema by binding: a decision scores the same
+        # bindings step after step; only :meth:`record` changes what an instance predicts
+        self._insts: dict[tuple[tuple[str, Scalar], ...], Instance] = {}
         self._shape: tuple[Any, ...] | None = None
         post = list(post)
         if post:
@@ -217,6 +221,7 @@ class Schema:
         """
         before = self.predicted() if self.slots else ()
         self._plain = None
+        self._insts = {}
         self.trials += 1
         for o in sorted(outcome, key=Observation.sort_key):
             key = self.slot_key(o)
@@ -275,7 +280,11 @@ class Schema:
             if self._plain is None or self._variables:
                 self._plain = self._make_instance({})
             return self._plain
-        return self._make_instance(dict(binding))
+        key = tuple(sorted(binding.items()))
+        inst = self._insts.get(key)
+        if inst is None:
+            inst = self._insts[key] = self._make_instance(dict(binding))
+        return inst
 
     def _make_instance(self, b: dict[str, Scalar]) -> Instance:
         items = tuple(sorted(b.items()))

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from pschema.agent import Observation, WorldState
 from pschema.agent.chain import Planner, State, _Index
 from pschema.agent.controller import Agent
-from pschema.agent.excitation import SpecificIndex
+from pschema.agent.excitation import SpecificIndex, excite_direct
 from pschema.agent.memory import MemoryConfig, SchemaMemory
 from tests.agent.toyworld import ToyAdept, obj, play_step
 
@@ -72,6 +72,13 @@ def _check_same(
     assert _index_contents(agent.planner.index()) == _index_contents(ref.planner.index())
     e1, e2 = agent.excite(world), ref.excite(world)
     assert e1.candidates == e2.candidates
+    # generalised instances are scored from cached instances and memoised terms: the same
+    # numbers as Alg. 1 transcribed on a freshly bound instance, bit for bit
+    for c in e1.candidates:
+        s = mem.schemas[c.schema_id]
+        if s.generalised:
+            e, bd = excite_direct(mem, s._make_instance(dict(c.binding)), wl, c.distance)
+            assert (e, bd.raw) == (c.excitation, c.raw), s
     assert e1.selected == e2.selected
     conds = world.conditions(mem.ontology)
     assert [mem.tried_in(a, conds) for a in repertoire] == [
