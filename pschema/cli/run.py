@@ -16,6 +16,14 @@ Creates runs/<curriculum-id>/<UTC-timestamp>-<hash8>/ with config.resolved.yaml,
 Example:
 
     pschema run curricula/icub_stacking.yaml --perception state --seed 1
+
+Watch it in Foxglove while it runs (open ws://127.0.0.1:8765), at real-time speed:
+
+    pschema run exp01_touch --live --realtime
+
+Be the caregiver yourself (a prompt between the robot's steps; docs/LIVE.md):
+
+    pschema run curricula/stages/... --caregiver interactive --perception state
 """
 
 
@@ -34,6 +42,18 @@ def register(app: typer.Typer) -> None:
         quiet: Annotated[bool, typer.Option(help="No progress bars.")] = False,
         fmt: Annotated[str, typer.Option(
             "--format", help="table (a plain text table when piped) | json | csv")] = "table",
+        live: Annotated[bool, typer.Option(
+            help="Serve the run's topics to Foxglove over WebSocket while it runs.")] = False,
+        host: Annotated[str, typer.Option(help="--live: interface to bind.")] = "127.0.0.1",
+        port: Annotated[int, typer.Option(help="--live: port (0: any free one).")] = 8765,
+        realtime: Annotated[float | None, typer.Option(
+            flag_value=1.0, metavar="[FACTOR]",
+            help="Pace the run: simulated time at FACTOR x wall-clock time (alone: 1).")] = None,
+        wait: Annotated[bool, typer.Option(
+            help="--live: start stepping once a client has subscribed.")] = False,
+        caregiver: Annotated[str | None, typer.Option(
+            help="interactive: you are the caregiver of every stage (a prompt between steps).",
+        )] = None,
     ) -> None:
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
@@ -48,13 +68,32 @@ def register(app: typer.Typer) -> None:
             raise UnknownNameError("format", fmt, FORMATS)
         if not print_config:
             check_out_root(out)
+        if caregiver is not None and caregiver != "interactive":
+            from pschema.errors import UnknownNameError
+
+            raise UnknownNameError("caregiver", caregiver, ("interactive",))
+        if wait and not live:
+            raise UsageError("--wait is for --live (it waits for a Foxglove client)")
+        if realtime is not None and realtime <= 0:
+            raise UsageError(f"--realtime must be more than 0, not {realtime}")
         job = prepare(file, ablations=ablate, overrides=set_, seed=seed, perception=perception,
                       from_memory=from_memory, record_images=record_images)
+        if caregiver == "interactive":
+            from pschema.live.session import make_interactive
+
+            job.curriculum = make_interactive(job.curriculum)
         if print_config:
             typer.echo(resolved_yaml(job.curriculum), nl=False)
             return
-        show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
-        result = _run_with_progress(job, out, show, execute)
+        interactive = any(getattr(s, "interactive", False) for s in job.curriculum.stages)
+        if interactive or live or realtime is not None:
+            from pschema.live.session import run_live
+
+            result = run_live(job, out, live=live, host=host, port=port, realtime=realtime,
+                              wait=wait, interactive=interactive, quiet=quiet)
+        else:
+            show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+            result = _run_with_progress(job, out, show, execute)
         _print_summary(result, fmt)
 
 

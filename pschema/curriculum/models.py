@@ -506,16 +506,46 @@ class End(StrictModel):
     max_steps: Annotated[int, Field(ge=1)] = 500
 
 
+#: ``caregiver: interactive``: a person types the caregiver's acts (docs/LIVE.md)
+INTERACTIVE = "interactive"
+
+
+def _caregiver_word(value: Any) -> Any:
+    if isinstance(value, str):
+        raise _error("caregiver", f"a stage's caregiver is a list of rules or "
+                     f"{INTERACTIVE!r}, not {value!r}{suggest(value, [INTERACTIVE])}")
+    return value
+
+
 class Stage(StrictModel):
     """One LCAS stage: constraints lifted, a controller mode, caregiver rules and an end."""
 
     name: Name
     mode: ModeField = Mode.play
     constraints: StageConstraints = Field(default_factory=StageConstraints)
-    caregiver: list[Rule] = Field(default_factory=list)
+    caregiver: Annotated[list[Rule], BeforeValidator(_caregiver_word)] = Field(
+        default_factory=list)
+    #: a person at the terminal is the caregiver too (``caregiver: interactive``, docs/LIVE.md)
+    interactive: bool = False
     goals: list[Annotated[Goal, Field(min_length=1)]] = Field(default_factory=list)
     end: End = Field(default_factory=End)
     thesis_row: ThesisRow | None = None
+
+    @model_serializer(mode="wrap")
+    def _scripted_as_before(self, handler: Any) -> Any:
+        # a scripted stage serialises (and hashes) exactly as before the field existed
+        out = handler(self)
+        if isinstance(out, dict) and not self.interactive:
+            out.pop("interactive", None)
+        return out
+
+    @model_validator(mode="before")
+    @classmethod
+    def _interactive_caregiver(cls, data: Any) -> Any:
+        """``caregiver: interactive`` is short for ``caregiver: []`` + ``interactive: true``."""
+        if isinstance(data, dict) and data.get("caregiver") == INTERACTIVE:
+            data = {**data, "caregiver": [], "interactive": True}
+        return data
 
 
 class Curriculum(StrictModel):

@@ -146,6 +146,9 @@ def verify(log: LogData, *, workdir: Path | None = None) -> tuple[Difference | N
             record_images=bool(opts["record_images"]),
             from_memory=Path(str(memory)) if memory is not None else None,
             stop_after_step=last, quiet=True,
+            # a person's acts (interactive stages) are carried out again from the log
+            caregiver_events=[json.loads(e.data) for e in log.entries
+                              if e.topic == "/caregiver/event"],
         )
         rerun = read_log(Path(run_dir) / "log.mcap")
     return compare(log, rerun, prefix=status != "complete"), len(log.entries)

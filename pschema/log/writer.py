@@ -12,7 +12,7 @@ from __future__ import annotations
 import base64
 import json
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import IO, Literal
@@ -97,6 +97,11 @@ class Recorder:
         self._last_time: dict[int, int] = {}
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
+        #: channel id -> (topic, schema name, schema bytes), for the taps
+        self.channel_info: dict[int, tuple[str, str, bytes]] = {}
+        #: called with (topic, schema name, schema, log time, data) for every message written:
+        #: the one fan-out point (a live view sees exactly what the log records)
+        self.taps: list[Callable[[str, str, bytes, int, bytes], None]] = []
         bad = {k: v for k, v in metadata.items() if not isinstance(v, str)}
         if bad:
             raise LogError(
@@ -141,6 +146,7 @@ class Recorder:
             cid = self._channels[topic] = self._writer.register_channel(
                 topic=topic, message_encoding=MESSAGE_ENCODING, schema_id=sid
             )
+            self.channel_info[cid] = (topic, name, schema)
         return cid
 
     def _time(self, cid: int, sim_time: float) -> int:
@@ -159,6 +165,10 @@ class Recorder:
             channel_id=cid, log_time=t, data=data, publish_time=t, sequence=self.message_count
         )
         self.message_count += 1
+        if self.taps:
+            topic, name, schema = self.channel_info[cid]
+            for tap in self.taps:
+                tap(topic, name, schema, t, data)
 
     # -- messages ----------------------------------------------------------------------------
     def write(self, topic: str, msg: BaseModel, sim_time: float) -> None:

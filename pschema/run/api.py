@@ -150,8 +150,14 @@ def execute(
     *,
     progress: Callable[[str, int, int], None] | None = None,
     stop_after_step: int | None = None,
+    person: Any = None,
+    on_record: Callable[[Any], None] | None = None,
 ) -> RunResult:
     """Run ``job`` into a new run directory under ``out_root``.
+
+    ``person``: who acts on the curriculum's interactive stages (a terminal, or a
+    :class:`~pschema.run.caregiver.RecordedSession`); ``on_record(recorder)`` is called once the
+    log is open, before the first step (the live view attaches its tap there, docs/LIVE.md).
 
     ``stop_after_step``: stop (as an interrupt would, :class:`StepLimit`) once that many steps
     are done — ``replay --verify`` of a run that was interrupted re-runs only as far."""
@@ -211,11 +217,13 @@ def execute(
             progress(stage, step, budget)
 
     runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
-                    record_images=job.record_images)
+                    record_images=job.record_images, person=person)
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
     try:
+        if on_record is not None:
+            on_record(recorder)
         if stop():
             raise KeyboardInterrupt
         runner.run()
@@ -320,12 +328,20 @@ def run_to_dir(
     from_memory: Path | None = None,
     stop_after_step: int | None = None,
     quiet: bool = True,
+    caregiver_events: list[dict[str, Any]] | None = None,
 ) -> Path:
-    """Run a resolved curriculum (text) with ``seed`` into a run directory under ``out``."""
+    """Run a resolved curriculum (text) with ``seed`` into a run directory under ``out``.
+
+    ``caregiver_events``: the recorded ``/caregiver/event`` messages of a run whose stages
+    were interactive: the person's acts are carried out again from them (``replay --verify``).
+    """
+    from pschema.run.caregiver import RecordedSession
+
     job = prepare_yaml(config_yaml, seed=seed, perception=perception,
                        record_images=record_images, from_memory=from_memory)
+    session = RecordedSession(list(caregiver_events or []))
     try:
-        return execute(job, out, stop_after_step=stop_after_step).run_dir
+        return execute(job, out, stop_after_step=stop_after_step, person=session).run_dir
     except StepLimit as limit:
         return limit.run_dir
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -82,6 +82,10 @@ class Caregiver:
         self._interfere: tuple[int, Any] | None = None
         self._during_acts: list[Act] = []  # interference carried out mid-motion, to report
         self.placements = 0
+
+    def stop_stage(self) -> bool:
+        """Asked before each step: has the caregiver ended the stage (a person's ``next``)?"""
+        return False
 
     # -- triggers --------------------------------------------------------------------------
     def _may_fire(self, i: int, rule: Rule) -> bool:
@@ -163,12 +167,23 @@ class Caregiver:
         """
         done, self._during_acts = self._during_acts, []
         return done + self._fire(
-            lambda r, i: r.when.kind in ROBOT_TRIGGERS
-            and not self._is_between_response(r)
-            and self._robot_trigger_holds(r, i),
+            lambda r, i: (
+                r.when.kind in ROBOT_TRIGGERS
+                and not self._is_between_response(r)
+                and self._robot_trigger_holds(r, i)
+            )
+            or (self._during_step(r) and i.step == r.when.spec),
             info,
             "post_motion",
         )
+
+    @staticmethod
+    def _during_step(rule: Rule) -> bool:
+        """``when: {step: N}`` with a ``timing: during`` response: during step N's act (how
+        an exported session says a word while the robot acts, docs/LIVE.md)."""
+        if rule.when.kind != "step" or rule.do.kind not in ("say", "place", "move"):
+            return False
+        return str(getattr(rule.do.spec.timing, "value", rule.do.spec.timing)) == "during"
 
     @staticmethod
     def _is_between_response(rule: Rule) -> bool:
@@ -189,7 +204,8 @@ class Caregiver:
                 and self._is_between_response(r)
                 and self._robot_trigger_holds(r, i)
             )
-            or (r.when.kind in TIME_TRIGGERS and self._time_trigger_holds(r, i)),
+            or (r.when.kind in TIME_TRIGGERS and not self._during_step(r)
+                and self._time_trigger_holds(r, i)),
             info,
             "between",
         )
@@ -329,3 +345,372 @@ class Caregiver:
 
 def _label(loc: Location) -> Any:
     return list(loc.label) if isinstance(loc.label, tuple) else loc.label
+
+
+# -- a person as the caregiver (docs/LIVE.md) ---------------------------------------------------
+
+#: the ``rule`` of a person's act on ``/caregiver/event`` (scripted rules count from 0; -1 is
+#: the interpretation of another agent's act)
+PERSON_RULE = -2
+#: the ``trigger`` of a person's act
+PERSON_TRIGGER = "person"
+
+#: what a person can type, with a one-line description (shown by ``help``)
+PERSON_COMMANDS: dict[str, str] = {
+    "say WORDS [--during]": "say words: heard before the robot's next decision, or with "
+    "--during while it does its next act (heard with its outcome: how a word is taught)",
+    "place OBJECT [LOCATION|random|random_unused|random_used] [REGION] [--during]":
+    "put an object on the table (REGION: reachable, unreachable, any)",
+    "move OBJECT [LOCATION|random...] [REGION] [--during]": "move an object",
+    "remove OBJECT": "take an object away",
+    "fetch [LOCATION|random...] [REGION]": "bring the object the robot points at closer",
+    "interfere OBJECT [LOCATION|random...] [REGION]": "move it while the robot next reaches",
+    "goal TYPE [OBJECT|key=value ...] [and TYPE ...]": "ask for a target state, e.g. "
+    "'goal holding blue' or 'goal touch id=3'",
+    "other OBJECT": "another agent touches the object (the robot watches)",
+    "step [N]": "let the robot play N steps (default 1; an empty line is 'step')",
+    "next": "end this stage",
+}
+
+_PLACE_TARGETS = (RANDOM_UNUSED, RANDOM_USED, "random")
+_REGIONS = ("reachable", "unreachable", "any")
+
+
+class PersonError(ValueError):
+    """A command a person typed cannot be carried out (the message says why, in one line)."""
+
+
+class Person(Protocol):
+    """Where a person's commands come from: a terminal (:mod:`pschema.live.console`)."""
+
+    quit: bool
+
+    def ask(self, care: PersonCaregiver, stage_step: int) -> str | None:
+        """The next command line, or None at the end of input (Ctrl-D)."""
+
+    def tell(self, text: str) -> None:
+        """Show a one-line message (a refused command, a note)."""
+
+
+@dataclass
+class RecordedSession:
+    """A person's session read back from a log's ``/caregiver/event`` (``replay --verify``):
+    the commands at each (stage, stage step, phase), carried out again in the same order."""
+
+    events: list[dict[str, Any]]
+    quit: bool = False
+
+    def tell(self, text: str) -> None:
+        from pschema.errors import PschemaError
+
+        raise PschemaError(f"the recorded session cannot be carried out again: {text}")
+
+    def commands(self, stage: str, stage_step: int, phase: str) -> list[str]:
+        return [
+            str(e["detail"]["command"]) for e in self.events
+            if e.get("trigger") == PERSON_TRIGGER and e.get("stage") == stage
+            and e["detail"].get("stage_step") == stage_step
+            and e["detail"].get("phase") == phase
+        ]
+
+
+@dataclass
+class Command:
+    """A parsed command line: a caregiver rule to carry out now, or a control word."""
+
+    line: str  # normalised text (what is logged and replayed)
+    rule: Rule | None = None
+    during: bool = False
+    control: str | None = None  # "step", "next"
+    count: int = 1
+
+
+class PersonCaregiver(Caregiver):
+    """The stage's scripted rules plus a person typing between steps (docs/LIVE.md).
+
+    Each command becomes the caregiver rule that would do the same (``place blue near-12`` is
+    ``{place: {object: blue, at: near-12}}``) and is carried out by the scripted caregiver's
+    own code, with the same seeded random draws, after the stage's rules of the same moment.
+    It is logged on ``/caregiver/event`` with ``trigger: person`` and ``detail.command``,
+    ``detail.stage_step`` and ``detail.phase``, from which :class:`RecordedSession` carries
+    the session out again.
+    """
+
+    def __init__(
+        self,
+        body: Embodiment,
+        stage: Stage,
+        rng: np.random.Generator,
+        used: set[str],
+        person: Person | RecordedSession,
+        objects: Sequence[str] = (),
+    ) -> None:
+        super().__init__(body, stage, rng, used)
+        self.person = person
+        self.objects = list(stage.constraints.objects if stage.constraints.objects is not None
+                            else objects)
+        self.words = stage.constraints.words
+        self.end_requested = False
+        self._skip = 0
+        self._pending: list[tuple[Command, int]] = []  # --during commands for the next act
+
+    # -- the loop's question ---------------------------------------------------------------
+    def stop_stage(self) -> bool:
+        if self.person.quit:
+            raise KeyboardInterrupt
+        return self.end_requested
+
+    # -- phases ----------------------------------------------------------------------------
+    def stage_start(self) -> list[Act]:
+        return super().stage_start() + self._session(0)
+
+    def between(self, info: StepInfo) -> list[Act]:
+        return super().between(info) + self._session(info.step)
+
+    def post_motion(self, info: StepInfo) -> list[Act]:
+        acts = super().post_motion(info)
+        if isinstance(self.person, RecordedSession):
+            todo = [(self.parse(c), info.step)
+                    for c in self.person.commands(self.stage.name, info.step, "during")]
+        else:
+            todo, self._pending = [(c, info.step) for c, _ in self._pending], []
+        for cmd, k in todo:
+            try:
+                act = self._carry_out(cmd, k, "during", "post_motion")
+            except PersonError as exc:  # the scene changed since it was typed
+                self.person.tell(f"{cmd.line}: not done: {exc}")
+                continue
+            if act is not None:
+                acts.append(act)
+        return acts
+
+    def _session(self, k: int) -> list[Act]:
+        """The person's acts at stage step ``k`` (0: the stage start), between steps."""
+        if isinstance(self.person, RecordedSession):
+            acts = []
+            for line in self.person.commands(self.stage.name, k, "between"):
+                cmd = self.parse(line)
+                if cmd.control == "next":
+                    self.end_requested = True
+                    acts.append(self._act(cmd, k, "between", "end_stage", {}))
+                    continue
+                if cmd.during:  # logged when carried out, at the next act
+                    continue
+                act = self._carry_out(cmd, k, "between", "between")
+                if act is not None:
+                    acts.append(act)
+            return acts
+        if self.person.quit:
+            return []
+        if self._skip > 0:
+            self._skip -= 1
+            return []
+        acts = []
+        while True:
+            try:
+                typed = self.person.ask(self, k)
+            except KeyboardInterrupt:
+                typed = None
+            if typed is None:  # Ctrl-D / Ctrl-C: the run ends after this moment, cleanly
+                self.person.quit = True
+                return acts
+            try:
+                cmd = self.parse(typed)
+                if cmd.control == "step":
+                    self._skip = cmd.count - 1
+                    return acts
+                if cmd.control == "next":
+                    self.end_requested = True
+                    acts.append(self._act(cmd, k, "between", "end_stage", {}))
+                    return acts
+                if cmd.during:
+                    self._check(cmd)
+                    self._pending.append((cmd, k))
+                    self.person.tell(f"will {cmd.line.replace(' --during', '')} during the "
+                                     "robot's next act")
+                    continue
+                act = self._carry_out(cmd, k, "between", "between")
+            except PersonError as exc:
+                self.person.tell(str(exc))
+                continue
+            if act is not None:
+                acts.append(act)
+
+    # -- commands --------------------------------------------------------------------------
+    def parse(self, line: str) -> Command:
+        """Parse a command line into a :class:`Command` (raises :class:`PersonError`)."""
+        from pydantic import ValidationError
+
+        from pschema.curriculum.models import Response
+
+        words = line.split()
+        if not words:
+            return Command("step", control="step")
+        verb, args = words[0].lower(), words[1:]
+        during = "--during" in args
+        args = [a for a in args if a != "--during"]
+        if verb == "step":
+            if len(args) > 1 or (args and not (args[0].isdigit() and int(args[0]) > 0)):
+                raise PersonError("step N: N is a number of steps, 1 or more (e.g. 'step 5')")
+            n = int(args[0]) if args else 1
+            return Command(f"step {n}", control="step", count=n)
+        if verb == "next":
+            return Command("next", control="next")
+        if during and verb not in ("say", "place", "move"):
+            raise PersonError(f"--during is for say, place and move, not {verb}")
+        spec: Any
+        if verb == "say":
+            if not args:
+                raise PersonError("say what? e.g. 'say touch'")
+            bad = [w for w in args if self.words is not None and w not in self.words]
+            if bad:
+                raise PersonError(f"this stage hears only {', '.join(self.words or [])}; "
+                                  f"{bad[0]!r} would not be heard")
+            spec = {"words": " ".join(args)}
+            if during:
+                spec["timing"] = "during"
+        elif verb in ("place", "move", "interfere"):
+            if not args:
+                raise PersonError(f"{verb} what? e.g. '{verb} blue random reachable'")
+            obj = self._object(args[0])
+            spec = {"object": obj, **self._where(args[1:], verb, default_region="any")}
+            if during:
+                spec["timing"] = "during"
+        elif verb == "remove":
+            if len(args) != 1:
+                raise PersonError("remove OBJECT, e.g. 'remove blue'")
+            spec = {"object": self._object(args[0])}
+        elif verb == "fetch":
+            where = self._where(args, verb, default_region="reachable")
+            spec = {"to": where["at"], "region": where["region"]}
+        elif verb == "goal":
+            spec = self._goal(args)
+            verb = "request_goal"
+        elif verb == "other":
+            if len(args) != 1:
+                raise PersonError("other OBJECT: another agent touches it, e.g. 'other red'")
+            spec = {"touch": self._object(args[0])}
+            verb = "other_agent"
+        else:
+            names = [c.split()[0] for c in PERSON_COMMANDS] + ["help"]
+            from pschema.errors import suggest
+
+            raise PersonError(f"unknown command {verb!r}{suggest(verb, names)} "
+                              "(type 'help' for the list)")
+        try:
+            response = Response.model_validate({verb: spec})
+        except ValidationError as exc:
+            raise PersonError(exc.errors()[0]["msg"].replace("Value error, ", "")) from None
+        trig = {"stage_start": True}  # replaced by the moment when exported
+        rule = Rule.model_validate({"when": trig, "do": response.model_dump(by_alias=True)})
+        return Command(" ".join([words[0].lower(), *args] + (["--during"] if during else [])),
+                       rule=rule, during=during)
+
+    def _object(self, name: str) -> str:
+        if name not in self.objects:
+            from pschema.errors import suggest
+
+            known = ", ".join(self.objects) or "none"
+            raise PersonError(f"unknown object {name!r}{suggest(name, self.objects)} "
+                              f"(this stage has: {known})")
+        return name
+
+    def _where(self, args: list[str], verb: str, default_region: str) -> dict[str, Any]:
+        at: str = RANDOM_UNUSED
+        region = default_region
+        rest = list(args)
+        if rest and rest[-1] in _REGIONS:
+            region = rest.pop()
+        if len(rest) > 1:
+            raise PersonError(f"{verb}: give one place (a location, random, random_unused or "
+                              f"random_used) and a region; got {' '.join(args)!r}")
+        if rest:
+            at = rest[0]
+            if at not in _PLACE_TARGETS:
+                names = [loc.name for loc in self.body.locations("any")]
+                if at not in names:
+                    from pschema.errors import suggest
+
+                    raise PersonError(f"unknown location {at!r}{suggest(at, names)}; "
+                                      f"places look like {names[0]!r} or 'random'")
+        return {"at": at, "region": region}
+
+    def _goal(self, args: list[str]) -> list[dict[str, Any]]:
+        from pschema.curriculum.models import KNOWN_OBSERVATION_TYPES
+
+        if not args:
+            raise PersonError("goal what? e.g. 'goal holding blue' or 'goal touch id=3'")
+        goal: list[dict[str, Any]] = []
+        cur: dict[str, Any] | None = None
+        ids = getattr(self.body, "ids", {})
+        for a in args + ["and"]:
+            if a == "and":
+                if cur is None:
+                    raise PersonError("goal: 'and' joins two observations, e.g. "
+                                      "'goal touch blue and holding red'")
+                goal.append(cur)
+                cur = None
+            elif cur is None:
+                if a not in KNOWN_OBSERVATION_TYPES:
+                    raise PersonError(f"goal: unknown observation type {a!r}; one of "
+                                      + ", ".join(sorted(KNOWN_OBSERVATION_TYPES)))
+                cur = {"type": a, "props": {}}
+            elif "=" in a:
+                k, v = a.split("=", 1)
+                cur["props"][k] = int(v) if v.lstrip("-").isdigit() else v
+            elif a in ids:
+                cur["props"]["id"] = ids[a]
+            else:
+                raise PersonError(f"goal: {a!r} is neither an object nor key=value")
+        return goal
+
+    def _check(self, cmd: Command) -> None:
+        """Refuse now what cannot be done (before any random draw, so nothing half-happens)."""
+        assert cmd.rule is not None
+        kind, spec = cmd.rule.do.kind, cmd.rule.do.spec
+        if kind in ("place", "move", "interfere") and isinstance(spec.at, str) \
+                and spec.at not in _PLACE_TARGETS:
+            loc = next(loc for loc in self.body.locations("any") if loc.name == spec.at)
+            if not cmd.during and (problem := self.body.place_problem(spec.object, loc)):
+                raise PersonError(f"cannot put {spec.object} at {spec.at}: {problem}")
+        if kind in ("move", "remove") and spec.object not in self.body.present_objects():
+            raise PersonError(f"{spec.object} is not on the table (place it first)")
+        if kind == "fetch" and self.body.pointed_at() is None:
+            raise PersonError("the robot is not pointing at anything to fetch")
+
+    def _carry_out(self, cmd: Command, k: int, phase: str, when: str) -> Act | None:
+        """Do ``cmd`` with the scripted caregiver's code; the logged act, or None if there
+        was nothing to do (no free place: a message says so)."""
+        assert cmd.rule is not None
+        if not isinstance(self.person, RecordedSession):
+            self._check(cmd)
+        act = self._respond(PERSON_RULE, cmd.rule, when)
+        if act is None:
+            if not isinstance(self.person, RecordedSession):
+                self.person.tell(f"{cmd.line}: nowhere to do it (no free place of that kind)")
+            return None
+        return self._act(cmd, k, phase, act.response, act.detail, act.placement)
+
+    def _act(self, cmd: Command, k: int, phase: str, response: str, detail: dict[str, Any],
+             placement: bool = False) -> Act:
+        detail = {**detail, "command": cmd.line, "stage_step": k, "phase": phase}
+        return Act(PERSON_RULE, PERSON_TRIGGER, response, detail, placement=placement)
+
+
+def make_caregiver(
+    body: Embodiment,
+    stage: Stage,
+    rng: np.random.Generator,
+    used: set[str],
+    person: Person | RecordedSession | None = None,
+    objects: Sequence[str] = (),
+) -> Caregiver:
+    """The caregiver of a stage: its scripted rules, plus a person when it is interactive."""
+    if not getattr(stage, "interactive", False):
+        return Caregiver(body, stage, rng, used)
+    if person is None:
+        raise UsageError(
+            f"stage {stage.name!r} has an interactive caregiver: run it from a terminal "
+            "(pschema run) or replay a recorded session (pschema replay --verify)"
+        )
+    return PersonCaregiver(body, stage, rng, used, person, objects)

@@ -28,7 +28,7 @@ from pschema.agent.schema import Instance
 from pschema.body.protocol import Embodiment
 from pschema.curriculum.models import Curriculum, Stage
 from pschema.run import events as ev
-from pschema.run.caregiver import Act, Caregiver, StepInfo
+from pschema.run.caregiver import Act, Caregiver, Person, RecordedSession, StepInfo, make_caregiver
 
 #: senses -> the observation types (and properties) they let through (§2.2 constraints)
 SENSE_TYPES = {
@@ -105,8 +105,11 @@ class Runner:
         progress: Callable[[str, int, int], None] | None = None,
         excitation_log_limit: int = 200,
         record_images: bool = False,
+        person: Person | RecordedSession | None = None,
     ) -> None:
         self.cur = cur
+        #: who acts on ``interactive`` stages: a terminal, or a session read from a log
+        self.person = person
         self.body = body
         self.seed = seed
         self.rng = np.random.default_rng(seed)
@@ -415,7 +418,8 @@ class Runner:
         # Each stage starts from a clear table; its caregiver rules introduce the objects.
         for name in self.body.present_objects():
             self.body.remove(name)
-        care = Caregiver(self.body, stage, self.rng, self.used_locations)
+        care = make_caregiver(self.body, stage, self.rng, self.used_locations, self.person,
+                              self.cur.robot.objects)
         self._emit_acts(care.stage_start())
         self._observe(care)
         end = stage.end
@@ -428,6 +432,9 @@ class Runner:
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
         while self._stage_step < end.max_steps:
+            if care.stop_stage():  # a person ended the stage ('next', docs/LIVE.md)
+                reason = "caregiver"
+                break
             words = care.take_words_next()
             if goal_run is None:
                 spec = care.goal if care.goal is not None else None

@@ -1,0 +1,70 @@
+"""Running a job live: the Foxglove view, pacing and a person at the prompt (docs/LIVE.md)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+from pschema.curriculum.models import Curriculum
+from pschema.run.api import Job, RunResult, execute
+
+
+def make_interactive(cur: Curriculum) -> Curriculum:
+    """``--caregiver interactive``: every stage gets a person besides its scripted rules."""
+    stages = [s.model_copy(update={"interactive": True}) for s in cur.stages]
+    return cur.model_copy(update={"stages": stages})
+
+
+def run_live(
+    job: Job,
+    out: Path,
+    *,
+    live: bool = False,
+    host: str = "127.0.0.1",
+    port: int = 8765,
+    realtime: float | None = None,
+    wait: bool = False,
+    interactive: bool = False,
+    quiet: bool = False,
+    person: Any = None,
+) -> RunResult:
+    """Run ``job`` with the live view (``live``), pacing (``realtime``) and a person at this
+    terminal on its interactive stages; every tap sees exactly what the log records."""
+    from rich.console import Console
+
+    from pschema.live.console import RunView, TerminalPerson
+    from pschema.live.server import LiveServer, Pacer
+
+    err = Console(stderr=True, highlight=False)
+    server = LiveServer(host, port) if live else None
+    view = RunView()
+    if interactive and person is None:
+        person = TerminalPerson(view)
+    try:
+        if server is not None:
+            print(f"live: serving {server.url} (in Foxglove: Open connection, Foxglove "
+                  "WebSocket)", file=sys.stderr, flush=True)
+
+        def attach(recorder: Any) -> None:
+            if server is not None:
+                for _cid, (topic, name, schema) in sorted(recorder.channel_info.items()):
+                    server.advertise(topic, name, schema)
+                recorder.taps.append(server)
+            if realtime is not None:
+                recorder.taps.append(Pacer(realtime))
+            if interactive:
+                recorder.taps.append(view)
+            if server is not None and wait:
+                print("live: waiting for a client to subscribe ...", file=sys.stderr,
+                      flush=True)
+                server.wait_for_client()
+
+        def progress(stage: str, step: int, budget: int) -> None:
+            if not quiet and not interactive and sys.stderr.isatty():
+                err.print(f"\r{stage}: step {step}/{budget}", end="")
+
+        return execute(job, out, person=person, on_record=attach, progress=progress)
+    finally:
+        if server is not None:
+            server.close()
