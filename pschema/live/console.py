@@ -13,6 +13,7 @@ import json
 import sys
 from typing import TYPE_CHECKING, Any, TextIO
 
+from rich import box
 from rich.console import Console
 from rich.table import Table
 
@@ -56,8 +57,11 @@ class RunView:
         elif topic == "/caregiver/event":
             self.acts.append(msg)
             self.words.update((msg.get("detail") or {}).get("words") or [])
-        elif topic == "/curriculum/stage" and msg.get("event") == "end":
-            self.stage_rows.append(msg.get("summary") or {})
+        elif topic == "/curriculum/stage":
+            if msg.get("event") == "start":
+                self.action, self.excitation, self.acts = None, None, []
+            else:
+                self.stage_rows.append(msg.get("summary") or {})
 
     def schema_text(self, sid: int | None, binding: dict[str, Any] | None = None) -> str:
         if sid is None:
@@ -89,7 +93,7 @@ class TerminalPerson:
 
     # -- Person ------------------------------------------------------------------------------
     def tell(self, text: str) -> None:
-        self.console.print(f"[yellow]{text}[/]")
+        self.console.print(text, style="green" if text.startswith("done:") else "yellow")
 
     def ask(self, care: PersonCaregiver, stage_step: int) -> str | None:
         key = (care.stage.name, stage_step)
@@ -138,7 +142,8 @@ class TerminalPerson:
             c.print(f"caregiver ({who}): {e.get('response')} {what}".rstrip())
         ex = v.excitation
         if stage_step > 0 and ex is not None and ex.get("candidates"):
-            t = Table(title="top schemas", title_justify="left", pad_edge=False)
+            t = Table(title="top schemas", title_justify="left", box=box.SIMPLE_HEAD,
+                      pad_edge=False, show_edge=False)
             t.add_column("excitation", justify="right")
             t.add_column("schema")
             cands = sorted(ex["candidates"], key=lambda x: -float(x["excitation"]))

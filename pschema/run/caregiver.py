@@ -535,6 +535,7 @@ class PersonCaregiver(Caregiver):
                 continue
             if act is not None:
                 acts.append(act)
+                self.person.tell("done: " + _act_text(act))
 
     # -- commands --------------------------------------------------------------------------
     def parse(self, line: str) -> Command:
@@ -694,6 +695,8 @@ class PersonCaregiver(Caregiver):
     def _act(self, cmd: Command, k: int, phase: str, response: str, detail: dict[str, Any],
              placement: bool = False) -> Act:
         detail = {**detail, "command": cmd.line, "stage_step": k, "phase": phase}
+        if cmd.rule is not None:  # the caregiver rule it was (``pschema caregiver export``)
+            detail["do"] = cmd.rule.do.model_dump(mode="json", by_alias=True, exclude_none=True)
         return Act(PERSON_RULE, PERSON_TRIGGER, response, detail, placement=placement)
 
 
@@ -714,3 +717,15 @@ def make_caregiver(
             "(pschema run) or replay a recorded session (pschema replay --verify)"
         )
     return PersonCaregiver(body, stage, rng, used, person, objects)
+
+
+def _act_text(act: Act) -> str:
+    d = act.detail
+    what = [str(d[k]) for k in ("object", "touch") if d.get(k)]
+    if d.get("location"):
+        what.append(f"at {d['location']}")
+    if d.get("words"):
+        what.append(" ".join(d["words"]))
+    if d.get("goal"):
+        what.append(", ".join(f"{g['type']}{g.get('props') or ''}" for g in d["goal"]))
+    return " ".join([act.response, *what])
