@@ -61,10 +61,10 @@ class Person:
         return k, action, kind
 
 
-def _run_session(tmp_path: Path) -> tuple[Path, dict[str, int]]:
+def _run_session(tmp_path: Path, seed: int = 0) -> tuple[Path, dict[str, int]]:
     child = pexpect.spawn(
         sys.executable, ["-m", "pschema", "run", str(CURRICULUM), "--out", str(tmp_path),
-                         "--format", "json"],
+                         "--format", "json", "--seed", str(seed)],
         env=_env(), cwd=str(tmp_path), encoding="utf-8", timeout=180, dimensions=(60, 200),
     )
     child.logfile_read = open(tmp_path / "session.txt", "w")  # noqa: SIM115
