@@ -43,6 +43,13 @@ def run_live(
         person = TerminalPerson(view)
     try:
         if server is not None:
+            # every pschema channel is advertised before a client can hear of the server: a
+            # client subscribing to a channel advertised a moment earlier may be ignored
+            from pschema.log.topics import model_schema_bytes, schema_name
+            from pschema.messages import TOPICS
+
+            for topic, model in TOPICS.items():
+                server.advertise(topic, schema_name(model), model_schema_bytes(model))
             print(f"live: serving {server.url} (in Foxglove: Open connection, Foxglove "
                   "WebSocket)", file=sys.stderr, flush=True)
 

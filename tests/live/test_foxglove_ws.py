@@ -88,3 +88,17 @@ def test_live_client_receives_what_the_log_records(tmp_path: Path) -> None:
         got = [(ts, data) for s, ts, data in frames if s == sid]
         assert want, topic
         assert got == want, f"{topic}: {len(got)} live messages, {len(want)} in the log"
+
+
+def test_serving_and_pacing_change_nothing_in_the_log(tmp_path: Path) -> None:
+    """A run served live (no client) and paced writes the same messages as a plain run."""
+    from pschema.live.session import run_live
+    from pschema.run.api import execute, prepare
+
+    job = prepare(CURRICULUM, perception="state")
+    plain = execute(job, tmp_path / "plain").run_dir
+    live = run_live(job, tmp_path / "live", live=True, port=0, realtime=1000.0,
+                    quiet=True).run_dir
+    a, b = read_log(plain / "log.mcap"), read_log(live / "log.mcap")
+    assert [(e.topic, e.log_time, e.data) for e in a.entries] == \
+        [(e.topic, e.log_time, e.data) for e in b.entries]
