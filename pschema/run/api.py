@@ -166,6 +166,9 @@ def execute(
     from pschema.run.loop import Runner, memory_config
 
     cur = job.curriculum
+    if person is None and any(getattr(s, "interactive", False) for s in cur.stages):
+        raise UsageError(f"{job.source}: a stage has an interactive caregiver (a person at the "
+                         "terminal): run it with 'pschema run', not in a sweep")
     memory: SchemaMemory | None = None
     body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception, job.seed)
     if job.perception == "rendered":

@@ -178,3 +178,38 @@ def test_a_person_teaches_touch_and_the_word_brings_it_back(tmp_path: Path) -> N
     ctl = Path(json.loads(r.stdout)["run_dir"])
     ctl = ctl if ctl.is_absolute() else tmp_path / ctl
     assert _action_at(ctl, recalled)["schema_kind"] != "touching"
+
+
+@pytest.mark.parametrize("end", ["\x04", "\x03"], ids=["ctrl-d", "ctrl-c"])
+def test_ending_a_session_keeps_a_log_that_replays(tmp_path: Path, end: str) -> None:
+    """Ctrl-D or Ctrl-C at the prompt ends the run cleanly: exit 130, an INTERRUPTED
+    manifest, a closed log that ``replay --verify`` reproduces as far as it went."""
+    child = pexpect.spawn(
+        sys.executable, ["-m", "pschema", "run", str(CURRICULUM), "--out", str(tmp_path)],
+        env=_env(), cwd=str(tmp_path), encoding="utf-8", timeout=180, dimensions=(60, 200),
+    )
+    p = Person(child)
+    child.expect(r"teaching touch 0>")
+    p.send("place blue random_unused reachable", "done: place blue at ")
+    for _ in range(3):
+        p.step()
+    p.send("say touch --during", "will say touch during")
+    p.step()
+    child.expect(r"teaching touch \d+>")
+    child.send(end)
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 130
+    (run_dir,) = (tmp_path / "teach_touch").iterdir()
+    manifest = json.loads((run_dir / "manifest.json").read_text())
+    assert manifest["status"] == "INTERRUPTED"
+    log = read_log(run_dir / "log.mcap")
+    assert log.status is not None and log.status["status"] == "interrupted"
+    said = [json.loads(e.data) for e in log.entries if e.topic == "/caregiver/event"
+            and json.loads(e.data)["trigger"] == "person"]
+    assert [s["response"] for s in said] == ["place", "say"]
+    assert manifest["steps"] == said[-1]["step"]
+    r = subprocess.run([sys.executable, "-m", "pschema", "replay", str(run_dir / "log.mcap"),
+                        "--verify"], capture_output=True, text=True, env=_env(), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "reproduced" in r.stdout
