@@ -52,6 +52,12 @@ class RunView:
         elif topic == "/agent/schemas":
             if msg.get("schema"):
                 self.schemas[int(msg["schema"]["id"])] = msg["schema"]
+            elif msg.get("kind") == "association" and msg.get("schema_id") in self.schemas:
+                # a word heard with a schema: keep its associations (shown with the schema)
+                s = self.schemas[msg["schema_id"]]
+                w = (msg.get("detail") or {}).get("with")
+                assoc = [a for a in s.get("associations") or [] if a["obs"] != w]
+                s["associations"] = [*assoc, {"obs": w, "count": msg["detail"].get("count", 1)}]
             for s in (msg.get("memory") or {}).get("schemas", []):
                 self.schemas[int(s["id"])] = s
         elif topic == "/caregiver/event":
