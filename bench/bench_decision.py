@@ -283,7 +283,8 @@ def _thesis_run(code: Path, out: Path, max_steps: int | None) -> dict[str, objec
         cmd += ["--set", f"stages.0.end.max_steps={max_steps}"]
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL,
+    # from the code's folder: ``python -m`` puts the working directory ahead of PYTHONPATH
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=code,
                    env={**os.environ, "PYTHONPATH": str(code)})
     wall = time.perf_counter() - t
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -299,6 +300,7 @@ def thesis(out: Path, baseline: Path | None, max_steps: int | None) -> None:
     import shutil
 
     shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
     runs = [("this code", CODE)] + ([("baseline", baseline)] if baseline else [])
     rows = [(name, _thesis_run(code, out / name.replace(" ", "_"), max_steps))
             for name, code in runs]

@@ -65,7 +65,9 @@ def record(
         t0 = time.perf_counter()
         cmd = [python, "-m", "pschema", "run", str(f), "--seed", str(s)]
         cmd += ["--perception", "state", "--out", str(dest), "--quiet"]
-        r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        # run from the code's folder: ``python -m`` puts the working directory first on
+        # sys.path, ahead of PYTHONPATH, so from a checkout it would import that checkout
+        r = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=pythonpath)
         dt = time.perf_counter() - t0
         status = "ok" if r.returncode == 0 else f"exit {r.returncode}"
         print(f"{f.stem:32s} s{s}  {dt:7.1f} s  {status}", flush=True)
