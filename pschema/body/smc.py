@@ -18,7 +18,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from pschema.body.camera import Camera
+from pschema.body.camera import Camera, Renderer, find_blobs
+
+HAND_COLOUR = "yellow"  # the iCub's hand marker (pschema.body.icub)
 
 
 class FieldMap:
@@ -89,8 +91,19 @@ class Learner:
 
     HEAD_REST_DEG = (0.0, -45.0)
 
-    def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float) -> None:
+    def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
+                 renderer: Renderer | None = None, stimulus: str | None = None) -> None:
         self.m, self.d = model, mujoco.MjData(model)
+        #: rendered babbling: stimulus and hand found as colour blobs in the left eye's image
+        self.renderer, self.stimulus = renderer, stimulus
+        if renderer is not None:
+            if stimulus is None:
+                raise ValueError("rendered babbling needs a stimulus block")
+            for b in range(model.nbody):  # every block out of sight until used as the stimulus
+                if model.body_jntnum[b] == 1 and model.jnt_type[model.body_jntadr[b]] == mujoco.mjtJoint.mjJNT_FREE:
+                    adr = int(model.jnt_qposadr[model.body_jntadr[b]])
+                    self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
+            self.stimulus_adr = int(model.jnt_qposadr[model.body_jntadr[model.body(stimulus).id]])
         self.p, self.rng = params, np.random.default_rng(seed)
         self.hover, self.block_half = hover, block_half
         w, h = params["image_size"]
@@ -103,6 +116,8 @@ class Learner:
         self.arm_lo = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 0]
         self.arm_hi = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 1]
         self.hand_body = model.body("hand").id
+        if renderer is not None:  # the arm lowered at the side, out of view, as at reset
+            self.d.qpos[self.arm_q] = (0.0, -1.3, 0.0)
         self.shoulder = model.body("upper_arm").pos.copy()
         self.reach_len = float(model.body("forearm").pos[1] + model.body("hand").pos[1])
 
@@ -123,6 +138,31 @@ class Learner:
                 return o + t * d
         return o + 1.5 * d
 
+    def sense_point(self, x: np.ndarray) -> np.ndarray | None:
+        """Where a stimulus at world point ``x`` is seen on the left retina at rest, or None.
+
+        ``state`` projects; ``rendered`` puts the stimulus block there, renders the eye and
+        finds the block by its colour blob, as perception does (§4.2.2)."""
+        if self.renderer is None:
+            p = self.cam.project(self.d, x)[0]
+            return p if self.cam.in_view(p) else None
+        adr = self.stimulus_adr
+        self.d.qpos[adr:adr + 3] = x
+        self.d.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
+        mujoco.mj_kinematics(self.m, self.d)
+        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [self.stimulus])
+        self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
+        mujoco.mj_kinematics(self.m, self.d)
+        return np.array(blobs[self.stimulus]) if self.stimulus in blobs else None
+
+    def sense_hand(self, h: np.ndarray) -> np.ndarray | None:
+        """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""
+        if self.renderer is None:
+            p = self.cam.project(self.d, h)[0]
+            return p if self.cam.in_view(p) else None
+        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [HAND_COLOUR])
+        return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
+
     def hand_at(self, q: np.ndarray) -> np.ndarray:
         self.d.qpos[self.arm_q] = q
         mujoco.mj_kinematics(self.m, self.d)
@@ -130,34 +170,18 @@ class Learner:
 
     # -- stage 1 and 2: eye then head saccade maps --------------------------------------------
     def learn_saccades(self, joints: str, n: int, span: tuple[float, float]) -> FieldMap:
-        fm = FieldMap(radius=5.0)
-        samples = []
+        """The whole stage at once: ``n`` babbles then correction on error (see SaccadeStage)."""
+        st = SaccadeStage(self, joints, span)
         for _ in range(n):
-            m = self.rng.uniform(-1, 1, 2) * np.array(span)
-            head = np.add(self.HEAD_REST_DEG, m) if joints == "head" else self.HEAD_REST_DEG
-            eye = m if joints == "eye" else (0.0, 0.0)
-            self.pose(head, eye)
-            x = self.fovea_point()
-            self.pose()
-            p = self.cam.project(self.d, x)[0]
-            if self.cam.in_view(p):
-                fm.add(p, m)
-                samples.append((p, x))
-        # correction on error: saccade with the map, measure where the stimulus lands
-        for p, x in samples[: n // 2]:
-            if len(fm) < fm.k:
-                break
-            m = fm.lookup(p)
-            self.pose(np.add(self.HEAD_REST_DEG, m) if joints == "head" else self.HEAD_REST_DEG, m if joints == "eye" else (0, 0))
-            landed = self.cam.project(self.d, x)[0]
-            fm.correct(p, self.centre - landed, gain=-0.8)
-        self.pose()
-        return fm
+            st.step()
+        st.finish()
+        return st.map
 
     # -- stage 3: arm, reach fields in gaze space ---------------------------------------------
-    def gaze_of(self, eye: FieldMap, rest: np.ndarray, point: np.ndarray) -> np.ndarray | None:
-        p = self.cam.project(self.d, point)[0]
-        if not self.cam.in_view(p):
+    def gaze_of(self, eye: FieldMap, rest: np.ndarray, point: np.ndarray, seen: bool = False) -> np.ndarray | None:
+        """The gaze (deg) fixating ``point``; ``seen``: the hand there, found as perception does."""
+        p = self.sense_hand(point) if seen else self.cam.project(self.d, point)[0]
+        if p is None or not self.cam.in_view(p) or len(eye) < eye.k:
             return None
         return rest + eye.lookup(p)
 
@@ -185,24 +209,12 @@ class Learner:
         self.pose()
         return o, d
 
-    def learn_reaches(self, eye: FieldMap, rest: np.ndarray) -> tuple[list[ReachField], int]:
+    def link_reaches(self, eye: FieldMap, rest: np.ndarray, seen: dict[tuple[float, float], list[np.ndarray]]) -> list[ReachField]:
+        """Link each gaze cell the hand was seen in to a reach (correction on error, §4.2.3)."""
         p = self.p
         step = float(p["gaze_step_deg"])
         lo_az, hi_az = p["gaze_az_limits_deg"]
         lo_el, hi_el = p["gaze_el_limits_deg"]
-        # babble the arm: which gaze cells is the hand seen in, and from which configurations
-        seen: dict[tuple[float, float], list[np.ndarray]] = {}
-        for _ in range(int(p["babble_samples"])):
-            q = self.rng.uniform(self.arm_lo, self.arm_hi)
-            h = self.hand_at(q)
-            if h[2] < self.hover - 1e-3:
-                continue  # the hand would be inside the table
-            g = self.gaze_of(eye, rest, h)
-            if g is None:
-                continue
-            cell = quantise(g, step, (lo_az, hi_az), (lo_el, hi_el))
-            if cell is not None:
-                seen.setdefault(cell, []).append(q)
         reaches = []
         x0, x1, y0, y1 = self.table
         for cell in sorted(seen):
@@ -235,7 +247,15 @@ class Learner:
             if hg is None or quantise(hg, step, (lo_az, hi_az), (lo_el, hi_el)) != cell:
                 continue
             reaches.append(ReachField(cell, q, hand, spot, bool(reachable)))
-        return reaches, len(seen)
+        return reaches
+
+    def learn_reaches(self, eye: FieldMap, rest: np.ndarray) -> tuple[list[ReachField], int]:
+        """The whole arm stage at once: babble, then link each seen gaze cell to a reach."""
+        st = ArmStage(self, eye, rest)
+        for _ in range(int(self.p["babble_samples"])):
+            st.step()
+        st.finish()
+        return st.reaches, len(st.seen)
 
 
 def quantise(g: np.ndarray, step: float, az: tuple[float, float], el: tuple[float, float]) -> tuple[float, float] | None:
@@ -247,6 +267,111 @@ def quantise(g: np.ndarray, step: float, az: tuple[float, float], el: tuple[floa
             return None
         out.append(round(c, 2))
     return (out[0], out[1])
+
+
+@dataclass
+class MapEvent:
+    """One change of a map, for the log (``/smc/map``): a field created in sensor space and
+    linked to a motor value, a field's motor value corrected on error, or a reach link."""
+
+    map: str  # eye | head | arm
+    kind: str  # field | corrected | link
+    sensor: tuple[float, ...]  # eye/head: retina px; arm: gaze (deg)
+    motor: tuple[float, ...]  # eye/head: saccade (deg); arm: joint angles (rad)
+    fields: int  # the map's size after the change
+
+
+def _t(v: np.ndarray | tuple) -> tuple[float, ...]:
+    return tuple(round(float(x), 4) for x in v)
+
+
+class SaccadeStage:
+    """Stepwise babbling of a saccade map (appendix A.3): each :meth:`step` makes one random
+    movement of ``joints`` (eye, or head with the eyes still) and sees where the point it then
+    fixated lies on the retina at rest; a field is made there if it is outside every field,
+    linked to the movement. :meth:`finish` corrects the fields on error: saccade with the map
+    to an early stimulus, measure where it lands, shift the field by the mapped residual."""
+
+    def __init__(self, ln: Learner, joints: str, span: tuple[float, float] = (45.0, 38.0)) -> None:
+        self.ln, self.joints, self.span = ln, joints, span
+        self.map = FieldMap(radius=5.0)
+        self.samples: list[tuple[np.ndarray, np.ndarray]] = []
+        self.steps = 0
+
+    def _pose_for(self, m: np.ndarray) -> tuple[tuple, tuple]:
+        head = tuple(np.add(Learner.HEAD_REST_DEG, m)) if self.joints == "head" else Learner.HEAD_REST_DEG
+        eye = tuple(m) if self.joints == "eye" else (0.0, 0.0)
+        return head, eye
+
+    def step(self) -> list[MapEvent]:
+        ln = self.ln
+        self.steps += 1
+        m = ln.rng.uniform(-1, 1, 2) * np.array(self.span)
+        ln.pose(*self._pose_for(m))
+        x = ln.fovea_point()
+        ln.pose()
+        p = ln.sense_point(x)
+        if p is None:
+            return []
+        self.samples.append((p, x))
+        if self.map.add(p, m):
+            return [MapEvent(self.joints, "field", _t(p), _t(m), len(self.map))]
+        return []
+
+    def finish(self) -> list[MapEvent]:
+        ln, fm, out = self.ln, self.map, []
+        for p, x in self.samples[: self.steps // 2]:
+            if len(fm) < fm.k:
+                break
+            m = fm.lookup(p)
+            ln.pose(*self._pose_for(m))
+            landed = ln.sense_point(x)
+            if landed is None:
+                landed = ln.cam.project(ln.d, x)[0]
+            fm.correct(p, ln.centre - landed, gain=-0.8)
+            out.append(MapEvent(self.joints, "corrected", _t(p), _t(fm.lookup(p)), len(fm)))
+        ln.pose()
+        return out
+
+
+class ArmStage:
+    """Stepwise arm babbling (appendix A.3): each :meth:`step` moves the free arm joints at
+    random (the elbow held straight while it is constrained) and, by hand regard, notes the gaze
+    cell the hand is seen in — a field of the reach map. :meth:`finish` links every seen cell
+    to the arm configuration that places the hand there (correction on error from the nearest
+    babbled configuration), giving the reach fields."""
+
+    def __init__(self, ln: Learner, eye: FieldMap, rest: np.ndarray) -> None:
+        self.ln, self.eye, self.rest = ln, eye, rest
+        self.seen: dict[tuple[float, float], list[np.ndarray]] = {}
+        self.reaches: list[ReachField] = []
+        self.free = np.ones(3, bool)  # shoulder_yaw, shoulder_pitch, elbow
+
+    def constrain(self, elbow: bool) -> None:
+        """Hold the elbow straight (True) or let it move (False)."""
+        self.free[2] = not elbow
+
+    def step(self) -> list[MapEvent]:
+        ln, p = self.ln, self.ln.p
+        q = ln.rng.uniform(ln.arm_lo, ln.arm_hi)
+        if not self.free.all():
+            q = np.where(self.free, q, np.clip(0.0, ln.arm_lo, ln.arm_hi))
+        h = ln.hand_at(q)
+        if h[2] < ln.hover - 1e-3:
+            return []  # the hand would be inside the table
+        g = ln.gaze_of(self.eye, self.rest, h, seen=True)
+        if g is None:
+            return []
+        cell = quantise(g, float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"])
+        if cell is None:
+            return []
+        new = cell not in self.seen
+        self.seen.setdefault(cell, []).append(q)
+        return [MapEvent("arm", "field", cell, _t(q), len(self.seen))] if new else []
+
+    def finish(self) -> list[MapEvent]:
+        self.reaches = self.ln.link_reaches(self.eye, self.rest, self.seen)
+        return [MapEvent("arm", "link", r.gaze, _t(r.q), len(self.reaches)) for r in self.reaches]
 
 
 _CACHE: dict[tuple, SMC] = {}
