@@ -1,5 +1,5 @@
 # The Adept arm's developmental progression from a 'new born' state to pointing (thesis
-# §5.15, Table 5.3): initial learning of 111 joint configurations (§5.1.1), touching (Exp. 1)
+# §5.15, Table 5.3): motor babbling with vision constrained, then vision mapping (initial learning of 111 joint configurations, §5.1.1), touching (Exp. 1)
 # and pointing, learnt field by field as counter-examples to touching (Exp. 2, §5.3.1).
 id: adept_progression
 description: "Adept: initial learning -> touch -> point (Table 5.3)"
@@ -10,11 +10,10 @@ robot:
   objects: [blue, red]
 thesis: {table: table_5_3}
 stages:
-  - include: stages/initial_learning.yaml
-    constraints:
-      senses: [vision, touch, proprioception]
-      objects: []
-    end: {all_actions_tried: true, max_steps: 200}
+  # motor babbling with vision constrained, then vision mapped onto the babbled schemas
+  # (§2.3.1, the 2011 paper's Fig. 3): together the thesis's initial learning
+  - include: stages/adept_motor_babbling.yaml
+  - include: stages/adept_vision_mapping.yaml
 
   - name: learning to touch
     constraints:

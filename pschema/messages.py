@@ -129,6 +129,20 @@ class StageMsg(_Msg):
     summary: SummaryRow | None = None
 
 
+class MapMsg(_Msg):
+    """``/smc/map``: a sensorimotor map grew or changed in a babble stage (docs/LOG_FORMAT.md):
+    a field created in sensor space linked to a motor value, corrected on error, or a link
+    (an arm reach; an Adept motor schema given its visual field)."""
+
+    step: int
+    stage: str
+    map: Literal["eye", "head", "arm", "vision"]
+    kind: Literal["field", "corrected", "link"]
+    sensor: list[float]  # eye/head: retina px (u, v); arm: gaze (deg); vision: field id
+    motor: list[float]  # eye/head: saccade (deg); arm: joints (rad); vision: action params
+    fields: int  # the map's size after the change
+
+
 TOPICS: dict[str, type[_Msg]] = {
     "/world/state": WorldStateMsg,
     "/agent/action": ActionMsg,
@@ -137,4 +151,5 @@ TOPICS: dict[str, type[_Msg]] = {
     "/agent/plan": PlanMsg,
     "/caregiver/event": CaregiverMsg,
     "/curriculum/stage": StageMsg,
+    "/smc/map": MapMsg,
 }

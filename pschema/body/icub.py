@@ -43,6 +43,16 @@ class ICub(MujocoEmbodiment):
         self.reset(seed)
         self._locs = self._survey()
 
+    def develop(self, smc: SMC) -> None:
+        """Use maps learnt in babble stages (pschema.run.babble): perception reads the learnt
+        eye map, the reaches are the learnt reach fields, the places are surveyed again."""
+        self.smc = smc
+        if smc.reaches:
+            self._reach = {Action.of("reach", x=r.gaze[0], y=r.gaze[1]): r for r in smc.reaches}
+            self._actions = [*self._reach, Action.of("press"), Action.of("grasp"), Action.of("release")]
+            self._reach_now = smc.reaches[0]
+        self._locs = self._survey()
+
     # -- actions (§5.1.2) -----------------------------------------------------------------------
     def actions(self) -> list[Action]:
         return list(self._actions)

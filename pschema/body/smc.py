@@ -346,16 +346,18 @@ class ArmStage:
         self.seen: dict[tuple[float, float], list[np.ndarray]] = {}
         self.reaches: list[ReachField] = []
         self.free = np.ones(3, bool)  # shoulder_yaw, shoulder_pitch, elbow
+        #: a constrained joint is held mid-range (the elbow bent: a straight arm is singular)
+        self.held = (ln.arm_lo + ln.arm_hi) / 2
 
     def constrain(self, elbow: bool) -> None:
-        """Hold the elbow straight (True) or let it move (False)."""
+        """Hold the elbow bent mid-range (True) or let it move (False)."""
         self.free[2] = not elbow
 
     def step(self) -> list[MapEvent]:
         ln, p = self.ln, self.ln.p
         q = ln.rng.uniform(ln.arm_lo, ln.arm_hi)
         if not self.free.all():
-            q = np.where(self.free, q, np.clip(0.0, ln.arm_lo, ln.arm_hi))
+            q = np.where(self.free, q, self.held)
         h = ln.hand_at(q)
         if h[2] < ln.hover - 1e-3:
             return []  # the hand would be inside the table

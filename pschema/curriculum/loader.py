@@ -553,7 +553,10 @@ def _apply_directives(cur: Curriculum, directives: AblationDirectives) -> Curric
             for s in cur.stages
         ]})
     if directives.collapse_stages:
-        cur = cur.model_copy(update={"stages": [collapse(cur.stages)]})
+        # the sensorimotor (babble) stages stay: they develop the body, not the schemas
+        dev = [s for s in cur.stages if s.mode is Mode.babble]
+        rest = [s for s in cur.stages if s.mode is not Mode.babble]
+        cur = cur.model_copy(update={"stages": [*dev, collapse(rest)]})
     return Curriculum.model_validate(_canonical(cur))  # re-validated: frozen and consistent
 
 

@@ -30,6 +30,10 @@ __all__ = [
     "KNOWN_OBSERVATION_TYPES",
     "ActionTrigger",
     "Agent",
+    "Babble",
+    "Joint",
+    "MapGrowth",
+    "MapName",
     "Condition",
     "Curriculum",
     "End",
@@ -91,6 +95,27 @@ class Mode(StrEnum):
     play = "play"
     goal = "goal"
     observe = "observe"
+    babble = "babble"  # sensorimotor development: a map learnt by babbling (§2.3.1-2.3.2)
+
+
+class MapName(StrEnum):
+    """A sensorimotor map a babble stage develops (§4.2.2, appendix A): the iCub's eye and head
+    saccade maps and arm reach map; the Adept's visual fields mapped to its motor schemas."""
+
+    eye = "eye"
+    head = "head"
+    arm = "arm"
+    vision = "vision"
+
+
+class Joint(StrEnum):
+    """A joint group a babble stage may move (the others are constrained)."""
+
+    eyes = "eyes"
+    head = "head"
+    shoulder = "shoulder"
+    elbow = "elbow"
+    torso = "torso"
 
 
 class Sense(StrEnum):
@@ -177,6 +202,8 @@ Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 
 PerceptionField = Annotated[Perception, _enum_check(Perception, "perception")]
 ModeField = Annotated[Mode, _enum_check(Mode, "stage mode")]
+MapField = Annotated[MapName, _enum_check(MapName, "sensorimotor map")]
+JointField = Annotated[Joint, _enum_check(Joint, "joint group")]
 SenseField = Annotated[Sense, _enum_check(Sense, "sense")]
 RegionField = Annotated[Region, _enum_check(Region, "region")]
 TimingField = Annotated[Timing, _enum_check(Timing, "timing")]
@@ -456,6 +483,22 @@ class StageConstraints(StrictModel):
     actions: list[Name] | None = None
     objects: list[Name] | None = None
     words: list[Name] | None = None
+    #: the joint groups free to move in a babble stage (the rest held still); null means all
+    joints: list[JointField] | None = None
+
+
+class MapGrowth(StrictModel):
+    """A map has saturated: fewer than ``fields_below`` new fields in the last ``window``
+    babbles (``fields_below: 1``: no new field for ``window`` babbles)."""
+
+    window: Annotated[int, Field(ge=1)]
+    fields_below: Annotated[int, Field(ge=1)] = 1
+
+
+class Babble(StrictModel):
+    """What a ``mode: babble`` stage develops."""
+
+    map: MapField
 
 
 class ExcitationPlateau(StrictModel):
@@ -470,11 +513,13 @@ class Saturation(StrictModel):
 
     no_new_schema_for: Annotated[int, Field(ge=1)] | None = None
     excitation_plateau: ExcitationPlateau | None = None
+    map_growth: MapGrowth | None = None  # babble stages: the map's growth has levelled off
 
     @model_validator(mode="after")
     def _one_given(self) -> Saturation:
-        if self.no_new_schema_for is None and self.excitation_plateau is None:
-            raise _error("saturation", "give no_new_schema_for and/or excitation_plateau")
+        if self.no_new_schema_for is None and self.excitation_plateau is None and self.map_growth is None:
+            raise _error("saturation",
+                         "give no_new_schema_for, excitation_plateau and/or map_growth")
         return self
 
 
@@ -514,8 +559,15 @@ class Stage(StrictModel):
     constraints: StageConstraints = Field(default_factory=StageConstraints)
     caregiver: list[Rule] = Field(default_factory=list)
     goals: list[Annotated[Goal, Field(min_length=1)]] = Field(default_factory=list)
+    babble: Babble | None = None  # mode: babble — the map it develops
     end: End = Field(default_factory=End)
     thesis_row: ThesisRow | None = None
+
+    @model_validator(mode="after")
+    def _babble_map(self) -> Stage:
+        if (self.mode == Mode.babble) != (self.babble is not None):
+            raise _error("babble", "a stage has 'babble: {map: ...}' exactly when 'mode: babble'")
+        return self
 
 
 class Curriculum(StrictModel):

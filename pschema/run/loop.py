@@ -28,6 +28,7 @@ from pschema.agent.schema import Instance
 from pschema.body.protocol import Embodiment
 from pschema.curriculum.models import Curriculum, Stage
 from pschema.run import events as ev
+from pschema.run.babble import Babbler
 from pschema.run.caregiver import Act, Caregiver, StepInfo
 
 #: senses -> the observation types (and properties) they let through (§2.2 constraints)
@@ -125,6 +126,7 @@ class Runner:
         self.working_memory = cur.agent.working_memory
         self.excitation_log_limit = excitation_log_limit
         self.thesis_rows = _thesis_rows(cur)
+        self._babbler: Babbler | None = None
 
     # -- perception ------------------------------------------------------------------------
     def _senses(self, world: WorldState, stage: Stage) -> WorldState:
@@ -381,6 +383,29 @@ class Runner:
         self._emit_schema_events(self.memory.hear(world))
         return StepInfo(self._stage_step)
 
+    # -- sensorimotor development (mode: babble, pschema.run.babble) ------------------------
+    @property
+    def babbler(self) -> Babbler:
+        if self._babbler is None:
+            self._babbler = Babbler(self)
+        return self._babbler
+
+    def _babble_step(self, stage: Stage) -> StepInfo:
+        """One babble: ``new_schema`` here means the map gained a field."""
+        info = StepInfo(self._stage_step)
+        info.new_schema = self.babbler.step(stage)
+        return info
+
+    def _babble_ended(self, stage: Stage) -> str:
+        end = stage.end
+        if end.all_actions_tried and self.babbler.vision_done(stage):
+            return "all_actions_tried"
+        growth = end.saturation.map_growth if end.saturation is not None else None
+        if growth is not None and len(self._map_growth) >= growth.window \
+                and sum(self._map_growth[-growth.window:]) < growth.fields_below:
+            return "saturation"
+        return ""
+
     def _observe(self, care: Caregiver) -> None:
         """§3.8: explain what the other agent did with one's own schemas; predict its goal."""
         while care.observed:
@@ -427,6 +452,7 @@ class Runner:
         goals = [list(g) for g in stage.goals]
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
+        self._map_growth: list[bool] = []
         while self._stage_step < end.max_steps:
             words = care.take_words_next()
             if goal_run is None:
@@ -439,7 +465,9 @@ class Runner:
                     goal_run = GoalRun(self.agent, tuple(spec))
             st.step += 1
             self._stage_step += 1
-            if mode == "observe":
+            if mode == "babble":
+                info, created = self._babble_step(stage), False
+            elif mode == "observe":
                 info, created = self._observe_step(stage, words), False
             elif goal_run is not None:
                 info, created, finished = self._goal_step(stage, care, goal_run, words)
@@ -447,6 +475,8 @@ class Runner:
                     goal_run = None
             else:
                 info, created = self._play_step(stage, care, words)
+            if mode == "babble":
+                self._map_growth.append(info.new_schema)
             n_created = 0
             if created:
                 quiet_steps = 0
@@ -466,6 +496,8 @@ class Runner:
                 break
         else:
             reason = "max_steps"
+        if mode == "babble":
+            self.babbler.finish(stage)
         if self.working_memory is not None:
             self.working_memory += self.cur.agent.working_memory_growth
         counts = self.memory.counts()
@@ -490,6 +522,8 @@ class Runner:
         end = stage.end
         if end.caregiver_exhausted and care.exhausted:
             return "caregiver_exhausted"
+        if mode == "babble":
+            return self._babble_ended(stage)
         if end.all_actions_tried:
             allowed = stage.constraints.actions
             tried = self.memory.tried_actions
