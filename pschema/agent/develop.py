@@ -8,7 +8,7 @@ number of schemas stays level while the end effector's field is added to each mo
 and only rises again when objects make the environment more complicated.
 
 Here a babbled schema (no pre-conditions, nothing predicted) that is exercised after the lift
-takes what changed as its post-conditions, as a first trial: the earlier trials saw nothing of
+takes what changed, and where its own effector ends up, as its post-conditions, as a first trial: the earlier trials saw nothing of
 that sense, which says nothing about it. Any other outcome is learnt as usual
 (:meth:`SchemaMemory.learn`).
 """
@@ -42,7 +42,9 @@ def map_outcome(
     a_all = frozenset(o for o in after.observations if onto.is_condition(o))
     memory.step += 1
     s.trials = 0  # the babbled trials could not sense this; the mapping is its first trial
-    s.record(a_all - b_all)
+    # what changed, and where the action leaves the body's own effector even if it was there
+    # already (the move that ends where the last one did still puts the finger in that field)
+    s.record((a_all - b_all) | {o for o in a_all if onto.is_self(o)})
     s.executions += 1
     s.successes += 1
     memory.changed(s)

@@ -329,7 +329,8 @@ class SaccadeStage:
             if landed is None:
                 landed = ln.cam.project(ln.d, x)[0]
             fm.correct(p, ln.centre - landed, gain=-0.8)
-            out.append(MapEvent(self.joints, "corrected", _t(p), _t(fm.lookup(p)), len(fm)))
+            i = int(np.argmin(np.linalg.norm(np.asarray(fm.inputs) - p, axis=1)))  # the field corrected
+            out.append(MapEvent(self.joints, "corrected", _t(fm.inputs[i]), _t(fm.outputs[i]), len(fm)))
         ln.pose()
         return out
 

@@ -25,6 +25,7 @@ class Format(StrEnum):
 class Plot(StrEnum):
     excitation = "excitation"
     words = "words"
+    maps = "maps"
 
 
 def _console() -> Any:
@@ -66,7 +67,7 @@ def _timeline_cells(r: StepRow) -> list[str]:
         r.action,
         schema,
         _fmt_exc(r.excitation),
-        " ".join(r.created),
+        " ".join([*r.created, *r.maps]),
         "; ".join(r.caregiver),
         " ".join(r.words),
     ]
@@ -225,7 +226,7 @@ def replay(
     ] = Format.table,
     plot: Annotated[
         Plot | None,
-        typer.Option("--plot", help="Draw Fig. 5.30 (excitation) or Fig. 5.31 (words) to -o."),
+        typer.Option("--plot", help="Draw Fig. 5.30 (excitation), Fig. 5.31 (words) or the sensorimotor maps (maps: fields in sensor and motor space, linked; map growth) to -o."),
     ] = None,
     output: Annotated[
         Path | None, typer.Option("-o", "--output", metavar="FILE.png", help="Plot file.")
@@ -290,6 +291,8 @@ def replay(
     wanted: tuple[str, ...] | None = None
     if at is not None:
         wanted = ("/agent/schemas", "/agent/action", "/agent/excitation", "/world/state")
+    elif plot is Plot.maps:
+        wanted = ("/smc/map", "/curriculum/stage")
     elif plot is not None:
         wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
@@ -301,10 +304,11 @@ def replay(
     elif at is not None:
         _show_memory(log, at, fmt)
     elif plot is not None:
-        from pschema.log.plots import plot_excitation, plot_words
+        from pschema.log.plots import plot_excitation, plot_maps, plot_words
 
         assert output is not None
-        draw = plot_excitation if plot is Plot.excitation else plot_words
+        draw = {Plot.excitation: plot_excitation, Plot.words: plot_words,
+                Plot.maps: plot_maps}[plot]
         n = draw(log, output, _steps_in(log, rng))
         print(f"wrote {output} ({n} steps)", file=sys.stderr)
     elif verify:

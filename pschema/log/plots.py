@@ -197,3 +197,75 @@ def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     fig.savefig(out, dpi=100)
     plt.close(fig)
     return len(xs)
+
+
+_MAP_AXES = {  # map -> (sensor axes, motor axes) as in the appendix figures
+    "eye": (("retina u (px)", "retina v (px)"), ("eye pan (deg)", "eye tilt (deg)")),
+    "head": (("retina u (px)", "retina v (px)"), ("head pan (deg)", "head tilt (deg)")),
+    "arm": (("gaze azimuth (deg)", "gaze elevation (deg)"),
+            ("shoulder yaw (rad)", "shoulder pitch (rad)")),
+}
+
+
+def plot_maps(log: LogData, out: Path, steps: set[int] | None = None) -> int:
+    """The sensorimotor maps learnt in babble stages (``/smc/map``), in the style of the
+    appendix figures: for each map its fields in sensor space and the motor values they link
+    to, side by side, a field and its motor value in the same colour (arm: the reach links);
+    and the growth of every map over the steps. Returns the number of map events plotted."""
+    if "/smc/map" not in log.channels:
+        raise LogError(f"{log.path}: no /smc/map messages (the run had no babble stage)")
+    from pschema.messages import MapMsg
+
+    msgs = [m for m in log.messages("/smc/map", MapMsg) if _keep(steps, m.step)]
+    if not msgs:
+        raise LogError(f"{log.path}: no sensorimotor map events in the chosen steps")
+    # the final state of each map: a field's motor value after correction; the arm's links
+    fields: dict[str, dict[tuple[float, ...], tuple[float, ...]]] = {}
+    growth: dict[str, list[tuple[int, int]]] = {}
+    for m in msgs:
+        if m.kind == "field":
+            growth.setdefault(m.map, []).append((m.step, m.fields))
+        if m.map == "arm":
+            if m.kind == "link":
+                fields.setdefault("arm", {})[tuple(m.sensor)] = tuple(m.motor)
+        elif m.map != "vision":
+            fields.setdefault(m.map, {})[tuple(m.sensor)] = tuple(m.motor)
+    shown = [k for k in ("eye", "head", "arm") if fields.get(k)]
+    plt = _pyplot()
+    rows = len(shown) + 1
+    fig, axes = plt.subplots(rows, 2, figsize=(9, 3.2 * rows), squeeze=False)
+    cmap = plt.get_cmap("viridis")
+    for i, name in enumerate(shown):
+        pts = sorted(fields[name].items())
+        sx = [p[0] for p, _ in pts]
+        sy = [p[1] for p, _ in pts]
+        # colour by position in sensor space so linked pairs share a colour
+        lo, hi = min(sx), max(sx)
+        c = [cmap((x - lo) / (hi - lo) if hi > lo else 0.5) for x in sx]
+        (xs_label, ys_label), (xm_label, ym_label) = _MAP_AXES[name]
+        a, b = axes[i]
+        a.scatter(sx, sy, c=c, s=12)
+        a.set_xlabel(xs_label)
+        a.set_ylabel(ys_label)
+        if name != "arm":
+            a.invert_yaxis()  # image rows grow downwards
+        a.set_title(f"{name}: {len(pts)} fields in sensor space", fontsize="small")
+        b.scatter([q[0] for _, q in pts], [q[1] for _, q in pts], c=c, s=12)
+        b.set_xlabel(xm_label)
+        b.set_ylabel(ym_label)
+        b.set_title(f"{name}: linked motor values", fontsize="small")
+    g = axes[-1][0]
+    for name, pts in sorted(growth.items()):
+        g.step([s for s, _ in pts], [n for _, n in pts], where="post", label=name)
+    for _st, first, _last in _stage_spans(log):
+        g.axvline(first, color="0.8", linewidth=0.8)
+    g.set_xlabel("step")
+    g.set_ylabel("fields")
+    g.set_title("map growth (stage starts marked)", fontsize="small")
+    g.legend(fontsize="small")
+    axes[-1][1].axis("off")
+    fig.suptitle(_title(log, "Sensorimotor maps"), fontsize="small")
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return len(msgs)

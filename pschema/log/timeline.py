@@ -12,10 +12,11 @@ from pschema.errors import LogError
 from pschema.log.reader import Entry, LogData
 from pschema.log.topics import topic_model
 from pschema.log.views import ExcitationView
-from pschema.messages import ActionMsg, CaregiverMsg, SchemaEventMsg
+from pschema.messages import ActionMsg, CaregiverMsg, MapMsg, SchemaEventMsg
 
 #: Topics the timeline needs (replay reads only these for speed).
-TIMELINE_TOPICS = ("/agent/action", "/agent/excitation", "/agent/schemas", "/caregiver/event")
+TIMELINE_TOPICS = ("/agent/action", "/agent/excitation", "/agent/schemas", "/caregiver/event",
+                   "/smc/map")
 DUMP_FORMAT = "pschema.log.dump"
 DUMP_VERSION = 1
 _CREATING = {"created": "", "generalised": "g", "counter_example": "c"}
@@ -76,6 +77,9 @@ class StepRow:
     created: list[str] = field(default_factory=list)
     caregiver: list[str] = field(default_factory=list)
     words: list[str] = field(default_factory=list)
+    #: sensorimotor map changes in a babble stage: ``eye+283`` (a field; the map's size
+    #: after), ``eye~150`` (fields corrected on error), ``arm=47`` (reach links made)
+    maps: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -90,6 +94,7 @@ class StepRow:
             "created": self.created,
             "caregiver": self.caregiver,
             "words": self.words,
+            "maps": self.maps,
         }
 
 
@@ -134,6 +139,17 @@ def timeline(log: LogData, rng: StepRange | None = None) -> list[StepRow]:
     if "/caregiver/event" in topics:
         for c in log.messages("/caregiver/event", CaregiverMsg):
             row(c.step, c.stage).caregiver.append(c.response)
+    if "/smc/map" in topics:
+        counts: dict[tuple[int, str, str], int] = {}
+        for mm in log.messages("/smc/map", MapMsg):
+            r = row(mm.step, mm.stage)
+            if mm.kind == "field":
+                r.maps.append(f"{mm.map}+{mm.fields}")
+            else:  # corrections and links come together at the stage's end: one count each
+                key = (mm.step, mm.map, mm.kind)
+                counts[key] = counts.get(key, 0) + 1
+        for (step, name, kind), n in counts.items():
+            rows[step].maps.append(f"{name}{'~' if kind == 'corrected' else '='}{n}")
     out = []
     for step in sorted(rows):
         r = rows[step]

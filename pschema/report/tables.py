@@ -268,18 +268,22 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
     parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n", _header(sw),
              "Cumulative totals per stage; 'schemas' excludes generalised schemas (as in the "
              "thesis).\n\n"]
+    # rows are matched to the thesis's by stage name: the sensorimotor (babble) stages that
+    # begin a progression have no thesis row
+    by_name = {s: {r["stage"]: r for r in f["rows"]} for s, f in runs.items()}
     for metric in METRICS:
         rows = []
-        for i, t in enumerate(trows):
-            vals = {s: f["rows"][i][metric] for s, f in runs.items() if i < len(f["rows"])}
+        for t in trows:
+            vals = {s: by_name[s][t["stage"]][metric] for s in runs if t["stage"] in by_name[s]}
             rows.append([t["stage"], t[metric], *cell_stats(vals, t[metric])])
         parts.append(f"**{metric}**\n\n" + _md(
             ["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"], rows) + "\n")
 
     def exact(f: dict[str, Any]) -> bool:
-        return len(f["rows"]) == len(trows) and all(
-            (r["schemas"], r["generalised"]) == (t["schemas"], t["generalised"])
-            for r, t in zip(f["rows"], trows, strict=True))
+        named = {r["stage"]: r for r in f["rows"]}
+        return all(t["stage"] in named and (named[t["stage"]]["schemas"],
+                                            named[t["stage"]]["generalised"])
+                   == (t["schemas"], t["generalised"]) for t in trows)
 
     n = len(sw.seeds)
     n_exact = sum(1 for f in runs.values() if exact(f))

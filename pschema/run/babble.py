@@ -140,7 +140,10 @@ class Babbler:
         actions = self.body.actions()
         allowed = stage.constraints.actions
         if not self._order or len(self._order) != len(actions):
-            self._order = [int(i) for i in r.rng.permutation(len(actions))]
+            # its own stream (from the run's seed): the caregiver's draws stay those of a run
+            # without the babble stage
+            order_rng = np.random.default_rng([r.seed, 17])
+            self._order = [int(i) for i in order_rng.permutation(len(actions))]
             self._mapped = set()
         todo = [i for i in self._order if actions[i] not in self._mapped
                 and (allowed is None or actions[i].name in allowed)]

@@ -54,6 +54,8 @@ def test_icub_progression_completes_with_its_run_directory(icub_run):
     assert manifest["git"].keys() >= {"commit", "dirty"} and "numpy" in manifest["versions"]
     summary = json.loads((d / "summary.json").read_text())
     assert [r["stage"] for r in summary["stages"]] == [
+        "eye saccades", "head movements", "reaching, elbow constrained",
+        "reaching, elbow released",  # the sensorimotor stages (pschema.run.babble)
         "initial learning", "learning to touch", "learning to point", "learning to grasp",
         "stacking objects",
     ]
@@ -101,7 +103,8 @@ def test_icub_progression_stacks_after_hearing_drop_fig_5_44(icub_run):
 
 
 def test_icub_progression_matches_table_5_4_schema_counts(icub_run):
-    rows = {r["stage"]: r for r in icub_run.rows}
+    rows = {r["stage"]: r for r in icub_run.rows if r["thesis"] is not None}
+    assert len(rows) == 5  # the babble stages have no thesis row
     for stage, r in rows.items():
         t = r["thesis"]
         assert (r["schemas"], r["generalised"]) == (t["schemas"], t["generalised"]), stage
@@ -121,8 +124,22 @@ def test_adept_progression_one_generalised_touch_and_one_pointing_schema_per_far
 
 
 def test_adept_progression_matches_table_5_3(adept_run):
-    got = [(r["schemas"], r["generalised"], r["actions"]) for r in adept_run.rows]
+    babbling, *rows = adept_run.rows
+    assert babbling["stage"] == "motor babbling" and babbling["schemas"] == 111
+    # counted from the end of motor babbling, the actions are the thesis's (docs/REPRODUCTION.md)
+    got = [(r["schemas"], r["generalised"], r["actions"] - babbling["actions"]) for r in rows]
     assert got == [(111, 0, 111), (113, 1, 113), (135, 1, 135)]
+
+
+def test_adept_motor_babbling_then_vision_mapping_keeps_the_schema_count_level(adept_run):
+    """2011 paper Fig. 3: schemas with an action and nothing predicted while vision is
+    constrained; once vision is lifted the finger's field is added to those same schemas."""
+    snaps = _snapshots(adept_run.run_dir)
+    babbled = snaps["motor babbling"].schemas
+    assert babbled and all(not s.pre and not s.predicted() for s in babbled)
+    mapped = snaps["initial learning"].schemas[: len(babbled)]
+    assert [s.action for s in mapped] == [s.action for s in babbled]
+    assert all(not s.pre and [o.get("id") for o in s.predicted()] == ["finger"] for s in mapped)
 
 
 def test_perception_modes_give_the_same_progression(adept_run, tmp_path):
