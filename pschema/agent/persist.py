@@ -180,10 +180,16 @@ def _at(data: Any, loc: tuple[Any, ...]) -> Any:
     return data
 
 
-def memory_to_json(memory: SchemaMemory, robot: str | None = None) -> dict[str, Any]:
+def memory_to_json(
+    memory: SchemaMemory, robot: str | None = None, body: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """``body``: the developed body's learnt sensorimotor maps (babble stages), kept with the
+    memory so ``--from-memory`` starts a developed robot; opaque JSON to the agent."""
     head: dict[str, Any] = {"format": FORMAT, "version": VERSION}
     if robot is not None:
         head["robot"] = robot
+    if body is not None:
+        head["body"] = body
     return {
         **head,
         "ontology": memory.ontology.to_json(),
@@ -234,10 +240,12 @@ def memory_from_json(data: Any, source: str = "<memory>") -> SchemaMemory:
     return m
 
 
-def save_memory(memory: SchemaMemory, path: Path, robot: str | None = None) -> None:
+def save_memory(
+    memory: SchemaMemory, path: Path, robot: str | None = None, body: dict[str, Any] | None = None
+) -> None:
     """Write atomically (a temporary file renamed): an interrupt never leaves half a file."""
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(memory_to_json(memory, robot), indent=1, sort_keys=False) + "\n")
+    tmp.write_text(json.dumps(memory_to_json(memory, robot, body), indent=1, sort_keys=False) + "\n")
     tmp.replace(path)
 
 
@@ -262,3 +270,13 @@ def load_memory_file(path: Path) -> tuple[SchemaMemory, str | None]:
         ) from None
     memory = memory_from_json(data, str(path))
     return memory, data.get("robot")
+
+
+def load_body(path: Path) -> dict[str, Any] | None:
+    """The learnt sensorimotor maps saved with a memory file (:func:`memory_to_json`), if any."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None  # load_memory_file reports what is wrong with the file
+    body = data.get("body") if isinstance(data, dict) else None
+    return body if isinstance(body, dict) else None

@@ -52,6 +52,11 @@ class ICub(MujocoEmbodiment):
             self._actions = [*self._reach, Action.of("press"), Action.of("grasp"), Action.of("release")]
             self._reach_now = smc.reaches[0]
         self._locs = self._survey()
+        self.developed = True
+
+    def develop_from_json(self, data: dict) -> None:
+        """A developed body from the maps saved with a memory (``--from-memory``)."""
+        self.develop(SMC.from_json(data))
 
     # -- actions (§5.1.2) -----------------------------------------------------------------------
     def actions(self) -> list[Action]:

@@ -84,6 +84,34 @@ class SMC:
     reaches: list[ReachField] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
 
+    def to_json(self) -> dict:
+        """The maps as JSON (saved with the memory: a developed body, pschema.agent.persist)."""
+        def fm(m: FieldMap) -> dict:
+            return {"radius": m.radius, "k": m.k, "inputs": [list(map(float, x)) for x in m.inputs],
+                    "outputs": [list(map(float, y)) for y in m.outputs]}
+        return {
+            "kind": "icub_smc", "eye": fm(self.eye), "head": fm(self.head),
+            "rest": [float(v) for v in self.rest],
+            "reaches": [{"gaze": list(r.gaze), "q": [float(v) for v in r.q],
+                         "hand": [float(v) for v in r.hand],
+                         "table_spot": [float(v) for v in r.table_spot], "reachable": r.reachable}
+                        for r in self.reaches],
+            "stats": dict(self.stats),
+        }
+
+    @classmethod
+    def from_json(cls, d: dict) -> SMC:
+        def fm(j: dict) -> FieldMap:
+            m = FieldMap(float(j["radius"]), int(j["k"]))
+            m.inputs = [np.asarray(x, float) for x in j["inputs"]]
+            m.outputs = [np.asarray(y, float) for y in j["outputs"]]
+            return m
+        reaches = [ReachField((float(r["gaze"][0]), float(r["gaze"][1])), np.asarray(r["q"], float),
+                              np.asarray(r["hand"], float), np.asarray(r["table_spot"], float),
+                              bool(r["reachable"])) for r in d["reaches"]]
+        return cls(fm(d["eye"]), fm(d["head"]), np.asarray(d["rest"], float), reaches,
+                   {k: int(v) for k, v in d.get("stats", {}).items()})
+
 
 class Learner:
     table: tuple[float, float, float, float]

@@ -20,7 +20,7 @@ from typing import Any
 
 from pschema import __version__
 from pschema.agent.memory import SchemaMemory
-from pschema.agent.persist import load_memory, load_memory_file, save_memory
+from pschema.agent.persist import load_body, load_memory, load_memory_file, save_memory
 from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import SIGINT_SEEN, MemoryFileError, PschemaError, UsageError
@@ -168,6 +168,9 @@ def execute(
             probe()  # no headless GL: RenderingUnavailableError now, before any run directory
     if job.from_memory is not None:
         memory = load_memory(job.from_memory)
+        developed = load_body(job.from_memory)  # learnt maps: no babbling again
+        if developed is not None and callable(getattr(body, "develop_from_json", None)):
+            body.develop_from_json(developed)  # type: ignore[attr-defined]
     else:
         memory = SchemaMemory(body.ontology, memory_config(cur))
     interrupt = _Interrupt()
@@ -249,7 +252,8 @@ def execute(
                 ), body.sim_time)
         rows = [r.model_dump() for r in st.rows]
         try:
-            save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene)
+            save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene,
+                        body=runner.developed_body())
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
                 "actions": st.actions, "steps": st.step,

@@ -127,6 +127,9 @@ class Runner:
         self.excitation_log_limit = excitation_log_limit
         self.thesis_rows = _thesis_rows(cur)
         self._babbler: Babbler | None = None
+        #: a body developed before the run (maps saved with a ``--from-memory`` memory) does
+        #: not babble again: its babble stages are skipped
+        self._developed_at_start = bool(getattr(body, "developed", False))
 
     # -- perception ------------------------------------------------------------------------
     def _senses(self, world: WorldState, stage: Stage) -> WorldState:
@@ -396,6 +399,16 @@ class Runner:
         info.new_schema = self.babbler.step(stage)
         return info
 
+    def developed_body(self) -> dict[str, Any] | None:
+        """The body's learnt sensorimotor maps as JSON, to save with the memory: those learnt
+        in this run's babble stages, or those it was developed with; None if neither."""
+        if self._babbler is not None and self._babbler.stages:
+            return self._babbler.smc().to_json()  # type: ignore[no-any-return]
+        if self._developed_at_start:
+            smc = getattr(self.body, "smc", None)
+            return smc.to_json() if smc is not None else None
+        return None
+
     def _babble_ended(self, stage: Stage) -> str:
         end = stage.end
         if end.all_actions_tried and self.babbler.vision_done(stage):
@@ -453,6 +466,8 @@ class Runner:
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
         self._map_growth: list[bool] = []
+        if mode == "babble" and self._developed_at_start:
+            return self._end_stage(index, stage, "developed")
         while self._stage_step < end.max_steps:
             words = care.take_words_next()
             if goal_run is None:
@@ -498,6 +513,10 @@ class Runner:
             reason = "max_steps"
         if mode == "babble":
             self.babbler.finish(stage)
+        return self._end_stage(index, stage, reason)
+
+    def _end_stage(self, index: int, stage: Stage, reason: str) -> ev.SummaryRow:
+        st = self.state
         if self.working_memory is not None:
             self.working_memory += self.cur.agent.working_memory_growth
         counts = self.memory.counts()
