@@ -374,6 +374,7 @@ class ArmStage:
         self.ln, self.eye, self.rest = ln, eye, rest
         self.seen: dict[tuple[float, float], list[np.ndarray]] = {}
         self.reaches: list[ReachField] = []
+        self.last: tuple[np.ndarray, np.ndarray, tuple[float, float]] | None = None
         self.free = np.ones(3, bool)  # shoulder_yaw, shoulder_pitch, elbow
         #: a constrained joint is held mid-range (the elbow bent: a straight arm is singular)
         self.held = (ln.arm_lo + ln.arm_hi) / 2
@@ -398,6 +399,7 @@ class ArmStage:
             return []
         new = cell not in self.seen
         self.seen.setdefault(cell, []).append(q)
+        self.last = (q, h, cell)  # the sample just seen (for studies of the map's growth)
         return [MapEvent("arm", "field", cell, _t(q), len(self.seen))] if new else []
 
     def finish(self) -> list[MapEvent]:

@@ -457,6 +457,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.language import write_language
 
     write_language(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
+    # the Adept's babbling curve (2011 paper, Fig. 3) and the elbow release-timing study
+    from pschema.report.smc import write_smc
+
+    write_smc(a.out, range(a.seeds))
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 

@@ -1,0 +1,8 @@
+# Constraint-release timing (appendix A.3): the elbow constraint lifted intermediate, after 400
+# babbles of the shoulder alone. Arm babbling has a fixed budget of 2000 babbles in every
+# release_elbow_* variant.
+stages:
+  "reaching, elbow constrained":
+    end: {saturation: null, max_steps: 400}
+  "reaching, elbow released":
+    end: {saturation: null, max_steps: 1600}
