@@ -178,10 +178,11 @@ class Learner:
         self.d.qpos[adr:adr + 3] = x
         self.d.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
         mujoco.mj_kinematics(self.m, self.d)
-        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [self.stimulus])
+        colour = str(self.stimulus)
+        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [colour])
         self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
         mujoco.mj_kinematics(self.m, self.d)
-        return np.array(blobs[self.stimulus]) if self.stimulus in blobs else None
+        return np.array(blobs[colour]) if colour in blobs else None
 
     def sense_hand(self, h: np.ndarray) -> np.ndarray | None:
         """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""

@@ -255,8 +255,8 @@ def plot_maps(log: LogData, out: Path, steps: set[int] | None = None) -> int:
         b.set_ylabel(ym_label)
         b.set_title(f"{name}: linked motor values", fontsize="small")
     g = axes[-1][0]
-    for name, pts in sorted(growth.items()):
-        g.step([s for s, _ in pts], [n for _, n in pts], where="post", label=name)
+    for name, grown in sorted(growth.items()):
+        g.step([s for s, _ in grown], [n for _, n in grown], where="post", label=name)
     for _st, first, _last in _stage_spans(log):
         g.axvline(first, color="0.8", linewidth=0.8)
     g.set_xlabel("step")

@@ -113,8 +113,8 @@ def adept_figure(out: Path, seeds: Sequence[int]) -> str:
     names = [k for k, _ in sorted(starts0.items(), key=lambda kv: kv[1])]
     for i, name in enumerate(names):
         vals = []
-        for c, st in runs.values():
-            end = st[names[i + 1]] if i + 1 < len(names) else len(c) - 1
+        for c, starts in runs.values():
+            end = starts[names[i + 1]] if i + 1 < len(names) else len(c) - 1
             vals.append(c[end])
         rows.append(f"| {name} | {_ms(vals)} | {min(vals)}-{max(vals)} |")
     plateau = [c[st["initial learning"]] for c, st in runs.values()]

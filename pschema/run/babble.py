@@ -130,8 +130,9 @@ class Babbler:
         if not r.recording:
             return
         for e in events:
-            r._emit(MAP_TOPIC, ev.MapMsg(step=r.state.step, stage=r.state.stage, map=e.map,
-                                         kind=e.kind, sensor=list(e.sensor), motor=list(e.motor),
+            r._emit(MAP_TOPIC, ev.MapMsg(step=r.state.step, stage=r.state.stage,
+                                         map=e.map, kind=e.kind,  # type: ignore[arg-type]
+                                         sensor=list(e.sensor), motor=list(e.motor),
                                          fields=e.fields))
 
     # -- Adept: vision mapped onto the babbled motor schemas ---------------------------------
@@ -165,7 +166,7 @@ class Babbler:
             schema_kind="other"))
         r._emit_schema_events(events)
         new = any(e.detail.get("mapped") for e in events)
-        if new and r.recording:
+        if new and r.recording and events[0].schema_id is not None:
             s = r.memory.schemas[events[0].schema_id]
             fields = [o for o in s.predicted() if o.type == "visual"]
             r._emit(MAP_TOPIC, ev.MapMsg(
