@@ -310,7 +310,8 @@ def replay(
         draw = {Plot.excitation: plot_excitation, Plot.words: plot_words,
                 Plot.maps: plot_maps}[plot]
         n = draw(log, output, _steps_in(log, rng))
-        print(f"wrote {output} ({n} steps)", file=sys.stderr)
+        print(f"wrote {output} ({n} {'map events' if plot is Plot.maps else 'steps'})",
+              file=sys.stderr)
     elif verify:
         from pschema.log.verify import verify as run_verify
 

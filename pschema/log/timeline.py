@@ -143,6 +143,7 @@ def timeline(log: LogData, rng: StepRange | None = None) -> list[StepRow]:
         counts: dict[tuple[int, str, str], int] = {}
         for mm in log.messages("/smc/map", MapMsg):
             r = row(mm.step, mm.stage)
+            r.reason = r.reason or "babble"
             if mm.kind == "field":
                 r.maps.append(f"{mm.map}+{mm.fields}")
             else:  # corrections and links come together at the stage's end: one count each

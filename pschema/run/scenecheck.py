@@ -131,8 +131,21 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
                 f"object {obj!r} is not in the {robot.scene} scene (its blocks: "
                 f"{', '.join(facts.objects)}); add it to robot.params.objects "
                 "(see docs/BODY.md, Colours)")
+    #: the sensorimotor maps each robot develops in babble stages (pschema.run.babble)
+    maps = {"icub": ("eye", "head", "arm"), "adept": ("vision",)}.get(robot.scene, ())
+    babbled: set[str] = set()
     for si, stage in enumerate(cur.stages):
         sp: tuple[str | int, ...] = ("stages", si)
+        if stage.babble is not None:
+            name = str(getattr(stage.babble.map, "value", stage.babble.map))
+            if name not in maps:
+                yield (*sp, "babble", "map"), (
+                    f"the {robot.scene} has no {name!r} map to babble; its maps: "
+                    f"{', '.join(maps) or 'none'} (docs/CURRICULUM.md, Sensorimotor stages)")
+            elif name == "arm" and "eye" not in babbled:
+                yield (*sp, "babble", "map"), (
+                    "the arm map is learnt through the eye map: babble 'eye' in an earlier stage")
+            babbled.add(name)
         allowed = stage.constraints.actions
         known = tuple(dict.fromkeys((*facts.actions, *facts.generalisable)))
         for ai, name in enumerate(allowed or ()):

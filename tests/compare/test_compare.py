@@ -67,12 +67,13 @@ def test_sweep_runs_every_variant_and_seed_into_one_sweep_directory(sweep):
 def test_base_variant_reproduces_table_5_3_with_thesis_values_alongside(sweep):
     _, rows = sweep
     t = _table(rows)
+    babbled = t[("base", "motor babbling")]["actions"]["values"]  # before the thesis's stages
     for stage, (s, g, a) in {"initial learning": (111, 0, 111), "learning to touch": (113, 1, 113),
                              "learning to point": (135, 1, 135)}.items():
         r = t[("base", stage)]
         assert r["n"] == 2
         assert r["schemas"]["values"] == [s, s] and r["generalised"]["values"] == [g, g]
-        assert r["actions"]["values"] == [a, a]
+        assert [x - b for x, b in zip(r["actions"]["values"], babbled, strict=True)] == [a, a]
         assert r["thesis"] == {"schemas": s, "generalised": g, "actions": a}
         assert r["schemas"]["sd"] == 0.0
 
@@ -100,9 +101,10 @@ def test_csv_and_markdown_formats_have_one_row_per_stage_and_variant(sweep, caps
     code, out, _ = cli(capsys, "compare", sweep_dir, "--format", "csv")
     lines = out.strip().splitlines()
     assert code == 0 and lines[0].startswith("variant,stage,n,schemas,thesis schemas")
-    assert len(lines) == 1 + 6 and "base,learning to point,2,135 ± 0,135" in out
+    # 2 variants x 4 stages (motor babbling, then the thesis's three)
+    assert len(lines) == 1 + 8 and "base,learning to point,2,135 ± 0,135" in out
     code, out, _ = cli(capsys, "compare", sweep_dir, "--format", "markdown")
-    assert out.count("\n") == 2 + 6
+    assert out.count("\n") == 2 + 8
 
 
 def test_a_failing_job_is_reported_and_exit_code_is_3_while_the_others_complete(

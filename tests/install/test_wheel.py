@@ -96,4 +96,5 @@ def test_init_and_run_from_an_empty_folder(tmp_path: Path,
     assert "experiments/exp01_touch" in listed
     ok = _sh(pschema, "validate", "pschema:icub_stacking", "--ablate", "no_stages",
              cwd=work, env=env).stdout
-    assert ok.startswith("ok: icub_stacking (1 stage,")
+    # the four sensorimotor (babble) stages stay; the rest collapse into one
+    assert ok.startswith("ok: icub_stacking (5 stages,")

@@ -53,7 +53,9 @@ def test_plain_mcap_reader_finds_every_topic_with_jsonschema_and_json(log_path: 
             assert schema.encoding == "jsonschema"
             assert json.loads(schema.data)["title"] == TOPICS[topic].__name__
         with_messages = {ch.topic for _, ch, _ in reader.iter_messages()}
-        assert set(TOPICS) <= with_messages
+        # the synthetic run has no babble stage: /smc/map is registered, its messages are
+        # tested on real runs (tests/run/test_babble.py)
+        assert set(TOPICS) - {"/smc/map"} <= with_messages
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
         assert meta[RUN_METADATA]["curriculum"] == METADATA["curriculum"]
         assert [a.name for a in reader.iter_attachments()] == [CONFIG_ATTACHMENT]

@@ -106,3 +106,16 @@ def test_an_unknown_map_or_joint_is_named(tmp_path: Path):
         Stage.model_validate({"name": "x", "mode": "babble", "babble": {"map": "eyes"}})
     with pytest.raises(ValueError, match="joint group"):
         Stage.model_validate({"name": "x", "constraints": {"joints": ["knee"]}})
+
+
+def test_a_map_the_robot_does_not_have_is_refused_before_running(tmp_path: Path):
+    from pschema.errors import UsageError
+
+    bad = BABBLE_ICUB.replace("babble: {map: eye}", "babble: {map: vision}")
+    (tmp_path / "c.yaml").write_text(bad)
+    with pytest.raises(UsageError, match="no 'vision' map"):
+        prepare(tmp_path / "c.yaml")
+    no_eye = BABBLE_ICUB.replace("babble: {map: eye}", "babble: {map: head}")
+    (tmp_path / "d.yaml").write_text(no_eye)
+    with pytest.raises(UsageError, match="through the eye map"):
+        prepare(tmp_path / "d.yaml")

@@ -123,7 +123,8 @@ def test_sigint_mid_stage_leaves_a_readable_log_and_an_interrupted_manifest(tmp_
 def test_replay_at_after_the_touching_stage_shows_the_generalised_touching_schema(tmp_path):
     run = execute(prepare(ICUB, perception="state"), tmp_path)
     touch_end = next(r for r in run.rows if r["stage"] == "learning to touch")
-    step = sum(r["steps"] for r in run.rows[:2])
+    upto = [r["stage"] for r in run.rows].index("learning to touch") + 1
+    step = sum(r["steps"] for r in run.rows[:upto])
     r = pschema("replay", str(run.run_dir / "log.mcap"), "--at", str(step))
     assert r.returncode == 0, r.stderr
     assert "Target" in r.stdout and "$x" in r.stdout and "touch(id=$a)" in r.stdout.replace(" ", "")
