@@ -43,6 +43,21 @@ class ICub(MujocoEmbodiment):
         self.reset(seed)
         self._locs = self._survey()
 
+    def develop(self, smc: SMC) -> None:
+        """Use maps learnt in babble stages (pschema.run.babble): perception reads the learnt
+        eye map, the reaches are the learnt reach fields, the places are surveyed again."""
+        self.smc = smc
+        if smc.reaches:
+            self._reach = {Action.of("reach", x=r.gaze[0], y=r.gaze[1]): r for r in smc.reaches}
+            self._actions = [*self._reach, Action.of("press"), Action.of("grasp"), Action.of("release")]
+            self._reach_now = smc.reaches[0]
+        self._locs = self._survey()
+        self.developed = True
+
+    def develop_from_json(self, data: dict) -> None:
+        """A developed body from the maps saved with a memory (``--from-memory``)."""
+        self.develop(SMC.from_json(data))
+
     # -- actions (§5.1.2) -----------------------------------------------------------------------
     def actions(self) -> list[Action]:
         return list(self._actions)

@@ -28,6 +28,7 @@ from pschema.agent.schema import Instance
 from pschema.body.protocol import Embodiment
 from pschema.curriculum.models import Curriculum, Stage
 from pschema.run import events as ev
+from pschema.run.babble import Babbler
 from pschema.run.caregiver import Act, Caregiver, Person, RecordedSession, StepInfo, make_caregiver
 
 #: senses -> the observation types (and properties) they let through (§2.2 constraints)
@@ -128,6 +129,10 @@ class Runner:
         self.working_memory = cur.agent.working_memory
         self.excitation_log_limit = excitation_log_limit
         self.thesis_rows = _thesis_rows(cur)
+        self._babbler: Babbler | None = None
+        #: a body developed before the run (maps saved with a ``--from-memory`` memory) does
+        #: not babble again: its babble stages are skipped
+        self._developed_at_start = bool(getattr(body, "developed", False))
 
     # -- perception ------------------------------------------------------------------------
     def _senses(self, world: WorldState, stage: Stage) -> WorldState:
@@ -384,6 +389,39 @@ class Runner:
         self._emit_schema_events(self.memory.hear(world))
         return StepInfo(self._stage_step)
 
+    # -- sensorimotor development (mode: babble, pschema.run.babble) ------------------------
+    @property
+    def babbler(self) -> Babbler:
+        if self._babbler is None:
+            self._babbler = Babbler(self)
+        return self._babbler
+
+    def _babble_step(self, stage: Stage) -> StepInfo:
+        """One babble: ``new_schema`` here means the map gained a field."""
+        info = StepInfo(self._stage_step)
+        info.new_schema = self.babbler.step(stage)
+        return info
+
+    def developed_body(self) -> dict[str, Any] | None:
+        """The body's learnt sensorimotor maps as JSON, to save with the memory: those learnt
+        in this run's babble stages, or those it was developed with; None if neither."""
+        if self._babbler is not None and self._babbler.stages:
+            return self._babbler.smc().to_json()  # type: ignore[no-any-return]
+        if self._developed_at_start:
+            smc = getattr(self.body, "smc", None)
+            return smc.to_json() if smc is not None else None
+        return None
+
+    def _babble_ended(self, stage: Stage) -> str:
+        end = stage.end
+        if end.all_actions_tried and self.babbler.vision_done(stage):
+            return "all_actions_tried"
+        growth = end.saturation.map_growth if end.saturation is not None else None
+        if growth is not None and len(self._map_growth) >= growth.window \
+                and sum(self._map_growth[-growth.window:]) < growth.fields_below:
+            return "saturation"
+        return ""
+
     def _observe(self, care: Caregiver) -> None:
         """§3.8: explain what the other agent did with one's own schemas; predict its goal."""
         while care.observed:
@@ -431,6 +469,9 @@ class Runner:
         goals = [list(g) for g in stage.goals]
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
+        self._map_growth: list[bool] = []
+        if mode == "babble" and self._developed_at_start:
+            return self._end_stage(index, stage, "developed")
         while self._stage_step < end.max_steps:
             if care.stop_stage():  # a person ended the stage ('next', docs/LIVE.md)
                 reason = "caregiver"
@@ -446,7 +487,9 @@ class Runner:
                     goal_run = GoalRun(self.agent, tuple(spec))
             st.step += 1
             self._stage_step += 1
-            if mode == "observe":
+            if mode == "babble":
+                info, created = self._babble_step(stage), False
+            elif mode == "observe":
                 info, created = self._observe_step(stage, words), False
             elif goal_run is not None:
                 info, created, finished = self._goal_step(stage, care, goal_run, words)
@@ -454,6 +497,8 @@ class Runner:
                     goal_run = None
             else:
                 info, created = self._play_step(stage, care, words)
+            if mode == "babble":
+                self._map_growth.append(info.new_schema)
             n_created = 0
             if created:
                 quiet_steps = 0
@@ -473,6 +518,12 @@ class Runner:
                 break
         else:
             reason = "max_steps"
+        if mode == "babble":
+            self.babbler.finish(stage)
+        return self._end_stage(index, stage, reason)
+
+    def _end_stage(self, index: int, stage: Stage, reason: str) -> ev.SummaryRow:
+        st = self.state
         if self.working_memory is not None:
             self.working_memory += self.cur.agent.working_memory_growth
         counts = self.memory.counts()
@@ -497,6 +548,8 @@ class Runner:
         end = stage.end
         if end.caregiver_exhausted and care.exhausted:
             return "caregiver_exhausted"
+        if mode == "babble":
+            return self._babble_ended(stage)
         if end.all_actions_tried:
             allowed = stage.constraints.actions
             tried = self.memory.tried_actions
