@@ -9,7 +9,7 @@ stricter check, ``/agent/excitation``) byte for byte.
     python bench/compare_decisions.py compare BEFORE_DIR AFTER_DIR
 
 ``record`` runs ``pschema run FILE --seed S --perception state`` for each ``curricula/*.yaml`` and
-``curricula/experiments/*.yaml`` of the current directory into ``OUT_DIR/<stem>/s<S>/``.
+``curricula/experiments/*.yaml`` of the current directory (of ``--pythonpath`` when given) into ``OUT_DIR/<stem>/s<S>/``.
 ``--pythonpath`` runs a frozen copy of the code (e.g. a ``git archive`` of the old commit) so the
 baseline does not change while the code is edited. ``compare`` exits 1 on any difference.
 """
@@ -53,7 +53,9 @@ def record(
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
     todo = [
-        (f, s) for f in curricula(Path.cwd()) if not any(fnmatch(f.stem, p) for p in skip)
+        # the curricula of the code being recorded (a frozen copy has its own)
+        (f, s) for f in curricula(Path(pythonpath) if pythonpath else Path.cwd())
+        if not any(fnmatch(f.stem, p) for p in skip)
         for s in seeds
         if not list((out / f.stem / f"s{s}").glob("*/*/log.mcap"))
     ]
