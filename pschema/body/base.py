@@ -38,7 +38,8 @@ class MujocoEmbodiment:
         for o in params["objects"]:
             if o not in BLOCK_COLOURS:
                 raise UnknownNameError("object colour", o, BLOCK_COLOURS)
-        path: Path = scene_path(self.name)
+        # a spec robot names its own scene.xml (a user's folder); a hook robot is found by name
+        path: Path = getattr(self, "scene_xml", None) or scene_path(self.name)
         spec = load_spec(path)
         keep_objects(spec, params["objects"])
         width, depth = params["table_size"]
@@ -230,13 +231,16 @@ class MujocoEmbodiment:
     def _relabel(self, loc: Location) -> Location:
         return loc
 
-    def _step_motion(self, qadr: np.ndarray, start: np.ndarray, target: np.ndarray, steps: int, during: Any, carry: Any = None) -> None:
-        """Move joints along a smooth path, calling ``during(0.5)`` mid-motion, then settle (§4.3)."""
+    def _step_motion(self, qadr: np.ndarray, start: np.ndarray, target: np.ndarray, steps: int, during: Any, carry: Any = None, vadr: np.ndarray | None = None) -> None:
+        """Move joints along a smooth path, calling ``during(0.5)`` mid-motion, then settle (§4.3).
+
+        ``vadr``: the joints' dof addresses when they differ from ``qadr`` (free joints first)."""
+        dof = qadr if vadr is None else vadr
         for k in range(1, steps + 1):
             s = k / steps
             s = s * s * (3 - 2 * s)
             self.data.qpos[qadr] = start + (target - start) * s
-            self.data.qvel[qadr] = 0.0  # arm joints precede the free joints: qpos adr == dof adr
+            self.data.qvel[dof] = 0.0
             if carry is not None:
                 carry()
             mujoco.mj_step(self.model, self.data)
@@ -246,7 +250,7 @@ class MujocoEmbodiment:
 
         def hold() -> None:
             self.data.qpos[qadr] = target
-            self.data.qvel[qadr] = 0.0
+            self.data.qvel[dof] = 0.0
             if carry is not None:
                 carry()
 

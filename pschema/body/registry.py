@@ -1,28 +1,64 @@
-"""The scene registry: ``make_embodiment("adept", params, "rendered", seed)`` (Gymnasium-style)."""
+"""The scene registry: ``make_embodiment("adept", params, "rendered", seed)`` (Gymnasium-style).
+
+A scene is a folder ``<name>/scene.xml`` + ``robot.yaml`` found by name under the scene
+directories (``$PSCHEMA_SCENES``, ``--scenes DIR``, then the shipped ``scenes/``) or given as a
+path in ``robot.scene``; no registry edit is needed to add one (docs/ROBOTS.md). The spec's
+``hook`` (``module:Class``) names a robot implemented in code; without one the robot is the
+generic :class:`pschema.body.generic.SpecEmbodiment` driven by its spec.
+"""
 
 from __future__ import annotations
 
 import importlib
+from collections.abc import Iterator, Mapping
 from typing import Any
 
-from pschema.body.params import ADEPT_DEFAULTS, ICUB_DEFAULTS, resolve
+from pschema import library
+from pschema.body.params import resolve
 from pschema.body.protocol import Embodiment
-from pschema.errors import RenderingUnavailableError, UnknownNameError
+from pschema.body.spec import RobotSpec, find_scene, spec_of
+from pschema.errors import PschemaError, RenderingUnavailableError, UnknownNameError
 
-#: scene id -> ("module:factory", default parameters). Modules import MuJoCo lazily.
-SCENES: dict[str, tuple[str, dict[str, Any]]] = {
-    "adept": ("pschema.body.adept:Adept", ADEPT_DEFAULTS),
-    "icub": ("pschema.body.icub:ICub", ICUB_DEFAULTS),
-}
+GENERIC = "pschema.body.generic:SpecEmbodiment"
+
+
+class _Scenes(Mapping[str, tuple[str, dict[str, Any]]]):
+    """scene name -> ("module:factory", default parameters), read from the scene folders."""
+
+    def __getitem__(self, scene: str) -> tuple[str, dict[str, Any]]:
+        try:
+            spec = spec_of(scene)
+        except UnknownNameError:
+            raise KeyError(scene) from None
+        return (spec.hook or GENERIC, spec.defaults())
+
+    def __contains__(self, scene: object) -> bool:
+        if not isinstance(scene, str):
+            return False
+        try:
+            find_scene(scene)
+        except PschemaError:
+            return False
+        return True
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(library.scenes())
+
+    def __len__(self) -> int:
+        return len(library.scenes())
+
+
+#: The scenes found now (a live view of the scene folders).
+SCENES: Mapping[str, tuple[str, dict[str, Any]]] = _Scenes()
 
 
 def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception: str = "rendered", seed: int = 0) -> Embodiment:
     """Build a scene's embodiment with validated parameters."""
     if scene not in SCENES:
-        raise UnknownNameError("scene", scene, SCENES)
-    entry, defaults = SCENES[scene]
-    resolved = resolve(scene, defaults, params)
-    module, factory = entry.split(":")
+        raise UnknownNameError("scene", scene, library.scenes())
+    spec: RobotSpec = spec_of(scene)
+    resolved = resolve(scene, spec.defaults(), params)
+    module, factory = (spec.hook or GENERIC).split(":")
     try:
         cls = getattr(importlib.import_module(module), factory)
     except RuntimeError as exc:  # mujoco refuses a bad MUJOCO_GL at import time
@@ -30,4 +66,6 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
             f"{exc}; set MUJOCO_GL=egl (Mesa EGL: apt-get install libegl1 libgl1-mesa-dri) or "
             "osmesa (libosmesa6), or use 'perception: state', which needs no GL"
         ) from None
+    if spec.hook is None:
+        return cls(spec, find_scene(scene), resolved, perception, seed)  # type: ignore[no-any-return]
     return cls(resolved, perception, seed)  # type: ignore[no-any-return]

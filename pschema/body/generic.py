@@ -1,0 +1,522 @@
+"""A robot from its spec alone (``scene.xml`` + ``robot.yaml``, docs/ROBOTS.md).
+
+The Adept's machinery (§4.1) generalised to any arm: a joint grid over named joints (plus named
+poses and an optional pointing plane), one camera whose image is covered lazily by visual fields
+(§4.1.2), the effector seen as a colour blob, touch sensing by distance, and, when the spec has
+a gripper, the iCub's press / virtual grasp / release with ``holding`` and ``stacked`` (§5.1.2,
+§5.13). Placement spots are surveyed from the repertoire (one reachable spot per field a grid
+configuration makes, §5.2; unreachable ones from the pointing plane or a table grid).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from pschema.agent.observation import Action, Observation, Ontology, WorldState
+from pschema.body.base import MujocoEmbodiment
+from pschema.body.camera import Camera, find_blobs
+from pschema.body.colours import COLOURS
+from pschema.body.fields import VisualFields
+from pschema.body.protocol import Location
+from pschema.body.scene import BLOCK_HALF
+from pschema.body.spec import RobotSpec, SceneDir, resolve_value
+from pschema.errors import EmbodimentError, UnknownNameError
+
+OTHER_COLOUR = "cyan"
+
+
+@dataclass(frozen=True)
+class Config:
+    """One configuration of the repertoire: its action and the driven joints' targets (rad)."""
+
+    action: Action
+    joints: tuple[float, ...]
+    pointing: bool = False
+    grid: bool = True  # a grid configuration (poses are not surveyed for placement spots)
+
+
+class SpecEmbodiment(MujocoEmbodiment):
+    """Any arm over a table, driven by its :class:`~pschema.body.spec.RobotSpec`."""
+
+    def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
+        assert spec.actions is not None and spec.perception is not None and spec.body is not None
+        self.spec, self.scene_dir = spec, scene
+        self.name = spec.name
+        self.scene_xml = scene.xml
+        params = dict(params)
+        params["table_size"] = [float(self._v(x, params)) for x in self._v(spec.table.size, params)]
+        super().__init__(params, perception, seed)
+        self.acts, self.perc, self.bodyspec = spec.actions, spec.perception, spec.body
+        eff = self.bodyspec.effector
+        self.effector_id, self.blob = eff.id, eff.blob
+        self.reported_colour = eff.colour or eff.blob
+        for c in (self.blob, OTHER_COLOUR):
+            if c not in COLOURS:
+                raise UnknownNameError("effector blob colour", c, COLOURS)
+        self.ontology = Ontology(self_ids=frozenset({("visual", "id", self.effector_id)}))
+        w, h = (int(self.v(x)) for x in self.v(self.perc.image_size))
+        self.image_size = (w, h)
+        self.camera = self._named(Camera, self.perc.camera, "camera", w, h)
+        self.effector_geom = self._id(mujoco.mjtObj.mjOBJ_GEOM, eff.geom, "geom")
+        self._id(mujoco.mjtObj.mjOBJ_BODY, self.bodyspec.base, "body")
+        self.within = float(self.v(self.bodyspec.touch.within))
+        self.joint_names = self._driven()
+        self.qadr = np.array([self.model.joint(j).qposadr[0] for j in self.joint_names])
+        self.vadr = np.array([self.model.joint(j).dofadr[0] for j in self.joint_names])
+        mujoco.mj_kinematics(self.model, self.data)
+        self.base = self.data.xpos[self.model.body(self.bodyspec.base).id].copy()
+        self.configs = self._repertoire()
+        self._by_action = {c.action: c for c in self.configs}
+        if len(self._by_action) != len(self.configs):
+            raise EmbodimentError(f"{self.name}: two configurations round to the same action (2 dp radians)")
+        self._extra = self._gripper_actions()
+        self._actions = [c.action for c in self.configs] + self._extra
+        self.rest = Config(Action.of("rest"), self._pose(self.bodyspec.rest_deg), False, False)
+        self.problems: list[str] = []
+        self.reach = self._reach()
+        self._locs = self._survey()
+        self.reset(seed)
+
+    # -- spec values -------------------------------------------------------------------------
+    def v(self, value: Any) -> Any:
+        return resolve_value(value, self.params)
+
+    @staticmethod
+    def _v(value: Any, params: dict[str, Any]) -> Any:
+        return resolve_value(value, params)
+
+    def _id(self, kind: Any, name: str, what: str) -> int:
+        i = mujoco.mj_name2id(self.model, kind, name)
+        if i < 0:
+            names = [mujoco.mj_id2name(self.model, kind, k) for k in range(_count(self.model, kind))]
+            raise UnknownNameError(f"{what} in {self.scene_dir.xml.name}", name, [n for n in names if n])
+        return int(i)
+
+    def _named(self, cls: Any, name: str, what: str, *args: Any) -> Any:
+        self._id(mujoco.mjtObj.mjOBJ_CAMERA, name, what)
+        return cls(self.model, name, *args)
+
+    def _driven(self) -> list[str]:
+        a = self.acts
+        names = [j.joint for j in a.grid.joints] + list(a.grid.hold_deg)
+        for pose in a.poses.values():
+            names += list(pose)
+        names += list(self.bodyspec.rest_deg)
+        if a.pointing is not None:
+            names.append(a.pointing.joint)
+        out = list(dict.fromkeys(names))
+        for n in out:
+            self._id(mujoco.mjtObj.mjOBJ_JOINT, n, "joint")
+        return out
+
+    # -- the repertoire (§5.1.1) ---------------------------------------------------------------
+    def _pose(self, degs: dict[str, Any], base: dict[str, float] | None = None) -> tuple[float, ...]:
+        """Joint targets (rad) of the driven joints: ``degs`` over ``base`` over the hold values."""
+        q = {n: math.radians(float(self.v(d))) for n, d in self.acts.grid.hold_deg.items()}
+        q.update(base or {})
+        q.update({n: math.radians(float(self.v(d))) for n, d in degs.items()})
+        return tuple(q.get(n, 0.0) for n in self.joint_names)
+
+    def _values(self, j: Any) -> np.ndarray:
+        lo, hi = (float(self.v(x)) for x in self.v(j.limits_deg))
+        step = float(self.v(j.step_deg))
+        if step <= 0:
+            raise EmbodimentError(f"{self.name}: grid joint {j.joint}: step_deg must be > 0")
+        return np.arange(lo, hi + 1e-9, step)
+
+    def _repertoire(self) -> list[Config]:
+        g = self.acts.grid
+        params = [j.param or j.joint for j in g.joints]
+        grids = [self._values(j) for j in g.joints]
+        near: list[Config] = []
+        for combo in itertools.product(*grids):
+            degs = {j.joint: float(d) for j, d in zip(g.joints, combo, strict=True)}
+            act = Action.of(g.action, **{p: round(math.radians(d), 2) for p, d in zip(params, combo, strict=True)})
+            c = Config(act, self._pose(degs))
+            if self._valid(c):
+                near.append(c)
+        far: list[Config] = []
+        pt = self.acts.pointing
+        if pt is not None:
+            at = next((j for j in g.joints if j.joint == pt.at), None)
+            if at is None:
+                raise UnknownNameError("pointing.at grid joint", pt.at, [j.joint for j in g.joints])
+            lo = float(self.v(self.v(at.limits_deg)[0]))
+            step = float(self.v(at.step_deg))
+            others = [(j, gr) for j, gr in zip(g.joints, grids, strict=True) if j.joint != pt.at]
+            for combo in itertools.product(*(gr for _, gr in others)):
+                for k, level in enumerate(pt.levels_deg, start=1):
+                    degs = {j.joint: float(d) for (j, _), d in zip(others, combo, strict=True)}
+                    degs[pt.at] = float(self.v(pt.at_deg))
+                    degs[pt.joint] = float(self.v(level))
+                    vals = {(j.param or j.joint): round(math.radians(d), 2) for (j, _), d in zip(others, combo, strict=True)}
+                    vals[at.param or at.joint] = round(math.radians(lo - k * step), 2)
+                    act = Action.of(g.action, **{p: vals[p] for p in params})
+                    c = Config(act, self._pose(degs), pointing=True)
+                    if self._valid(c):
+                        far.append(c)
+        poses = [Config(Action.of(n), self._pose(p), False, False) for n, p in self.acts.poses.items()]
+        return near + far + poses
+
+    def _effector_at(self, joints: tuple[float, ...]) -> np.ndarray:
+        self.data.qpos[self.qadr] = joints
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_camlight(self.model, self.data)
+        return self.data.geom_xpos[self.effector_geom].copy()
+
+    def _valid(self, c: Config) -> bool:
+        p = self._effector_at(c.joints)
+        ws = self.acts.workspace
+        for bound, i, sign in ((ws.min_y, 1, 1), (ws.max_y, 1, -1), (ws.min_z, 2, 1)):
+            if bound is not None and sign * (p[i] - float(self.v(bound))) < 0:
+                return False
+        return True
+
+    def _gripper_actions(self) -> list[Action]:
+        gr = self.acts.gripper
+        if gr is None:
+            return []
+        out = []
+        if gr.press:
+            out.append(Action.of("press"))
+        if gr.grasp is not None:
+            out.append(Action.of("grasp"))
+        if gr.release:
+            out.append(Action.of("release"))
+        return out
+
+    def actions(self) -> list[Action]:
+        return list(self._actions)
+
+    # -- survey (§5.2) -------------------------------------------------------------------------
+    def _reach(self) -> float:
+        """How far (xy) from the base the effector gets over the table configurations."""
+        d = [float(np.hypot(*(self._effector_at(c.joints) - self.base)[:2])) for c in self.configs if not c.pointing]
+        return max(d) if d else 0.0
+
+    def _survey(self) -> dict[str, list[Location]]:
+        """One reachable spot per field made by a grid configuration, in repertoire order;
+        unreachable spots from the pointing plane (where the camera ray through the raised
+        effector meets the table) or, without one, from a table grid beyond reach."""
+        mujoco.mj_resetData(self.model, self.data)
+        fields = self._fields()
+        made: list[tuple[Config, int, np.ndarray]] = []
+        self.effector_uv: dict[Action, tuple[float, float]] = {}
+        for c in self.configs:
+            pos = self._effector_at(c.joints)
+            uv = self.camera.project(self.data, pos)[0]
+            if not self.camera.in_view(uv):
+                self.problems.append(f"configuration {c.action} puts the effector outside the {self.camera.name} image")
+                continue
+            self.effector_uv[c.action] = (float(uv[0]), float(uv[1]))
+            n = len(fields.ids)
+            f = fields.finger((float(uv[0]), float(uv[1])))
+            if len(fields.ids) > n and c.grid:
+                made.append((c, f, pos))
+        near: list[Location] = []
+        far: list[Location] = []
+        for c, f, pos in made:
+            if c.pointing:
+                o, d = self.camera.ray(self.data, np.asarray(self.effector_uv[c.action]))
+                if d[2] >= 0:
+                    continue
+                xyz = o + (BLOCK_HALF - o[2]) / d[2] * d
+                loc = Location(f"far-{len(far) + 1}", _r3(xyz), f, False)
+                if self._spot_problem(loc.xyz) is None:
+                    far.append(loc)
+                else:
+                    self.problems.append(f"the pointing configuration {c.action} points off the table")
+            else:
+                spot = self._touch_spot(c, f, pos, fields)
+                if spot is None:
+                    self.problems.append(f"configuration {c.action} made field {f} but cannot touch a block seen there")
+                else:
+                    near.append(Location(f"near-{len(near) + 1}", spot, f, True))
+        if self.acts.pointing is None:
+            far = self._far_grid(fields)
+        self.physics.reset()
+        self.survey_fields = fields
+        return {"reachable": near, "unreachable": far}
+
+    def _fields(self) -> VisualFields:
+        f = self.perc.fields
+        return VisualFields(float(self.v(f.radius_px)), self.seed, int(self.v(f.id_max)))
+
+    def _spot_problem(self, xyz: tuple[float, float, float]) -> str | None:
+        x0, x1, y0, y1 = self.table
+        x, y = xyz[0], xyz[1]
+        if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
+            return "off the table"
+        if y < float(self.v(self.bodyspec.min_y)):
+            return "inside the robot"
+        for k in self.bodyspec.keep_out:
+            if math.hypot(x - float(self.v(k.x)), y - float(self.v(k.y))) < float(self.v(k.r)):
+                return "inside the robot"
+        return None
+
+    def _touch_spot(self, c: Config, field: int, pos: np.ndarray, fields: VisualFields) -> tuple[float, float, float] | None:
+        """The spot nearest the effector where ``c`` touches a block seen in ``field``."""
+        probe = self.physics.objects[0]
+        self._effector_at(c.joints)
+        sv = self.spec.table.survey
+        step, k = float(self.v(sv.nudge_mm)) / 1000.0, int(self.v(sv.nudge_steps))
+        offsets = sorted(((i * step, j * step) for i in range(-k, k + 1) for j in range(-k, k + 1)),
+                         key=lambda o: (o[0] ** 2 + o[1] ** 2, o))
+        for dx, dy in offsets:
+            xyz = _r3((pos[0] + dx, pos[1] + dy, BLOCK_HALF))
+            if self._spot_problem(xyz) is not None:
+                continue
+            self.physics.set_object(probe, xyz)
+            mujoco.mj_kinematics(self.model, self.data)
+            uv = self.camera.project(self.data, np.asarray(xyz))[0]
+            if fields.lookup((float(uv[0]), float(uv[1]))) != field:
+                continue
+            if self.physics.touching(self.effector_geom, [probe], self.within):
+                return xyz
+        return None
+
+    def _far_grid(self, fields: VisualFields) -> list[Location]:
+        """Beyond reach: per field, the table-grid point seen nearest its centre (if any)."""
+        step = float(self.v(self.spec.table.survey.far_grid_mm)) / 1000.0
+        x0, x1, y0, y1 = self.table
+        best: dict[int, tuple[float, tuple[float, float, float]]] = {}
+        for x in np.arange(x0 + BLOCK_HALF, x1 - BLOCK_HALF + 1e-9, step):
+            for y in np.arange(y0 + BLOCK_HALF, y1 - BLOCK_HALF + 1e-9, step):
+                xyz = _r3((x, y, BLOCK_HALF))
+                if self._reachable(xyz) or self._spot_problem(xyz) is not None:
+                    continue
+                uv = self.camera.project(self.data, np.asarray(xyz))[0]
+                if not self.camera.in_view(uv):
+                    continue
+                f = fields.lookup((float(uv[0]), float(uv[1])))
+                if f is None:
+                    continue
+                d = float(np.hypot(*(np.asarray(fields.centre(f)) - uv)))
+                if f not in best or d < best[f][0]:
+                    best[f] = (d, xyz)
+        order = sorted(best, key=lambda f: fields.ids.index(f))
+        return [Location(f"far-{i + 1}", best[f][1], f, False) for i, f in enumerate(order)]
+
+    # -- acting --------------------------------------------------------------------------------
+    def reset(self, seed: int) -> None:
+        self.seed = seed
+        for n in self.physics.objects:
+            self._collide(n, True)
+        self.fields = self._fields()
+        self._reset_world()
+        self.config = self.rest
+        self._held: str | None = None
+        self._offset = np.zeros(3)
+        self._grasp_empty = False
+        self.data.qpos[self.qadr] = self.rest.joints
+        self._gripper(False)
+        mujoco.mj_forward(self.model, self.data)
+
+    def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
+        if action not in self._by_action and action not in self._extra:
+            raise self._unknown_action(action)
+        self._clear_other()
+        self._grasp_empty = False
+        steps = int(self.params["motion_steps"])
+        start = self.data.qpos[self.qadr].copy()
+        c = self._by_action.get(action)
+        if c is not None:
+            self._step_motion(self.qadr, start, np.array(c.joints), steps, during, self._carry, self.vadr)
+            self.config = c
+        elif action.name == "grasp":
+            hits = self.physics.touching(self.effector_geom, self.present_objects(), self.within)
+            if self._held is None and hits:
+                self._held = hits[0]
+                self._offset = self.physics.object_pos(hits[0]) - self.end_effector()
+                self._offset[2] = max(self._offset[2], 0.0) + 2 * BLOCK_HALF + 0.003  # lift clear
+                self._collide(hits[0], False)
+            elif self._held is None:
+                self._grasp_empty = True  # the gripper closes on itself (§5.1.2)
+            self._gripper(True)
+            self._step_motion(self.qadr, start, start, steps, during, self._carry, self.vadr)
+        elif action.name == "release":
+            held, self._held = self._held, None
+            if held is not None:
+                self._collide(held, True)
+                self._where.pop(held, None)
+            self._gripper(False)
+            self._step_motion(self.qadr, start, start, steps, during, vadr=self.vadr)
+        else:  # press: no effect (§5.1.2)
+            self._step_motion(self.qadr, start, start, steps, during, self._carry, self.vadr)
+
+    def _gripper(self, closed: bool) -> None:
+        gr = self.acts.gripper
+        if gr is None or gr.actuator is None:
+            return
+        a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator")
+        self.data.ctrl[a] = float(self.v(gr.closed if closed else gr.open))
+
+    def _carry(self) -> None:
+        if self._held is not None:
+            mujoco.mj_kinematics(self.model, self.data)
+            self.physics.set_object(self._held, self.end_effector() + self._offset)
+
+    def _collide(self, name: str, on: bool) -> None:
+        g = self.physics.geom[name]
+        self.model.geom_contype[g] = 1 if on else 0
+        self.model.geom_conaffinity[g] = 3 if on else 0
+
+    # -- world API -----------------------------------------------------------------------------
+    def place_problem(self, name: str, location: Location) -> str | None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        where = self._spot_problem(xyz)
+        if where == "inside the robot":
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its base)"
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            return problem
+        f = self.end_effector()
+        if abs(f[0] - x) < BLOCK_HALF + 0.01 and abs(f[1] - y) < BLOCK_HALF + 0.01 and f[2] < xyz[2] + BLOCK_HALF + 0.012:
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its effector is there)"
+        return None
+
+    def _do_place(self, name: str, location: Location) -> None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        if self._held == name:
+            self._held = None
+            self._collide(name, True)
+        self._put(name, Location(location.name, xyz, location.label, self._reachable(xyz)))
+        self.physics.settle()
+
+    def remove(self, name: str) -> None:
+        if getattr(self, "_held", None) == name:
+            self._held = None
+            self._collide(name, True)
+        super().remove(name)
+
+    def _reachable(self, xyz: tuple[float, float, float]) -> bool:
+        return math.hypot(xyz[0] - self.base[0], xyz[1] - self.base[1]) <= self.reach + BLOCK_HALF
+
+    def _relabel(self, loc: Location) -> Location:
+        return Location(loc.name, loc.xyz, loc.label, self._reachable(loc.xyz))
+
+    def held(self) -> str | None:
+        return self._held
+
+    def cameras(self) -> list[Any]:
+        return [self.camera]
+
+    def end_effector(self) -> np.ndarray:
+        return np.asarray(self.data.geom_xpos[self.effector_geom]).copy()
+
+    def touching(self) -> str | None:
+        hits = [n for n in self.physics.touching(self.effector_geom, self.present_objects(), self.within)
+                if n != self._held]
+        return hits[0] if hits else None
+
+    def pointed_at(self) -> str | None:
+        if not self.config.pointing or self.touching() is not None:
+            return None
+        fuv = self.camera.project(self.data, self.end_effector())[0]
+        ff = self.fields.lookup((float(fuv[0]), float(fuv[1])))
+        for n in self.present_objects():
+            p = self.physics.object_pos(n)
+            if self._reachable(tuple(p)):
+                continue
+            uv = self.camera.project(self.data, p)[0]
+            if ff is not None and self.fields.lookup((float(uv[0]), float(uv[1]))) == ff:
+                return n
+        return None
+
+    # -- perceiving (§4.1.2) -------------------------------------------------------------------
+    def _pixels(self) -> dict[str, tuple[float, float]]:
+        names = self.present_objects()
+        eff = self.effector_id
+        if self.perception == "rendered":
+            img = self.renderer(*self.image_size).render(self.data, self.camera.id)
+            blobs = find_blobs(img, [*names, self.blob, OTHER_COLOUR])
+            out = {n: blobs[n] for n in names if n in blobs}
+            if self.blob in blobs:
+                out[eff] = blobs[self.blob]
+            if OTHER_COLOUR in blobs:
+                out["other_hand"] = blobs[OTHER_COLOUR]
+            return out
+        pts = {n: self.physics.object_pos(n) for n in names}
+        pts[eff] = self.end_effector()
+        if self._other is not None:
+            pts["other_hand"] = self.data.mocap_pos[self.other_mocap].copy()
+        out = {}
+        for n, p in pts.items():
+            uv = self.camera.project(self.data, p)[0]
+            if self.camera.in_view(uv):
+                out[n] = (float(uv[0]), float(uv[1]))
+        return out
+
+    def perceive(self) -> WorldState:
+        px = self._pixels()
+        eff = self.effector_id
+        obs: list[Observation] = []
+        if eff in px:
+            obs.append(Observation("visual", id=eff, colour=self.reported_colour, field=self.fields.finger(px[eff])))
+        object_fields = bool(self.v(self.perc.fields.object_fields))
+        for n in self.present_objects():
+            if n in px:
+                f = self.fields.lookup(px[n])
+                if f is None and object_fields:
+                    f = self.fields.finger(px[n])
+                if f is not None:
+                    obs.append(Observation("visual", id=self.ids[n], colour=n, field=f))
+        by_object = self.bodyspec.touch.report == "object"
+        for n in self.physics.touching(self.effector_geom, self.present_objects(), self.within):
+            if n == self._held:
+                continue
+            obs.append(Observation("touch", id=self.ids[n]) if by_object else Observation("touch"))
+            if not by_object:
+                break
+        if self._held is not None:
+            obs.append(Observation("holding", id=self.ids[self._held]))
+        if self._grasp_empty:
+            obs.append(Observation("touch", id=eff))  # felt once as the empty grasp closes
+            self._grasp_empty = False
+        obs.extend(self._stacks())
+        other = self._other_touching()
+        if other is not None and "other_hand" in px:
+            f = self.fields.lookup(px["other_hand"])
+            if f is not None:
+                obs.append(Observation("visual", id="other_hand", field=f))
+            obs.append(Observation("touch", id=self.ids[other], by="other"))
+        return WorldState(obs)
+
+    def _stacks(self) -> list[Observation]:
+        """``stacked`` from resting contact between two blocks (§5.13)."""
+        if self.acts.gripper is None:
+            return []
+        geoms = {self.physics.geom[n]: n for n in self.present_objects() if n != self._held}
+        pairs = set()
+        for c in self.data.contact[: self.data.ncon]:
+            a, b = geoms.get(int(c.geom1)), geoms.get(int(c.geom2))
+            if a and b and a != b:
+                pairs.add(tuple(sorted((a, b))))
+        out = []
+        for a, b in sorted(pairs):
+            pa, pb = self.physics.object_pos(a), self.physics.object_pos(b)
+            top, bottom = (a, b) if pa[2] > pb[2] else (b, a)
+            if abs(pa[2] - pb[2]) > BLOCK_HALF:
+                out.append(Observation("stacked", top=self.ids[top], bottom=self.ids[bottom]))
+        return out
+
+
+def _count(model: mujoco.MjModel, kind: Any) -> int:
+    return {
+        mujoco.mjtObj.mjOBJ_GEOM: model.ngeom, mujoco.mjtObj.mjOBJ_BODY: model.nbody,
+        mujoco.mjtObj.mjOBJ_JOINT: model.njnt, mujoco.mjtObj.mjOBJ_CAMERA: model.ncam,
+        mujoco.mjtObj.mjOBJ_ACTUATOR: model.nu,
+    }.get(kind, 0)
+
+
+def _r3(v: Any) -> tuple[float, float, float]:
+    return (round(float(v[0]), 4), round(float(v[1]), 4), round(float(v[2]), 4))

@@ -1,0 +1,356 @@
+"""The robot spec: ``scenes/<name>/robot.yaml`` beside ``scene.xml`` (docs/ROBOTS.md).
+
+A robot is data: the MJCF says what the robot *is* (links, joints, cameras, geoms), the spec
+says how pschema *uses* it — the action repertoire (a grid over named joints, named poses,
+gripper actions, an optional pointing plane), perception (a camera, Adept-style visual fields
+of §4.1.2, colour blobs), the body (the effector geom, its blob colour, touch sensing, the rest
+pose, keep-out regions), the table and its placement survey, and the parameters a curriculum
+may override in ``robot.params`` (each with a documented default).
+
+The spec is read with the curriculum loader's YAML-with-positions reader and validated with
+pydantic the same way, so an error is one line, ``file:line:col: dotted.path: message``, with
+the closest allowed key suggested (exit 2).
+
+A value that a curriculum may change is written ``$name`` and declared under ``params``; e.g.
+``radius_px: $field_radius_px`` with ``params: {field_radius_px: {default: 10, doc: ...}}``.
+
+A robot whose behaviour needs code (the iCub's sensorimotor gaze learner, the Adept's
+historical encoding of its pointing plane) names a ``hook`` (``module:Class``) and uses the
+spec only for its parameters; everything else is :class:`pschema.body.generic.SpecEmbodiment`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, ValidationError
+
+from pschema import library
+from pschema.curriculum.models import Name, StrictModel
+from pschema.curriculum.source import Node, display_path, fail, locate, read_yaml, to_plain
+from pschema.errors import CurriculumError, UnknownNameError
+
+SPEC_FILE = "robot.yaml"
+SCENE_FILE = "scene.xml"
+
+#: A number, or ``$param`` naming a declared parameter (overridable from ``robot.params``).
+Num = float | str
+#: a pair of numbers, or ``$param`` naming a two-element parameter
+Pair = tuple[Num, Num] | str
+
+#: Parameters every spec robot has (the caregiver's world and the motion), with defaults; a
+#: spec may change a default by declaring the same name under ``params``.
+COMMON_PARAMS: dict[str, tuple[Any, str]] = {
+    "objects": (["blue", "red", "green"], "blocks in the scene (of blue, red, green, orange, purple)"),
+    "start_poses": ({}, "object -> [x, y] on the table at reset; others start off the table"),
+    "motion_steps": (10, "physics steps per motion (one action, §4.3)"),
+}
+
+
+class Param(StrictModel):
+    """A parameter: its default and what it means (shown by ``pschema scene check``)."""
+
+    default: Any
+    doc: Annotated[str, Field(min_length=1)]
+
+
+class GridJoint(StrictModel):
+    """One joint of the action grid: its values run from ``limits_deg[0]`` to ``[1]`` by ``step_deg``."""
+
+    joint: Name  # the MJCF joint
+    param: Name | None = None  # the action's parameter name (default: the joint's name)
+    limits_deg: Pair
+    step_deg: Num
+
+
+class Pointing(StrictModel):
+    """A pointing plane (§4.1, Fig. 4.4b): ``joint`` raised to each of ``levels_deg`` while the
+    ``at`` joint is held at its value; its action parameter is then written below its grid range
+    (one grid step per level), as the Adept's thesis encoding does."""
+
+    joint: Name
+    levels_deg: list[Num] = Field(min_length=1)
+    at: Name  # a grid joint held at ``at_deg`` while pointing
+    at_deg: Num
+
+
+class Grid(StrictModel):
+    """Primitive movements: every combination of the joints' grid values (first joint outer)."""
+
+    action: Name = "move"
+    joints: list[GridJoint] = Field(min_length=1)
+    hold_deg: dict[Name, Num] = Field(default_factory=dict)  # other joints, fixed during moves
+
+
+class Workspace(StrictModel):
+    """Which configurations are in the repertoire: the effector must lie inside these bounds."""
+
+    min_y: Num | None = None
+    max_y: Num | None = None
+    min_z: Num | None = None
+
+
+class Gripper(StrictModel):
+    """Gripper actions (§5.1.2): ``press`` (no effect), ``grasp`` (virtual: a touched block is
+    carried with collisions off, as in the iCub simulator, §4.2.1) and ``release``."""
+
+    press: bool = False
+    grasp: Literal["virtual"] | None = None
+    release: bool = False
+    #: an MJCF actuator closed on grasp / opened on release (cosmetic: the grasp is virtual)
+    actuator: Name | None = None
+    closed: Num = 0.0
+    open: Num = 0.0
+
+
+class Actions(StrictModel):
+    grid: Grid
+    poses: dict[Name, dict[Name, Num]] = Field(default_factory=dict)  # name -> joint -> deg
+    pointing: Pointing | None = None
+    workspace: Workspace = Field(default_factory=Workspace)
+    gripper: Gripper | None = None
+
+
+class Fields(StrictModel):
+    """Adept-style visual fields (§4.1.2): circles created lazily where the effector is seen
+    outside every field, with seeded random ids drawn from 1..id_max (§5.3.1)."""
+
+    radius_px: Num = 10.0
+    id_max: Num = 999
+    object_fields: bool | str = False  # also make a field where a block is seen outside all
+
+
+class Perception(StrictModel):
+    camera: Name  # an MJCF camera
+    image_size: Pair = (320.0, 240.0)
+    fields: Fields = Field(default_factory=Fields)
+
+
+class Effector(StrictModel):
+    """The robot's own perceived part: a geom, the id and colour perception reports for it."""
+
+    geom: Name
+    id: Name = "hand"
+    blob: Name  # the colour of its rendered marker (pschema/body/colours.py)
+    colour: Name | None = None  # the colour reported (default: the blob colour)
+
+
+class Touch(StrictModel):
+    """Touch sensing: a block within ``within`` m of the effector geom is felt (no force)."""
+
+    within: Num = 0.006
+    #: what is felt: ``touch`` (plain, as the Adept) or ``touch(id=<object>)`` (as the iCub)
+    report: Literal["plain", "object"] = "plain"
+
+
+class KeepOut(StrictModel):
+    """A disc of the table (x, y, radius in m) that is inside the robot: nothing is placed there."""
+
+    x: Num
+    y: Num
+    r: Num
+
+
+class Body(StrictModel):
+    effector: Effector
+    touch: Touch = Field(default_factory=Touch)
+    base: Name  # the MJCF body whose position is the centre of reach
+    rest_deg: dict[Name, Num] = Field(default_factory=dict)  # start pose, out of view (§4.1.2)
+    keep_out: list[KeepOut] = Field(default_factory=list)
+    min_y: Num = 0.0  # the robot's side of the table: nothing is placed at y below this
+
+
+class Survey(StrictModel):
+    """How placement spots are found: one reachable spot per visual field made by a grid
+    configuration (the block under the effector, nudged on a ``nudge_mm`` grid until it is
+    touched and seen in that field, §5.2); unreachable spots from the pointing plane, or from a
+    ``far_grid_mm`` grid of the table beyond reach whose blocks are seen in a field."""
+
+    nudge_mm: Num = 2.0
+    nudge_steps: Num = 8
+    far_grid_mm: Num = 50.0
+
+
+class Table(StrictModel):
+    size: Pair = "$table_size"  # width (x, centred) and depth (y from 0), m
+    survey: Survey = Field(default_factory=Survey)
+
+
+class RobotSpec(StrictModel):
+    """``robot.yaml``: how pschema uses the robot of ``scene.xml``."""
+
+    name: Name
+    description: str = ""
+    thesis: str = ""  # the thesis section it follows, if any
+    scene: Name = SCENE_FILE
+    hook: str | None = None  # "module:Class": a robot implemented in code (uses only params)
+    params: dict[Name, Param] = Field(default_factory=dict)
+    actions: Actions | None = None
+    perception: Perception | None = None
+    body: Body | None = None
+    table: Table = Field(default_factory=Table)
+
+    def defaults(self) -> dict[str, Any]:
+        """Every parameter's default (the common ones first, then the spec's)."""
+        out: dict[str, Any] = {}
+        if self.hook is None:
+            out = {k: v for k, (v, _) in COMMON_PARAMS.items()}
+        out.update({k: p.default for k, p in self.params.items()})
+        return out
+
+    def docs(self) -> dict[str, str]:
+        out = {k: d for k, (_, d) in COMMON_PARAMS.items()} if self.hook is None else {}
+        out.update({k: p.doc for k, p in self.params.items()})
+        return out
+
+
+# --------------------------------------------------------------------------- finding scenes
+
+
+@dataclass(frozen=True)
+class SceneDir:
+    """A scene folder: ``scene.xml`` and (optionally) ``robot.yaml``."""
+
+    name: str
+    folder: Path
+
+    @property
+    def xml(self) -> Path:
+        return self.folder / SCENE_FILE
+
+    @property
+    def spec_file(self) -> Path:
+        return self.folder / SPEC_FILE
+
+    def digest(self) -> str:
+        """sha256 of ``scene.xml``, the files it includes and ``robot.yaml`` (the config hash
+        covers the robot, not only its name)."""
+        h = hashlib.sha256()
+        for p in [self.xml, *_includes(self.xml), self.spec_file]:
+            if p.is_file():
+                h.update(p.name.encode())
+                h.update(p.read_bytes())
+        return h.hexdigest()
+
+
+def _includes(xml: Path, seen: tuple[Path, ...] = ()) -> list[Path]:
+    import re
+
+    out: list[Path] = []
+    try:
+        text = xml.read_text(encoding="utf-8")
+    except OSError:
+        return out
+    for m in re.finditer(r"<include\s+file=\"([^\"]+)\"", text):
+        p = (xml.parent / m.group(1)).resolve()
+        if p in seen or not p.is_file():
+            continue
+        out.append(p)
+        out += _includes(p, (*seen, p))
+    return out
+
+
+def is_scene_path(scene: str) -> bool:
+    """Whether ``robot.scene`` names a folder (``./my_arm``, ``/x/y``) rather than a scene name."""
+    return "/" in scene or os.sep in scene or scene.startswith(".")
+
+
+def find_scene(scene: str) -> SceneDir:
+    """The scene folder of ``scene``: a path to a folder holding ``scene.xml`` (or to the
+    ``scene.xml`` itself), else a name looked up in ``$PSCHEMA_SCENES`` then the shipped scenes.
+
+    Raises:
+        UnknownNameError: no such scene (the known names are suggested).
+    """
+    if is_scene_path(scene):
+        p = Path(scene).expanduser()
+        if p.is_file() and p.name in (SCENE_FILE, SPEC_FILE):
+            p = p.parent
+        if (p / SCENE_FILE).is_file():
+            return SceneDir(p.resolve().name, p.resolve())
+        raise UnknownNameError("scene folder (with a scene.xml)", scene, library.scenes())
+    xml = library.scene_file(scene)
+    return SceneDir(scene, xml.parent)
+
+
+# --------------------------------------------------------------------------- loading
+
+
+def load_robot_spec(path: Path) -> RobotSpec:
+    """Read and validate a ``robot.yaml``.
+
+    Raises:
+        CurriculumError: ``file:line:col: dotted.path: message`` (exit 2).
+    """
+    return _load(path.resolve(), path.stat().st_mtime_ns if path.exists() else 0)
+
+
+@lru_cache(maxsize=32)
+def _load(path: Path, _mtime: int) -> RobotSpec:
+    from pschema.curriculum.loader import _translate
+
+    root = read_yaml(path)
+    try:
+        spec = RobotSpec.model_validate(to_plain(root))
+    except ValidationError as exc:
+        raise _translate(exc, root) from None
+    _check_refs(spec, root)
+    return spec
+
+
+def spec_of(scene: str) -> RobotSpec:
+    """The spec of a scene; a scene folder without ``robot.yaml`` is an error naming the file."""
+    d = find_scene(scene)
+    if not d.spec_file.is_file():
+        raise CurriculumError(
+            f"{display_path(d.spec_file)}: cannot read: no robot spec beside {SCENE_FILE} "
+            "(see docs/ROBOTS.md)")
+    return load_robot_spec(d.spec_file)
+
+
+def _check_refs(spec: RobotSpec, root: Node) -> None:
+    """Every ``$param`` names a declared parameter; a robot without a hook has its sections."""
+    declared = set(spec.defaults())
+
+    def walk(node: Node, path: tuple[Any, ...]) -> None:
+        if node.is_map:
+            for k, v in node.value.items():
+                if path == () and k == "params":
+                    continue
+                walk(v, (*path, k))
+        elif node.is_list:
+            for i, v in enumerate(node.value):
+                walk(v, (*path, i))
+        elif isinstance(node.value, str) and node.value.startswith("$"):
+            name = node.value[1:]
+            if name not in declared:
+                from pschema.errors import suggest
+
+                raise fail(node.src, path, f"unknown parameter {node.value!r}{suggest(name, sorted(declared))}"
+                           " (declare it under params: with a default and a doc)")
+
+    walk(root, ())
+    if spec.hook is None:
+        for section in ("actions", "perception", "body"):
+            if getattr(spec, section) is None:
+                _, src, path = locate(root, (section,), missing=True)
+                raise fail(src, path, f"missing required key {section!r} (a robot without a "
+                           "hook declares its actions, perception and body)")
+        table_size = spec.table.size
+        if isinstance(table_size, str) and table_size[1:] not in declared:
+            raise fail(root.src, ("table", "size"), f"unknown parameter {table_size!r}; "
+                       "declare table_size under params")
+
+
+def resolve_value(value: Any, params: dict[str, Any]) -> Any:
+    """``$name`` -> ``params[name]`` (recursively through lists and tuples)."""
+    if isinstance(value, str) and value.startswith("$"):
+        return params[value[1:]]
+    if isinstance(value, (list, tuple)):
+        return type(value)(resolve_value(v, params) for v in value)
+    return value
