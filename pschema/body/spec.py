@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Collection, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -33,7 +34,7 @@ from pydantic import Field, ValidationError
 from pschema import library
 from pschema.curriculum.models import Name, StrictModel
 from pschema.curriculum.source import Node, display_path, fail, locate, read_yaml, to_plain
-from pschema.errors import CurriculumError, UnknownNameError
+from pschema.errors import CurriculumError, PschemaError, UnknownNameError
 
 SPEC_FILE = "robot.yaml"
 SCENE_FILE = "scene.xml"
@@ -253,6 +254,45 @@ def _includes(xml: Path, seen: tuple[Path, ...] = ()) -> list[Path]:
         out.append(p)
         out += _includes(p, (*seen, p))
     return out
+
+
+def use_scene_dirs(dirs: list[Path] | None) -> None:
+    """``--scenes DIR`` (repeatable): search these folders first, before ``$PSCHEMA_SCENES``
+    and the shipped scenes (for this process and the runs it starts)."""
+    if not dirs:
+        return
+    for d in dirs:
+        if not Path(d).is_dir():
+            raise CurriculumError(f"--scenes {d}: no such folder")
+    old = [p for p in os.environ.get(library.SCENES_ENV, "").split(os.pathsep) if p]
+    os.environ[library.SCENES_ENV] = os.pathsep.join([*(str(Path(d).resolve()) for d in dirs), *old])
+
+
+def scene_digest(scene: str) -> str:
+    """:meth:`SceneDir.digest` of ``scene``, or ``""`` when it cannot be found."""
+    try:
+        return find_scene(scene).digest()
+    except PschemaError:
+        return ""
+
+
+class KnownScenes(Collection[str]):
+    """The scene names found now, and any existing scene folder given as a path."""
+
+    def __contains__(self, scene: object) -> bool:
+        if not isinstance(scene, str):
+            return False
+        try:
+            find_scene(scene)
+        except PschemaError:
+            return False
+        return True
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(library.scenes())
+
+    def __len__(self) -> int:
+        return len(library.scenes())
 
 
 def is_scene_path(scene: str) -> bool:

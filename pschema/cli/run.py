@@ -34,7 +34,12 @@ def register(app: typer.Typer) -> None:
         quiet: Annotated[bool, typer.Option(help="No progress bars.")] = False,
         fmt: Annotated[str, typer.Option(
             "--format", help="table (a plain text table when piped) | json | csv")] = "table",
+        scenes: Annotated[list[Path], typer.Option(
+            "--scenes", metavar="DIR", help="Also look for scenes (<name>/scene.xml + robot.yaml) here.")] = [],  # noqa: B006
     ) -> None:
+        from pschema.body.spec import use_scene_dirs
+
+        use_scene_dirs(scenes)
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare

@@ -30,6 +30,11 @@ def validate(
     print_: Annotated[
         bool, typer.Option("--print", help="Print the fully resolved curriculum YAML on stdout.")
     ] = False,
+    scenes: Annotated[
+        list[Path] | None,
+        typer.Option("--scenes", metavar="DIR",
+                     help="Also look for scenes (<name>/scene.xml + robot.yaml) here; repeatable."),
+    ] = None,
 ) -> None:
     """Validate a curriculum: includes, ablations and overrides applied, references checked,
     and everything checked against the scene (parameters, colours, locations, actions).
@@ -43,14 +48,17 @@ def validate(
     """
     from pschema.curriculum.loader import (
         config_hash,
-        discover_scenes,
         load_curriculum,
         resolved_yaml,
     )
+    from pschema.run.api import known_scenes
+    from pschema.body.spec import use_scene_dirs
     from pschema.run.scenecheck import scene_problems
 
+    use_scene_dirs(scenes)
+
     cur = load_curriculum(
-        file, ablations=ablate or (), overrides=set_ or (), known_scenes=discover_scenes(),
+        file, ablations=ablate or (), overrides=set_ or (), known_scenes=known_scenes(),
         checks=scene_problems,
     )
     if print_:

@@ -138,9 +138,12 @@ def resolved_yaml(cur: Curriculum) -> str:
 
 
 def config_hash(cur: Curriculum) -> str:
-    """The sha256 (hex) of the curriculum's canonical JSON: equal configs, equal hashes."""
+    """The sha256 (hex) of the curriculum's canonical JSON and its robot's files (scene.xml,
+    the files it includes, robot.yaml): equal configs on equal robots, equal hashes."""
     text = json.dumps(_canonical(cur), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    from pschema.body.spec import scene_digest  # the robot: scene.xml (+ includes) and robot.yaml
+
+    return hashlib.sha256((text + scene_digest(cur.robot.scene)).encode("utf-8")).hexdigest()
 
 
 def discover_scenes(root: Path | None = None) -> list[str] | None:

@@ -13,7 +13,7 @@ import signal
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -72,10 +72,11 @@ class RunResult:
     stop_requested: bool = False
 
 
-def known_scenes() -> list[str]:
-    from pschema.body.registry import SCENES
+def known_scenes() -> Collection[str]:
+    """Scene names, and scene folders given as paths in ``robot.scene`` (docs/ROBOTS.md)."""
+    from pschema.body.spec import KnownScenes
 
-    return sorted(SCENES)
+    return KnownScenes()
 
 
 def prepare(
