@@ -25,9 +25,9 @@ from pschema.body.camera import Camera, find_blobs
 from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
-from pschema.body.scene import BLOCK_HALF
-from pschema.body.spec import RobotSpec, SceneDir, resolve_value
-from pschema.errors import EmbodimentError, UnknownNameError
+from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
+from pschema.body.spec import RobotSpec, SceneDir, resolve_value, spec_error
+from pschema.errors import EmbodimentError, UnknownNameError, suggest
 
 OTHER_COLOUR = "cyan"
 
@@ -57,15 +57,17 @@ class SpecEmbodiment(MujocoEmbodiment):
         eff = self.bodyspec.effector
         self.effector_id, self.blob = eff.id, eff.blob
         self.reported_colour = eff.colour or eff.blob
-        for c in (self.blob, OTHER_COLOUR):
-            if c not in COLOURS:
-                raise UnknownNameError("effector blob colour", c, COLOURS)
+        if self.blob not in COLOURS or self.blob in BLOCK_COLOURS or self.blob == OTHER_COLOUR:
+            raise spec_error(scene.spec_file, ("body", "effector", "blob"),
+                             f"the effector's blob colour {self.blob!r} must be a colour of "
+                             "pschema/body/colours.py that is not a block's nor the other agent's (cyan)"
+                             f"{suggest(self.blob, [c for c in COLOURS if c not in (*BLOCK_COLOURS, OTHER_COLOUR)])}")
         self.ontology = Ontology(self_ids=frozenset({("visual", "id", self.effector_id)}))
         w, h = (int(self.v(x)) for x in self.v(self.perc.image_size))
         self.image_size = (w, h)
         self.camera = self._named(Camera, self.perc.camera, "camera", w, h)
-        self.effector_geom = self._id(mujoco.mjtObj.mjOBJ_GEOM, eff.geom, "geom")
-        self._id(mujoco.mjtObj.mjOBJ_BODY, self.bodyspec.base, "body")
+        self.effector_geom = self._id(mujoco.mjtObj.mjOBJ_GEOM, eff.geom, "geom", ("body", "effector", "geom"))
+        self._id(mujoco.mjtObj.mjOBJ_BODY, self.bodyspec.base, "body", ("body", "base"))
         self.within = float(self.v(self.bodyspec.touch.within))
         self.joint_names = self._driven()
         self.qadr = np.array([self.model.joint(j).qposadr[0] for j in self.joint_names])
@@ -92,29 +94,34 @@ class SpecEmbodiment(MujocoEmbodiment):
     def _v(value: Any, params: dict[str, Any]) -> Any:
         return resolve_value(value, params)
 
-    def _id(self, kind: Any, name: str, what: str) -> int:
+    def _id(self, kind: Any, name: str, what: str, path: tuple[Any, ...] = ()) -> int:
         i = mujoco.mj_name2id(self.model, kind, name)
         if i < 0:
             names = [mujoco.mj_id2name(self.model, kind, k) for k in range(_count(self.model, kind))]
+            msg = f"no {what} {name!r} in {self.scene_dir.xml.name}{suggest(name, [n for n in names if n])}"
+            if path:
+                raise spec_error(self.scene_dir.spec_file, path, msg)
             raise UnknownNameError(f"{what} in {self.scene_dir.xml.name}", name, [n for n in names if n])
         return int(i)
 
     def _named(self, cls: Any, name: str, what: str, *args: Any) -> Any:
-        self._id(mujoco.mjtObj.mjOBJ_CAMERA, name, what)
+        self._id(mujoco.mjtObj.mjOBJ_CAMERA, name, what, ("perception", "camera"))
         return cls(self.model, name, *args)
 
     def _driven(self) -> list[str]:
+        """The joints the robot drives (grid, held, poses, rest, pointing), each checked in the MJCF."""
         a = self.acts
-        names = [j.joint for j in a.grid.joints] + list(a.grid.hold_deg)
-        for pose in a.poses.values():
-            names += list(pose)
-        names += list(self.bodyspec.rest_deg)
+        named: list[tuple[str, tuple[Any, ...]]] = [
+            (j.joint, ("actions", "grid", "joints", i, "joint")) for i, j in enumerate(a.grid.joints)]
+        named += [(n, ("actions", "grid", "hold_deg", n)) for n in a.grid.hold_deg]
+        for pose, degs in a.poses.items():
+            named += [(n, ("actions", "poses", pose, n)) for n in degs]
+        named += [(n, ("body", "rest_deg", n)) for n in self.bodyspec.rest_deg]
         if a.pointing is not None:
-            names.append(a.pointing.joint)
-        out = list(dict.fromkeys(names))
-        for n in out:
-            self._id(mujoco.mjtObj.mjOBJ_JOINT, n, "joint")
-        return out
+            named.append((a.pointing.joint, ("actions", "pointing", "joint")))
+        for n, path in named:
+            self._id(mujoco.mjtObj.mjOBJ_JOINT, n, "joint", path)
+        return list(dict.fromkeys(n for n, _ in named))
 
     # -- the repertoire (§5.1.1) ---------------------------------------------------------------
     def _pose(self, degs: dict[str, Any], base: dict[str, float] | None = None) -> tuple[float, ...]:
@@ -240,7 +247,7 @@ class SpecEmbodiment(MujocoEmbodiment):
                 else:
                     near.append(Location(f"near-{len(near) + 1}", spot, f, True))
         if self.acts.pointing is None:
-            far = self._far_grid(fields)
+            far = self._far_grid(fields, {loc.label for loc in near})
         self.physics.reset()
         self.survey_fields = fields
         return {"reachable": near, "unreachable": far}
@@ -282,8 +289,9 @@ class SpecEmbodiment(MujocoEmbodiment):
                 return xyz
         return None
 
-    def _far_grid(self, fields: VisualFields) -> list[Location]:
-        """Beyond reach: per field, the table-grid point seen nearest its centre (if any)."""
+    def _far_grid(self, fields: VisualFields, near: set[Any]) -> list[Location]:
+        """Beyond reach: per field that has no reachable spot (a block seen there is not one
+        the robot could touch), the table-grid point seen nearest its centre."""
         step = float(self.v(self.spec.table.survey.far_grid_mm)) / 1000.0
         x0, x1, y0, y1 = self.table
         best: dict[int, tuple[float, tuple[float, float, float]]] = {}
@@ -296,7 +304,7 @@ class SpecEmbodiment(MujocoEmbodiment):
                 if not self.camera.in_view(uv):
                     continue
                 f = fields.lookup((float(uv[0]), float(uv[1])))
-                if f is None:
+                if f is None or f in near:
                     continue
                 d = float(np.hypot(*(np.asarray(fields.centre(f)) - uv)))
                 if f not in best or d < best[f][0]:
@@ -355,7 +363,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         gr = self.acts.gripper
         if gr is None or gr.actuator is None:
             return
-        a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator")
+        a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator", ("actions", "gripper", "actuator"))
         self.data.ctrl[a] = float(self.v(gr.closed if closed else gr.open))
 
     def _carry(self) -> None:

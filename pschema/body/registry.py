@@ -66,6 +66,17 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
             f"{exc}; set MUJOCO_GL=egl (Mesa EGL: apt-get install libegl1 libgl1-mesa-dri) or "
             "osmesa (libosmesa6), or use 'perception: state', which needs no GL"
         ) from None
+    where = find_scene(scene)
     if spec.hook is None:
-        return cls(spec, find_scene(scene), resolved, perception, seed)  # type: ignore[no-any-return]
+        return cls(spec, where, resolved, perception, seed)  # type: ignore[no-any-return]
+    if where.xml.resolve() != _shipped_xml(cls.name):
+        # a hook robot in a user's folder (a variant of the shipped scene.xml)
+        cls = type(cls.__name__, (cls,), {"scene_xml": where.xml})
     return cls(resolved, perception, seed)  # type: ignore[no-any-return]
+
+
+def _shipped_xml(name: str) -> Any:
+    try:
+        return library.scene_file(name).resolve()
+    except PschemaError:
+        return None

@@ -387,6 +387,16 @@ def _check_refs(spec: RobotSpec, root: Node) -> None:
                        "declare table_size under params")
 
 
+def spec_error(spec_file: Path, path: tuple[Any, ...], message: str) -> CurriculumError:
+    """A problem found after validation (a name the MJCF lacks), at its ``file:line:col``."""
+    root = read_yaml(spec_file)
+    node, src, found = locate(root, path)
+    if node is not None and found != path and path and node.is_map and path[-1] in node.key_src:
+        src = node.key_src[path[-1]]  # a key of a mapping (rest_deg: {joint: ...})
+        found = path
+    return fail(src, found, message)
+
+
 def resolve_value(value: Any, params: dict[str, Any]) -> Any:
     """``$name`` -> ``params[name]`` (recursively through lists and tuples)."""
     if isinstance(value, str) and value.startswith("$"):

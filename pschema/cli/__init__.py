@@ -49,7 +49,7 @@ def _register() -> None:
     if _REGISTERED:
         return
     _REGISTERED = True
-    for mod in ("validate", "run", "replay", "compare", "inspect", "init", "listing"):
+    for mod in ("validate", "run", "replay", "compare", "inspect", "init", "listing", "scene"):
         try:
             m = import_module(f"pschema.cli.{mod}")
         except ModuleNotFoundError as exc:  # a command module not written yet

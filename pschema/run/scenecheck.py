@@ -199,3 +199,133 @@ def _unknown_location(name: str, facts: SceneFacts, scene: str) -> str:
     known = " and ".join(span) or ", ".join(facts.locations)
     return (f"unknown location {name!r} in the {scene} scene (it has {known}, "
             f"'{RANDOM}', '{RANDOM_UNUSED}' and '{RANDOM_USED}')")
+
+
+# --------------------------------------------------------------------------- pschema scene check
+
+
+@dataclass
+class RobotReport:
+    """What ``pschema scene check`` found out about a robot (docs/ROBOTS.md)."""
+
+    scene: str
+    folder: str
+    spec: str
+    implementation: str  # "spec" or the hook's "module:Class"
+    actions: list[str]
+    perception: str  # "N visual fields" / "N gaze cells"
+    reachable: list[str]
+    unreachable: list[str]
+    images: list[str]
+    warnings: list[str]
+    notes: list[str]  # worth knowing, not wrong
+
+
+def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
+    """Validate ``scene``'s spec, compile its MJCF, survey it and render each camera to PNG.
+
+    Raises:
+        CurriculumError: the spec is invalid (``file:line:col``); MJCFError: the MJCF is.
+    """
+    from pathlib import Path
+
+    from pschema.body.registry import make_embodiment
+    from pschema.body.spec import find_scene, spec_of
+
+    where = find_scene(scene)
+    spec = spec_of(scene)
+    body: Any = make_embodiment(scene, {}, "state", 0)
+    warnings: list[str] = list(getattr(body, "problems", []))
+    try:
+        actions = [str(a) for a in body.actions()]
+        near = body.locations("reachable")
+        far = body.locations("unreachable")
+        fields = getattr(body, "survey_fields", None)
+        smc = getattr(body, "smc", None)
+        if fields is not None:
+            perception = f"{len(fields.ids)} visual fields (radius {fields.radius:g} px)"
+        elif smc is not None:
+            perception = f"{len(smc.reaches)} gaze cells (reach fields learnt by babbling)"
+        else:
+            perception = "-"
+        if not near:
+            warnings.append("no reachable placement spot: the hand touches no block seen in a field")
+        notes = [] if far else [
+            "no unreachable placement spot (a pointing plane, actions.pointing, gives some): "
+            "stages with region: unreachable cannot run"]
+        warnings += _unreachable_spots(body, near)
+        images: list[str] = []
+        if render:
+            images, more = _render(body, near, far, Path(out), where.name)
+            warnings += more
+    finally:
+        body.close()
+    return RobotReport(
+        scene=where.name, folder=str(where.folder), spec=str(where.spec_file),
+        implementation=spec.hook or "spec (pschema.body.generic)", actions=actions,
+        perception=perception, reachable=[_loc(x) for x in near],
+        unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes)
+
+
+def _loc(loc: Any) -> str:
+    x, y, _ = loc.xyz
+    return f"{loc.name} ({x:.3f}, {y:.3f}) seen as {loc.label}"
+
+
+def _unreachable_spots(body: Any, near: list[Any]) -> list[str]:
+    """A reachable spot where no action makes the hand touch a block placed there."""
+    out = []
+    probe = body.object_names()[0]
+    touching = getattr(body, "touching", None)
+    if not callable(touching):
+        return out
+    for loc in near:
+        body.reset(0)
+        if body.place_problem(probe, loc) is not None:
+            out.append(f"spot {loc.name}: {body.place_problem(probe, loc)}")
+            continue
+        body.place(probe, loc)
+        for a in body.actions():
+            body.execute(a)
+            if touching() == probe:
+                break
+        else:
+            x, y, _ = loc.xyz
+            out.append(f"spot {loc.name} ({x:.3f}, {y:.3f}) is marked reachable but no action "
+                       "makes the hand touch a block there")
+    body.reset(0)
+    return out
+
+
+def _render(body: Any, near: list[Any], far: list[Any], out: Any, name: str) -> tuple[list[str], list[str]]:
+    """Every camera rendered, with blocks on the first spots and the arm on its first action."""
+    import cv2
+
+    from pschema.body.camera import find_blobs
+
+    warnings: list[str] = []
+    out.mkdir(parents=True, exist_ok=True)
+    body.reset(0)
+    spots = [*near[:1], *near[len(near) // 2: len(near) // 2 + 1], *far[:1]]
+    for obj, loc in zip(body.object_names(), spots, strict=False):
+        if body.place_problem(obj, loc) is None:
+            body.place(obj, loc)
+    acts = body.actions()
+    if acts:
+        body.execute(acts[0])
+    images = []
+    for cam, img in body.camera_images().items():
+        path = out / f"{name}_{cam}.png"
+        cv2.imwrite(str(path), img[:, :, ::-1])
+        images.append(str(path))
+        blob = getattr(body, "blob", None)
+        if blob is not None and cam == body.camera.name:
+            seen = find_blobs(img, [blob, *body.present_objects()])
+            if blob not in seen:
+                warnings.append(f"camera {cam}: the effector's {blob} marker is not seen after "
+                                f"{acts[0]} (is its geom in group 1 and its rgba {blob}?)")
+            for o in body.present_objects():
+                if o not in seen:
+                    warnings.append(f"camera {cam}: the {o} block placed at a survey spot is not seen")
+    body.reset(0)
+    return images, warnings
