@@ -1,45 +1,87 @@
 """Actions per second for each robot in both perception modes (one action = physics until self-motion
 stops + perception, §4.3). Targets: >= 25 actions/s rendered, >= 80 actions/s state.
 
-Run: .venv/bin/python bench/bench_body.py [--repeats 5]
+Run: .venv/bin/python bench/bench_body.py [--repeats 5] [--baseline DIR]
+
+``--baseline DIR`` also measures a frozen copy of the code (e.g. ``git archive main pschema scenes
+| tar -x -C DIR``) in a subprocess, interleaved with this code repeat by repeat, and prints the
+ratio (this / baseline): the same machine load for both.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import statistics
+import subprocess
+import sys
 import time
-
-from pschema.body.registry import make_embodiment
 
 TARGET = {"rendered": 25.0, "state": 80.0}
 
 
-def actions_per_second(scene: str, mode: str, repeats: int) -> float:
+def scenes() -> list[str]:
+    from pschema.body.registry import SCENES
+
+    return [s for s in ("adept", "icub", "planar3") if s in SCENES]
+
+
+def rate_once(scene: str, mode: str) -> float:
+    from pschema.body.registry import make_embodiment
+
     e = make_embodiment(scene, {}, mode, 0)
     locs = e.locations("any")
     for name, loc in zip(e.object_names(), [locs[0], locs[len(locs) // 2], locs[-1]], strict=False):
-        e.place(name, loc)
+        if e.place_problem(name, loc) is None:
+            e.place(name, loc)
     acts = e.actions()
-    rates = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for a in acts:
-            e.execute(a)
-            e.perceive()
-        rates.append(len(acts) / (time.perf_counter() - t))
-    return statistics.median(rates)
+    for a in acts[:3]:  # warm-up (renderer, caches)
+        e.execute(a)
+        e.perceive()
+    t = time.perf_counter()
+    for a in acts:
+        e.execute(a)
+        e.perceive()
+    rate = len(acts) / (time.perf_counter() - t)
+    close = getattr(e, "close", None)
+    if callable(close):
+        close()
+    return rate
+
+
+def _child(scene: str, mode: str, baseline: str) -> float:
+    """One measurement of the baseline code: this script run with ``PYTHONPATH=baseline``."""
+    env = dict(os.environ, PYTHONPATH=baseline)
+    r = subprocess.run([sys.executable, __file__, "--child", scene, mode], env=env, cwd=baseline,
+                       capture_output=True, text=True, check=True)
+    return float(json.loads(r.stdout.strip().splitlines()[-1]))
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--baseline", metavar="DIR", help="a frozen copy of the code to compare with")
+    ap.add_argument("--child", nargs=2, metavar=("SCENE", "MODE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
-    print(f"{'robot':<8}{'perception':<12}{'actions/s':>10}{'target':>8}  ok")
-    for scene in ("adept", "icub"):
+    if args.child:
+        print(json.dumps(rate_once(*args.child)))
+        return
+    head = f"{'robot':<9}{'perception':<12}{'actions/s':>10}{'target':>8}  ok"
+    print(head + (f"{'baseline':>10}{'ratio':>7}" if args.baseline else ""))
+    for scene in scenes():
         for mode in ("rendered", "state"):
-            r = actions_per_second(scene, mode, args.repeats)
-            print(f"{scene:<8}{mode:<12}{r:>10.1f}{TARGET[mode]:>8.0f}  {'yes' if r >= TARGET[mode] else 'NO'}")
+            now, base = [], []
+            for _ in range(args.repeats):
+                now.append(rate_once(scene, mode))
+                if args.baseline and scene != "planar3":
+                    base.append(_child(scene, mode, args.baseline))
+            r = statistics.median(now)
+            line = f"{scene:<9}{mode:<12}{r:>10.1f}{TARGET[mode]:>8.0f}  {'yes' if r >= TARGET[mode] else 'NO ':<3}"
+            if base:
+                b = statistics.median(base)
+                line += f"{b:>10.1f}{r / b:>7.2f}"
+            print(line, flush=True)
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ from pydantic import Field, ValidationError
 from pschema import library
 from pschema.curriculum.models import Name, StrictModel
 from pschema.curriculum.source import Node, display_path, fail, locate, read_yaml, to_plain
-from pschema.errors import CurriculumError, PschemaError, UnknownNameError
+from pschema.errors import CurriculumError, PschemaError, UsageError
 
 SPEC_FILE = "robot.yaml"
 SCENE_FILE = "scene.xml"
@@ -313,7 +313,8 @@ def find_scene(scene: str) -> SceneDir:
             p = p.parent
         if (p / SCENE_FILE).is_file():
             return SceneDir(p.resolve().name, p.resolve())
-        raise UnknownNameError("scene folder (with a scene.xml)", scene, library.scenes())
+        raise UsageError(f"{scene}: no {SCENE_FILE} there (a scene folder holds {SCENE_FILE} and "
+                         f"{SPEC_FILE}; scenes by name: {', '.join(library.scenes())})")
     xml = library.scene_file(scene)
     return SceneDir(scene, xml.parent)
 

@@ -16,7 +16,7 @@ from functools import lru_cache
 from typing import Any
 
 from pschema.curriculum.models import RANDOM, RANDOM_UNUSED, RANDOM_USED, Curriculum, Weighted
-from pschema.errors import PschemaError, suggest
+from pschema.errors import CurriculumError, PschemaError, suggest
 
 Problem = tuple[tuple[str | int, ...], str]
 
@@ -40,6 +40,8 @@ def _facts(scene: str, params_json: str) -> SceneFacts | str:
 
     try:
         body = make_embodiment(scene, json.loads(params_json), "state", 0)
+    except CurriculumError:
+        raise  # the robot's own spec is broken: its robot.yaml file:line:col, not the curriculum's
     except PschemaError as exc:
         return str(exc)
     except (RuntimeError, ValueError) as exc:

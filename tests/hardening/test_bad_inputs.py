@@ -122,6 +122,16 @@ def _plain_mcap(folder: Path, _: Path) -> None:
             w.finish()
 
 
+def _robot(old: str, new: str) -> Callable[[Path, Path], None]:
+    """A user's robot folder ``myarm`` (a copy of planar3) with one edit to its robot.yaml."""
+    def setup(folder: Path, _: Path) -> None:
+        shutil.copytree(ROOT / "scenes" / "planar3", folder / "myarm")
+        shutil.copytree(ROOT / "scenes" / "common", folder / "common")
+        spec = folder / "myarm" / "robot.yaml"
+        spec.write_text(_with(spec.read_text(), old, new))
+    return setup
+
+
 CASES = [
     # ---- curricula: shape ------------------------------------------------------------
     c("syntax", "validate bad.yaml", "Error: bad.yaml:3:1: syntax: expected ',' or '}', but got '<stream end>' (while parsing a flow mapping at line 2)",
@@ -220,6 +230,17 @@ CASES = [
     c("verify-truncated", "replay cut.mcap --verify", "Error: cut.mcap: truncated log (the run stopped mid-chunk): cannot verify it; 60 messages recovered", code=3, setup=_truncated_log),
     c("verify-memory-gone", "replay log.mcap --verify", "Error: log.mcap: recorded with --from-memory /nowhere/memory.json, which is not there any more; cannot re-run", setup=_log_from_lost_memory),
     c("replay-truncated", "replay cut.mcap --topics", "Error: cut.mcap: truncated log (the run stopped mid-chunk): recovered 60 messages; the rest is lost", code=3, setup=_truncated_log),
+    # ---- robot specs (scenes/<name>/robot.yaml, docs/ROBOTS.md) ------------------------
+    c("robot-unknown-key", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:30:3: body.tuch: unknown key 'tuch'; did you mean 'touch'?", setup=_robot("  touch: {", "  tuch: {")),
+    c("robot-unknown-param", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:20:68: actions.grid.joints.1.step_deg: unknown parameter '$elbo_step_deg'; did you mean 'elbow_step_deg'? (declare it under params: with a default and a doc)", setup=_robot("step_deg: $elbow_step_deg", "step_deg: $elbo_step_deg")),
+    c("robot-wrong-type", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:30:19: body.touch.within: Input should be a valid number (and 1 more error)", setup=_robot("touch: {within: 0.006,", "touch: {within: [0.006],")),
+    c("robot-unknown-joint", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:21:17: actions.grid.joints.2.joint: no joint 'wrst' in scene.xml; did you mean 'wrist'?", setup=_robot("joint: wrist,", "joint: wrst,")),
+    c("robot-unknown-camera", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:25:11: perception.camera: no camera 'overhed' in scene.xml; did you mean 'overhead'?", setup=_robot("camera: overhead", "camera: overhed")),
+    c("robot-block-coloured-effector", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:29:46: body.effector.blob: the effector's blob colour 'blue' must be a colour of pschema/body/colours.py that is not a block's nor the other agent's (cyan); expected one of: yellow, magenta", setup=_robot("blob: yellow", "blob: blue")),
+    c("robot-missing-body", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:28:1: bodies: unknown key 'bodies'; did you mean 'body'?", setup=_robot("body:\n  effector", "bodies:\n  effector")),
+    c("robot-no-folder", "scene check ./nowhere --no-render", "Error: ./nowhere: no scene.xml there (a scene folder holds scene.xml and robot.yaml; scenes by name: adept, icub, planar3)"),
+    c("robot-run-bad-spec", "validate arm.yaml", "Error: myarm/robot.yaml:29:46: body.effector.blob: the effector's blob colour 'blue' must be a colour of pschema/body/colours.py that is not a block's nor the other agent's (cyan); expected one of: yellow, magenta", setup=_robot("blob: yellow", "blob: blue"),
+      arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
 
 
