@@ -34,7 +34,7 @@ def test_scene_compiles_steps_without_warnings_and_is_deterministic(scene):
 @pytest.mark.parametrize("scene", sorted(SCENES))
 def test_blob_detection_finds_every_block_in_random_layouts(scene):
     e = make_embodiment(scene, {}, "rendered", 0)
-    cam = e.camera if scene == "adept" else e.eyes[0]
+    cam = e.cameras()[0]
     rng = np.random.default_rng(11)
     x0, x1, y0, y1 = e.table
     w, h = e.params["image_size"]
