@@ -9,6 +9,7 @@ from typing import Any
 
 from pschema.errors import UsageError, suggest
 
+
 def resolve(scene: str, defaults: Mapping[str, Any], given: Mapping[str, Any] | None) -> dict[str, Any]:
     """Merge ``given`` over ``defaults``; unknown keys raise UsageError naming the closest."""
     out = {k: (list(v) if isinstance(v, list) else dict(v) if isinstance(v, dict) else v) for k, v in defaults.items()}

@@ -46,13 +46,13 @@ def validate(
 
         pschema validate curricula/icub_stacking.yaml --ablate no_generalisation --print
     """
+    from pschema.body.spec import use_scene_dirs
     from pschema.curriculum.loader import (
         config_hash,
         load_curriculum,
         resolved_yaml,
     )
     from pschema.run.api import known_scenes
-    from pschema.body.spec import use_scene_dirs
     from pschema.run.scenecheck import scene_problems
 
     use_scene_dirs(scenes)

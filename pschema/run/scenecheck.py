@@ -276,7 +276,7 @@ def _loc(loc: Any) -> str:
 
 def _unreachable_spots(body: Any, near: list[Any]) -> list[str]:
     """A reachable spot where no action makes the hand touch a block placed there."""
-    out = []
+    out: list[str] = []
     probe = body.object_names()[0]
     touching = getattr(body, "touching", None)
     if not callable(touching):
