@@ -159,7 +159,7 @@ class SpecEmbodiment(MujocoEmbodiment):
             step = float(self.v(at.step_deg))
             others = [(j, gr) for j, gr in zip(g.joints, grids, strict=True) if j.joint != pt.at]
             for combo in itertools.product(*(gr for _, gr in others)):
-                for k, level in enumerate(pt.levels_deg, start=1):
+                for k, level in enumerate(self.v(pt.levels_deg), start=1):
                     degs = {j.joint: float(d) for (j, _), d in zip(others, combo, strict=True)}
                     degs[pt.at] = float(self.v(pt.at_deg))
                     degs[pt.joint] = float(self.v(level))
@@ -229,6 +229,7 @@ class SpecEmbodiment(MujocoEmbodiment):
                 made.append((c, f, pos))
         near: list[Location] = []
         far: list[Location] = []
+        self.field_config = {f: c.action for c, f, _ in made}  # the configuration that made each field
         for c, f, pos in made:
             if c.pointing:
                 o, d = self.camera.ray(self.data, np.asarray(self.effector_uv[c.action]))
@@ -259,13 +260,13 @@ class SpecEmbodiment(MujocoEmbodiment):
     def _spot_problem(self, xyz: tuple[float, float, float]) -> str | None:
         x0, x1, y0, y1 = self.table
         x, y = xyz[0], xyz[1]
-        if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
-            return "off the table"
         if y < float(self.v(self.bodyspec.min_y)):
             return "inside the robot"
         for k in self.bodyspec.keep_out:
             if math.hypot(x - float(self.v(k.x)), y - float(self.v(k.y))) < float(self.v(k.r)):
                 return "inside the robot"
+        if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
+            return "off the table"
         return None
 
     def _touch_spot(self, c: Config, field: int, pos: np.ndarray, fields: VisualFields) -> tuple[float, float, float] | None:
@@ -382,13 +383,15 @@ class SpecEmbodiment(MujocoEmbodiment):
         xyz = (x, y, max(z, BLOCK_HALF))
         where = self._spot_problem(xyz)
         if where == "inside the robot":
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its base)"
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({self.bodyspec.inside})"
         problem = self._table_problem(name, xyz)
         if problem is not None:
             return problem
         f = self.end_effector()
-        if abs(f[0] - x) < BLOCK_HALF + 0.01 and abs(f[1] - y) < BLOCK_HALF + 0.01 and f[2] < xyz[2] + BLOCK_HALF + 0.012:
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its effector is there)"
+        cl = self.bodyspec.clearance
+        xy, z_ = float(self.v(cl.xy)), float(self.v(cl.z))
+        if abs(f[0] - x) < BLOCK_HALF + xy and abs(f[1] - y) < BLOCK_HALF + xy and f[2] < xyz[2] + BLOCK_HALF + z_:
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (under its {self.effector_id})"
         return None
 
     def _do_place(self, name: str, location: Location) -> None:
@@ -397,8 +400,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         if self._held == name:
             self._held = None
             self._collide(name, True)
+        # placed at rest on the table: the next action's settling (§4.3) does the physics
         self._put(name, Location(location.name, xyz, location.label, self._reachable(xyz)))
-        self.physics.settle()
 
     def remove(self, name: str) -> None:
         if getattr(self, "_held", None) == name:

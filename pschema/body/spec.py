@@ -75,7 +75,7 @@ class Pointing(StrictModel):
     (one grid step per level), as the Adept's thesis encoding does."""
 
     joint: Name
-    levels_deg: list[Num] = Field(min_length=1)
+    levels_deg: list[Num] | str
     at: Name  # a grid joint held at ``at_deg`` while pointing
     at_deg: Num
 
@@ -149,6 +149,14 @@ class Touch(StrictModel):
     report: Literal["plain", "object"] = "plain"
 
 
+class Clearance(StrictModel):
+    """Nothing is placed under the effector: a block is refused where it would overlap the
+    effector grown by ``xy`` m sideways while the effector is lower than ``z`` m above its top."""
+
+    xy: Num = 0.01
+    z: Num = 0.012
+
+
 class KeepOut(StrictModel):
     """A disc of the table (x, y, radius in m) that is inside the robot: nothing is placed there."""
 
@@ -163,6 +171,8 @@ class Body(StrictModel):
     base: Name  # the MJCF body whose position is the centre of reach
     rest_deg: dict[Name, Num] = Field(default_factory=dict)  # start pose, out of view (§4.1.2)
     keep_out: list[KeepOut] = Field(default_factory=list)
+    clearance: Clearance = Field(default_factory=Clearance)
+    inside: str = "its base"  # what is there, in "cannot place ...: inside the robot (its base)"
     min_y: Num = 0.0  # the robot's side of the table: nothing is placed at y below this
 
 

@@ -1,7 +1,7 @@
 <!-- Adept arm, simplified (thesis §4.1, Fig. 4.4): a planar 2-joint arm on a vertical back-plane
      at y = 0 whose finger moves just above the table; a lift joint pitches the arm plane upward
      (the pointing plane, Fig. 4.4b) when the elbow is at the outer limit of the envelope.
-     The arm is driven kinematically by pschema.body.adept; links are in geom group 2, which the
+     The arm is driven kinematically (pschema.body.generic, spec in robot.yaml); links are in geom group 2, which the
      perception camera does not render (only the finger marker and the blocks are blobs). -->
 <mujoco>
   <worldbody>

@@ -32,7 +32,7 @@ def test_the_finger_reaches_each_grid_configuration(adept_state):
         e.execute(a)
         got = e.data.qpos[e.qadr]
         assert got == pytest.approx(e._by_action[a].joints, abs=1e-9)
-        assert e.camera.project(e.data, e.data.geom_xpos[e.finger_geom])[0] == pytest.approx(e.finger_uv[a], abs=1e-6)
+        assert e.camera.project(e.data, e.data.geom_xpos[e.effector_geom])[0] == pytest.approx(e.effector_uv[a], abs=1e-6)
 
 
 def _learn(e):
@@ -65,7 +65,7 @@ def test_block_beyond_the_envelope_is_not_touched_but_shares_the_raised_fingers_
     pointing = [a for a in e.actions() if e._by_action[a].pointing]
     for loc in e.locations("unreachable")[::3]:
         e.place("green", loc)
-        e.execute(next(p for p in pointing if e.fields.finger(e.finger_uv[p]) == loc.label))
+        e.execute(next(p for p in pointing if e.fields.finger(e.effector_uv[p]) == loc.label))
         ws = e.perceive()
         assert Observation("touch") not in ws
         assert Observation("visual", id=3, colour="green", field=loc.label) in ws
