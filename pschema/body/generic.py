@@ -45,6 +45,9 @@ class Config:
 class SpecEmbodiment(MujocoEmbodiment):
     """Any arm over a table, driven by its :class:`~pschema.body.spec.RobotSpec`."""
 
+    #: ``pschema scene check`` builds robots leniently: problems are listed, not raised
+    lenient = False
+
     def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
         assert spec.actions is not None and spec.perception is not None and spec.body is not None
         self.spec, self.scene_dir = spec, scene
@@ -220,7 +223,10 @@ class SpecEmbodiment(MujocoEmbodiment):
             pos = self._effector_at(c.joints)
             uv = self.camera.project(self.data, pos)[0]
             if not self.camera.in_view(uv):
-                self.problems.append(f"configuration {c.action} puts the effector outside the {self.camera.name} image")
+                problem = f"configuration {c.action} puts the {self.effector_id} outside the camera image"
+                if not self.lenient:  # its field could never be learnt (§4.1.2)
+                    raise EmbodimentError(problem)
+                self.problems.append(problem)
                 continue
             self.effector_uv[c.action] = (float(uv[0]), float(uv[1]))
             n = len(fields.ids)

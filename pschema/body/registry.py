@@ -52,8 +52,9 @@ class _Scenes(Mapping[str, tuple[str, dict[str, Any]]]):
 SCENES: Mapping[str, tuple[str, dict[str, Any]]] = _Scenes()
 
 
-def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception: str = "rendered", seed: int = 0) -> Embodiment:
-    """Build a scene's embodiment with validated parameters."""
+def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception: str = "rendered", seed: int = 0, *, lenient: bool = False) -> Embodiment:
+    """Build a scene's embodiment with validated parameters (``lenient``: a spec robot lists
+    its problems in ``.problems`` instead of raising the first, for ``pschema scene check``)."""
     if scene not in SCENES:
         raise UnknownNameError("scene", scene, library.scenes())
     spec: RobotSpec = spec_of(scene)
@@ -68,6 +69,8 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
         ) from None
     where = find_scene(scene)
     if spec.hook is None:
+        if lenient:
+            cls = type(cls.__name__, (cls,), {"lenient": True})
         return cls(spec, where, resolved, perception, seed)  # type: ignore[no-any-return]
     if where.xml.resolve() != _shipped_xml(cls.name):
         # a hook robot in a user's folder (a variant of the shipped scene.xml)

@@ -236,7 +236,7 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
 
     where = find_scene(scene)
     spec = spec_of(scene)
-    body: Any = make_embodiment(scene, {}, "state", 0)
+    body: Any = make_embodiment(scene, {}, "state", 0, lenient=True)
     warnings: list[str] = list(getattr(body, "problems", []))
     try:
         actions = [str(a) for a in body.actions()]

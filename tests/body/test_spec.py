@@ -15,7 +15,7 @@ from pschema.body.registry import make_embodiment
 from pschema.body.spec import load_robot_spec, spec_of
 from pschema.cli import main
 from pschema.curriculum import config_hash, load_curriculum
-from pschema.errors import CurriculumError, UsageError
+from pschema.errors import CurriculumError, EmbodimentError, UsageError
 from pschema.run.api import execute, prepare
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -219,3 +219,16 @@ def test_scene_check_on_a_broken_spec_names_file_line_and_exits_2(tmp_path, caps
     assert exc.value.code == 2
     assert "robot.yaml:21:17: actions.grid.joints.2.joint: no joint 'wirst' in scene.xml; did you mean 'wrist'?" in err
     assert not np.any([p.suffix == ".png" for p in tmp_path.rglob("*")])
+
+
+def test_scene_check_warns_about_a_configuration_outside_the_image(tmp_path, capsys):
+    d = _user_robot(tmp_path, "adept5", "adept")
+    shutil.copy(ROOT / "scenes" / "adept" / "robot.xml", d / "robot.xml")
+    _edit(d / "robot.yaml", "grid_step_deg: {default: 10.0", "grid_step_deg: {default: 5.0")
+    with pytest.raises(EmbodimentError, match="puts the finger outside the camera image"):
+        make_embodiment(str(d), {}, "state", 0)  # a run refuses it: that field could never be learnt
+    with pytest.raises(SystemExit) as exc:
+        main(["scene", "check", str(d), "--no-render"])
+    out = capsys.readouterr().out
+    assert exc.value.code == 1
+    assert "warning: configuration move(j1=2.44, j2=0.61) puts the finger outside the camera image" in out
