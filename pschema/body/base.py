@@ -41,6 +41,12 @@ class MujocoEmbodiment:
         # a spec robot names its own scene.xml (a user's folder); a hook robot is found by name
         path: Path = getattr(self, "scene_xml", None) or scene_path(self.name)
         spec = load_spec(path)
+        for kind, name, what in (("geom", "table", "a box geom named 'table'"),
+                                 ("body", "other_hand", "the blocks and the other agent's hand "
+                                  "(<include file=\"../common/blocks.xml\"/>)")):
+            if getattr(spec, kind)(name) is None:
+                raise UsageError(f"{path}: the scene has no {kind} {name!r}: it needs {what} "
+                                      "(docs/ROBOTS.md)")
         keep_objects(spec, params["objects"])
         width, depth = params["table_size"]
         self.table = (-width / 2, width / 2, 0.0, depth)
