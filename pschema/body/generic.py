@@ -129,10 +129,21 @@ class SpecEmbodiment(MujocoEmbodiment):
     # -- the repertoire (§5.1.1) ---------------------------------------------------------------
     def _pose(self, degs: dict[str, Any], base: dict[str, float] | None = None) -> tuple[float, ...]:
         """Joint targets (rad) of the driven joints: ``degs`` over ``base`` over the hold values."""
-        q = {n: math.radians(float(self.v(d))) for n, d in self.acts.grid.hold_deg.items()}
+        q = {n: self._q(n, self.v(d)) for n, d in self.acts.grid.hold_deg.items()}
         q.update(base or {})
-        q.update({n: math.radians(float(self.v(d))) for n, d in degs.items()})
+        q.update({n: self._q(n, self.v(d)) for n, d in degs.items()})
         return tuple(q.get(n, 0.0) for n in self.joint_names)
+
+    def _slide(self, joint: str) -> bool:
+        return int(self.model.jnt_type[self.model.joint(joint).id]) == int(mujoco.mjtJoint.mjJNT_SLIDE)
+
+    def _q(self, joint: str, value: Any) -> float:
+        """A spec value as a joint position: degrees for a hinge, metres for a slide joint."""
+        return float(value) if self._slide(joint) else math.radians(float(value))
+
+    def _param(self, joint: str, value: float) -> float:
+        """An action parameter: radians to 2 dp (hinge), metres to 3 dp (slide)."""
+        return round(float(value), 3) if self._slide(joint) else round(math.radians(value), 2)
 
     def _values(self, j: Any) -> np.ndarray:
         lo, hi = (float(self.v(x)) for x in self.v(j.limits_deg))
@@ -148,7 +159,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         near: list[Config] = []
         for combo in itertools.product(*grids):
             degs = {j.joint: float(d) for j, d in zip(g.joints, combo, strict=True)}
-            act = Action.of(g.action, **{p: round(math.radians(d), 2) for p, d in zip(params, combo, strict=True)})
+            act = Action.of(g.action, **{p: self._param(j.joint, d) for p, j, d in zip(params, g.joints, combo, strict=True)})
             c = Config(act, self._pose(degs))
             if self._valid(c):
                 near.append(c)
@@ -166,8 +177,8 @@ class SpecEmbodiment(MujocoEmbodiment):
                     degs = {j.joint: float(d) for (j, _), d in zip(others, combo, strict=True)}
                     degs[pt.at] = float(self.v(pt.at_deg))
                     degs[pt.joint] = float(self.v(level))
-                    vals = {(j.param or j.joint): round(math.radians(d), 2) for (j, _), d in zip(others, combo, strict=True)}
-                    vals[at.param or at.joint] = round(math.radians(lo - k * step), 2)
+                    vals = {(j.param or j.joint): self._param(j.joint, d) for (j, _), d in zip(others, combo, strict=True)}
+                    vals[at.param or at.joint] = self._param(at.joint, lo - k * step)
                     act = Action.of(g.action, **{p: vals[p] for p in params})
                     c = Config(act, self._pose(degs), pointing=True)
                     if self._valid(c):

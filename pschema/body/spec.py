@@ -61,7 +61,10 @@ class Param(StrictModel):
 
 
 class GridJoint(StrictModel):
-    """One joint of the action grid: its values run from ``limits_deg[0]`` to ``[1]`` by ``step_deg``."""
+    """One joint of the action grid: its values run from ``limits_deg[0]`` to ``[1]`` by ``step_deg``.
+
+    Joint values in the spec (here, ``hold_deg``, ``poses``, ``rest_deg``) are degrees for a hinge
+    joint and metres for a slide joint; action parameters are radians (2 dp) or metres (3 dp)."""
 
     joint: Name  # the MJCF joint
     param: Name | None = None  # the action's parameter name (default: the joint's name)

@@ -232,3 +232,58 @@ def test_scene_check_warns_about_a_configuration_outside_the_image(tmp_path, cap
     out = capsys.readouterr().out
     assert exc.value.code == 1
     assert "warning: configuration move(j1=2.44, j2=0.61) puts the finger outside the camera image" in out
+
+
+GANTRY_XML = """<mujoco model="gantry">
+  <include file="../common/visual.xml"/>
+  <option timestep="0.005"/>
+  <worldbody>
+    <geom name="table" type="box" size="0.5 0.4 0.02" pos="0 0.4 -0.02" material="table_mat"/>
+    <camera name="top" pos="0 0.4 1.0" xyaxes="1 0 0 0 1 0" fovy="60"/>
+    <body name="carriage" pos="0 0 0.054">
+      <joint name="x" type="slide" axis="1 0 0" range="-0.5 0.5"/>
+      <geom type="box" size="0.02 0.02 0.01" class="link"/>
+      <body name="arm">
+        <joint name="y" type="slide" axis="0 1 0" range="0 0.8"/>
+        <geom name="tip" type="sphere" size="0.012" rgba="0.9 0.1 0.9 1" group="1" contype="0" conaffinity="0"/>
+      </body>
+    </body>
+  </worldbody>
+  <include file="../common/blocks.xml"/>
+</mujoco>
+"""
+GANTRY_SPEC = """name: gantry
+description: an x-y gantry (two slide joints, metres) with a finger
+params:
+  table_size: {default: [1.0, 0.8], doc: the table}
+actions:
+  grid:
+    joints:
+      - {joint: x, limits_deg: [-0.3, 0.3], step_deg: 0.1}
+      - {joint: y, limits_deg: [0.2, 0.6], step_deg: 0.1}
+perception:
+  camera: top
+body:
+  effector: {geom: tip, id: finger, blob: magenta}
+  base: carriage
+  rest_deg: {x: 0, y: -0.6}
+"""
+
+
+def test_a_robot_unlike_the_shipped_ones_runs_the_touch_progression_from_data_only(tmp_path, monkeypatch):
+    """A two-slide gantry written here (MJCF + a 17-line spec, no Python) learns to touch."""
+    shutil.copytree(ROOT / "scenes" / "common", tmp_path / "common")
+    (tmp_path / "gantry").mkdir()
+    (tmp_path / "gantry" / "scene.xml").write_text(GANTRY_XML)
+    (tmp_path / "gantry" / "robot.yaml").write_text(GANTRY_SPEC)
+    monkeypatch.chdir(tmp_path)
+    e = make_embodiment("./gantry", {}, "state", 0)
+    assert len(e.actions()) == 35 and str(e.actions()[0]) == "move(x=-0.3, y=0.2)"  # metres, 3 dp
+    (tmp_path / "touch.yaml").write_text(
+        "id: gantry_touch\nrobot: {scene: ./gantry, perception: state, objects: [blue]}\nstages:\n"
+        "  - include: pschema:stages/adept_initial_learning.yaml\n"
+        "  - include: pschema:stages/adept_touch.yaml\n")
+    for seed in (0, 1):
+        run = execute(prepare(tmp_path / "touch.yaml", seed=seed), tmp_path / f"runs{seed}")
+        touch = next(r for r in run.rows if r["stage"] == "learning to touch")
+        assert touch["generalised"] >= 1 and touch["end_reason"] == "condition"
