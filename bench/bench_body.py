@@ -4,8 +4,8 @@ stops + perception, §4.3). Targets: >= 25 actions/s rendered, >= 80 actions/s s
 Run: .venv/bin/python bench/bench_body.py [--repeats 5] [--baseline DIR]
 
 ``--baseline DIR`` also measures a frozen copy of the code (e.g. ``git archive main pschema scenes
-| tar -x -C DIR``) in a subprocess, interleaved with this code repeat by repeat, and prints the
-ratio (this / baseline): the same machine load for both.
+| tar -x -C DIR``); this code and the baseline then each run in a fresh process, alternating
+repeat by repeat, and the ratio (this / baseline) is printed: the same machine load for both.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import sys
 import time
 
 TARGET = {"rendered": 25.0, "state": 80.0}
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # this checkout
 
 
 def scenes() -> list[str]:
@@ -73,9 +74,12 @@ def main() -> None:
         for mode in ("rendered", "state"):
             now, base = [], []
             for _ in range(args.repeats):
-                now.append(rate_once(scene, mode))
-                if args.baseline and scene != "planar3":
-                    base.append(_child(scene, mode, args.baseline))
+                if args.baseline:  # both in fresh processes, alternating: the same conditions
+                    now.append(_child(scene, mode, HERE))
+                    if scene != "planar3":
+                        base.append(_child(scene, mode, args.baseline))
+                else:
+                    now.append(rate_once(scene, mode))
             r = statistics.median(now)
             line = f"{scene:<9}{mode:<12}{r:>10.1f}{TARGET[mode]:>8.0f}  {'yes' if r >= TARGET[mode] else 'NO ':<3}"
             if base:

@@ -72,6 +72,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         self.effector_geom = self._id(mujoco.mjtObj.mjOBJ_GEOM, eff.geom, "geom", ("body", "effector", "geom"))
         self._id(mujoco.mjtObj.mjOBJ_BODY, self.bodyspec.base, "body", ("body", "base"))
         self.within = float(self.v(self.bodyspec.touch.within))
+        self._object_fields = bool(self.v(self.perc.fields.object_fields))
+        self._touch_by_object = self.bodyspec.touch.report == "object"
         self.joint_names = self._driven()
         self.qadr = np.array([self.model.joint(j).qposadr[0] for j in self.joint_names])
         self.vadr = np.array([self.model.joint(j).dofadr[0] for j in self.joint_names])
@@ -354,7 +356,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         start = self.data.qpos[self.qadr].copy()
         c = self._by_action.get(action)
         if c is not None:
-            self._step_motion(self.qadr, start, np.array(c.joints), steps, during, self._carry, self.vadr)
+            carry = self._carry if self._held is not None else None
+            self._step_motion(self.qadr, start, np.array(c.joints), steps, during, carry, self.vadr)
             self.config = c
         elif action.name == "grasp":
             hits = self.physics.touching(self.effector_geom, self.present_objects(), self.within)
@@ -375,7 +378,8 @@ class SpecEmbodiment(MujocoEmbodiment):
             self._gripper(False)
             self._step_motion(self.qadr, start, start, steps, during, vadr=self.vadr)
         else:  # press: no effect (§5.1.2)
-            self._step_motion(self.qadr, start, start, steps, during, self._carry, self.vadr)
+            carry = self._carry if self._held is not None else None
+            self._step_motion(self.qadr, start, start, steps, during, carry, self.vadr)
 
     def _gripper(self, closed: bool) -> None:
         gr = self.acts.gripper
@@ -490,7 +494,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         obs: list[Observation] = []
         if eff in px:
             obs.append(Observation("visual", id=eff, colour=self.reported_colour, field=self.fields.finger(px[eff])))
-        object_fields = bool(self.v(self.perc.fields.object_fields))
+        object_fields = self._object_fields
         for n in self.present_objects():
             if n in px:
                 f = self.fields.lookup(px[n])
@@ -498,7 +502,7 @@ class SpecEmbodiment(MujocoEmbodiment):
                     f = self.fields.finger(px[n])
                 if f is not None:
                     obs.append(Observation("visual", id=self.ids[n], colour=n, field=f))
-        by_object = self.bodyspec.touch.report == "object"
+        by_object = self._touch_by_object
         for n in self.physics.touching(self.effector_geom, self.present_objects(), self.within):
             if n == self._held:
                 continue
