@@ -287,3 +287,18 @@ def test_a_robot_unlike_the_shipped_ones_runs_the_touch_progression_from_data_on
         run = execute(prepare(tmp_path / "touch.yaml", seed=seed), tmp_path / f"runs{seed}")
         touch = next(r for r in run.rows if r["stage"] == "learning to touch")
         assert touch["generalised"] >= 1 and touch["end_reason"] == "condition"
+
+
+def test_scenes_dir_option_finds_a_users_robot_by_name(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("PSCHEMA_SCENES", "")  # restored afterwards: --scenes extends it
+    _user_robot(tmp_path / "robots", "myarm")
+    cur = tmp_path / "arm.yaml"
+    cur.write_text("id: arm\nrobot: {scene: myarm, perception: state, objects: [blue]}\n"
+                   "stages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 3}\n")
+    with pytest.raises(SystemExit) as exc:
+        main(["validate", str(cur)])
+    assert exc.value.code == 2 and "unknown scene 'myarm'" in capsys.readouterr().err
+    main(["validate", str(cur), "--scenes", str(tmp_path / "robots")])
+    assert capsys.readouterr().out.startswith("ok: arm")
+    main(["run", str(cur), "--scenes", str(tmp_path / "robots"), "--out", str(tmp_path), "--quiet"])
+    assert list(tmp_path.glob("arm/*/log.mcap"))
