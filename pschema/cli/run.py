@@ -54,7 +54,12 @@ def register(app: typer.Typer) -> None:
         caregiver: Annotated[str | None, typer.Option(
             help="interactive: you are the caregiver of every stage (a prompt between steps).",
         )] = None,
+        scenes: Annotated[list[Path], typer.Option(
+            "--scenes", metavar="DIR", help="Also look for scenes (<name>/scene.xml + robot.yaml) here.")] = [],  # noqa: B006
     ) -> None:
+        from pschema.body.spec import use_scene_dirs
+
+        use_scene_dirs(scenes)
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare
