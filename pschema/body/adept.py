@@ -228,13 +228,21 @@ class Adept(MujocoEmbodiment):
                 out[n] = (float(uv[0]), float(uv[1]))
         return out
 
+    #: Is vision lifted? Set by the run from the stage's sense constraints. A robot whose
+    #: vision is constrained forms no visual fields: they are formed in the vision-mapping
+    #: stage, "whenever it sees its end effector outside of any existing fields" (§4.1.2;
+    #: appendix A.1, PSchema 2011 §VI: "In the second stage the vision system is made
+    #: available to the robot"), so motor babbling leaves the visual field layout unlearnt.
+    vision: bool = True
+
     def perceive(self) -> WorldState:
         px = self._pixels()
         obs: list[Observation] = []
-        if "finger" in px:
+        seen = px if self.vision else {}  # nothing visual is sensed, so no field is formed
+        if "finger" in seen:
             obs.append(Observation("visual", id="finger", colour="green", field=self.fields.finger(px["finger"])))
         for n in self.present_objects():
-            if n in px:
+            if n in seen:
                 f = self.fields.lookup(px[n])
                 if f is None and self.params["object_fields"]:
                     f = self.fields.finger(px[n])  # a new field where the block is seen
@@ -244,7 +252,7 @@ class Adept(MujocoEmbodiment):
             obs.append(Observation("touch"))
         other = self._other_touching()
         if other is not None and "other_hand" in px:
-            f = self.fields.lookup(px["other_hand"])
+            f = self.fields.lookup(px["other_hand"]) if self.vision else None
             if f is not None:
                 obs.append(Observation("visual", id="other_hand", field=f))
             obs.append(Observation("touch", id=self.ids[other], by="other"))

@@ -141,10 +141,12 @@ class Babbler:
         actions = self.body.actions()
         allowed = stage.constraints.actions
         if not self._order or len(self._order) != len(actions):
-            # its own stream (from the run's seed): the caregiver's draws stay those of a run
-            # without the babble stage
-            order_rng = np.random.default_rng([r.seed, 17])
-            self._order = [int(i) for i in order_rng.permutation(len(actions))]
+            # §5.1.1: initial learning "moves through its range of potential joint
+            # configurations, moving each joint in 10 degree increments until it has fully
+            # explored its reach-space" -- the repertoire's grid order. The order matters:
+            # a field is centred where the finger is first seen outside every field (§4.1.2),
+            # so the order the configurations are seen in lays the fields out.
+            self._order = list(range(len(actions)))
             self._mapped = set()
         todo = [i for i in self._order if actions[i] not in self._mapped
                 and (allowed is None or actions[i].name in allowed)]

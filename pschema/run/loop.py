@@ -92,6 +92,11 @@ def schema_kind(body: Embodiment, held_before: str | None, action: Action) -> st
     return "other"
 
 
+def _senses_vision(stage: Stage) -> bool:
+    senses = stage.constraints.senses
+    return senses is None or any(str(getattr(s, "value", s)) == "vision" for s in senses)
+
+
 class Runner:
     """Runs a curriculum's stages on an embodiment with a schema agent and a caregiver."""
 
@@ -161,6 +166,8 @@ class Runner:
         return WorldState(own + rest[:k])
 
     def perceive(self, stage: Stage, words: Sequence[str] = ()) -> WorldState:
+        if hasattr(self.body, "vision"):  # a body that forms visual fields only when seeing
+            self.body.vision = _senses_vision(stage)
         world = self._senses(self.body.perceive(), stage)
         allowed_words = stage.constraints.words
         senses = stage.constraints.senses

@@ -119,3 +119,67 @@ def test_a_map_the_robot_does_not_have_is_refused_before_running(tmp_path: Path)
     (tmp_path / "d.yaml").write_text(no_eye)
     with pytest.raises(UsageError, match="through the eye map"):
         prepare(tmp_path / "d.yaml")
+
+
+# -- the Adept: vision mapped onto the babbled motor schemas ---------------------------------
+
+_ADEPT = """
+id: adept_{name}
+robot: {{scene: adept, perception: state, objects: [blue]}}
+stages:
+{stages}
+"""
+
+
+def _finger_fields(tmp_path: Path, name: str, stages: str) -> dict[str, list[object]]:
+    """Each motor schema's predicted finger field at the end of a run."""
+    (tmp_path / f"{name}.yaml").write_text(_ADEPT.format(name=name, stages=stages))
+    run = execute(prepare(tmp_path / f"{name}.yaml", seed=3), tmp_path / name)
+    from pschema.agent.persist import load_memory
+
+    mem = load_memory(run.run_dir / "memory.json")
+    return {str(s.action): [o.get("field") for o in s.predicted() if o.get("id") == "finger"]
+            for s in mem.schemas}
+
+
+def test_vision_mapping_lays_the_fields_out_as_initial_learning_with_vision_does(tmp_path: Path):
+    """§4.1.2 / appendix A.1 §VI: a field is formed when the finger is *seen* outside every
+    field, so babbling blind forms none; the mapping then moves through the grid (§5.1.1).
+    Each babbled schema ends up predicting the field the same move predicts when initial
+    learning sees from its first step (the placement spots are surveyed from that layout)."""
+    mapped = _finger_fields(tmp_path, "mapped", """
+  - include: stages/adept_motor_babbling.yaml
+  - include: stages/adept_vision_mapping.yaml
+""".replace("stages/", str(Path(__file__).resolve().parents[2] / "curricula/stages") + "/"))
+    seeing = _finger_fields(tmp_path, "seeing", """
+  - name: initial learning
+    constraints: {senses: [vision, touch, proprioception], objects: []}
+    end: {all_actions_tried: true, max_steps: 200}
+""")
+    assert len(mapped) == len(seeing) == 111
+    assert all(len(v) == 1 for v in mapped.values())
+
+    def layout(fields: dict[str, list[object]]) -> set[frozenset[str]]:
+        # the moves that share each field (field ids are random labels: the first field is
+        # formed where babbling left the finger, which shifts the labels, not the layout)
+        by: dict[object, set[str]] = {}
+        for a, (f,) in fields.items():
+            by.setdefault(f, set()).add(a)
+        return {frozenset(v) for v in by.values()}
+
+    assert layout(mapped) == layout(seeing)
+
+
+def test_a_blind_adept_forms_no_visual_fields():
+    from pschema.body.registry import make_embodiment
+
+    body = make_embodiment("adept", {}, "state", 0)
+    a, b = body.actions()[:2]
+    body.vision = False
+    body.execute(a)
+    assert not [o for o in body.perceive().observations if o.type == "visual"]
+    assert body.fields.ids == []
+    body.vision = True
+    body.execute(b)
+    assert [o.get("id") for o in body.perceive().observations if o.type == "visual"] == ["finger"]
+    assert len(body.fields.ids) == 1
