@@ -488,15 +488,23 @@ class SpecEmbodiment(MujocoEmbodiment):
                 out[n] = (float(uv[0]), float(uv[1]))
         return out
 
+    #: Is vision lifted? Set by the run from the stage's sense constraints. A robot whose
+    #: vision is constrained forms no visual fields: they are formed in the vision-mapping
+    #: stage, "whenever it sees its end effector outside of any existing fields" (§4.1.2;
+    #: appendix A.1, PSchema 2011 §VI: "In the second stage the vision system is made
+    #: available to the robot"), so motor babbling leaves the visual field layout unlearnt.
+    vision: bool = True
+
     def perceive(self) -> WorldState:
         px = self._pixels()
+        seen = px if self.vision else {}  # nothing visual is sensed, so no field is formed
         eff = self.effector_id
         obs: list[Observation] = []
-        if eff in px:
+        if eff in seen:
             obs.append(Observation("visual", id=eff, colour=self.reported_colour, field=self.fields.finger(px[eff])))
         object_fields = self._object_fields
         for n in self.present_objects():
-            if n in px:
+            if n in seen:
                 f = self.fields.lookup(px[n])
                 if f is None and object_fields:
                     f = self.fields.finger(px[n])
@@ -517,7 +525,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         obs.extend(self._stacks())
         other = self._other_touching()
         if other is not None and "other_hand" in px:
-            f = self.fields.lookup(px["other_hand"])
+            f = self.fields.lookup(px["other_hand"]) if self.vision else None
             if f is not None:
                 obs.append(Observation("visual", id="other_hand", field=f))
             obs.append(Observation("touch", id=self.ids[other], by="other"))
