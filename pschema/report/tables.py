@@ -278,6 +278,20 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
             rows.append([t["stage"], t[metric], *cell_stats(vals, t[metric])])
         parts.append(f"**{metric}**\n\n" + _md(
             ["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"], rows) + "\n")
+    # The thesis's table begins at its initial learning; a progression may begin with stages
+    # the thesis does not count (the Adept's blind motor babbling, appendix A.1, whose actions
+    # are arm movements): the actions counted from the end of those stages, beside the totals
+    before = {s: _actions_before(f["rows"], trows[0]["stage"]) for s, f in runs.items()}
+    if any(before.values()):
+        rows = []
+        for t in trows:
+            vals = {s: by_name[s][t["stage"]]["actions"] - before[s]
+                    for s in runs if t["stage"] in by_name[s]}
+            rows.append([t["stage"], t["actions"], *cell_stats(vals, t["actions"])])
+        parts.append("**actions from the end of the stages before the thesis's first** "
+                     f"({dist([float(v) for v in before.values()])} actions in those stages)\n\n"
+                     + _md(["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"],
+                           rows) + "\n")
 
     def exact(f: dict[str, Any]) -> bool:
         named = {r["stage"]: r for r in f["rows"]}
@@ -314,6 +328,16 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
                  + "\nWhere and why the actions differ: `docs/REPRODUCTION.md`. "
                  "Regenerate with `make tables`.\n")
     return "".join(parts), summary
+
+
+def _actions_before(rows: list[dict[str, Any]], first: str) -> int:
+    """Cumulative actions at the end of the stages that precede the stage named ``first``."""
+    n = 0
+    for r in rows:
+        if r["stage"] == first:
+            return n
+        n = int(r["actions"])
+    return 0
 
 
 def table_5_1(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
