@@ -78,6 +78,21 @@ class MujocoEmbodiment:
         """World position of the finger / hand (overridden by each robot)."""
         return np.zeros(3)
 
+    # -- holding (§5.13): a held block follows the end effector at its grasp offset ----------
+    _held: str | None = None
+    _offset: np.ndarray = np.zeros(3)
+
+    def _carry(self) -> None:
+        if self._held is not None:
+            mujoco.mj_kinematics(self.model, self.data)
+            self.physics.set_object(self._held, self.end_effector() + self._offset)
+
+    def _collide(self, name: str, on: bool) -> None:
+        """Let a block collide (on) or pass through the robot and the other blocks (off)."""
+        g = self.physics.geom[name]
+        self.model.geom_contype[g] = 1 if on else 0
+        self.model.geom_conaffinity[g] = 3 if on else 0
+
     def camera_images(self) -> dict[str, np.ndarray]:
         """RGB frames of every perception camera, rendered now (needs headless GL)."""
         out: dict[str, np.ndarray] = {}

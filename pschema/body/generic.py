@@ -388,16 +388,6 @@ class SpecEmbodiment(MujocoEmbodiment):
         a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator", ("actions", "gripper", "actuator"))
         self.data.ctrl[a] = float(self.v(gr.closed if closed else gr.open))
 
-    def _carry(self) -> None:
-        if self._held is not None:
-            mujoco.mj_kinematics(self.model, self.data)
-            self.physics.set_object(self._held, self.end_effector() + self._offset)
-
-    def _collide(self, name: str, on: bool) -> None:
-        g = self.physics.geom[name]
-        self.model.geom_contype[g] = 1 if on else 0
-        self.model.geom_conaffinity[g] = 3 if on else 0
-
     # -- world API -----------------------------------------------------------------------------
     def place_problem(self, name: str, location: Location) -> str | None:
         x, y, z = (float(v) for v in location.xyz)

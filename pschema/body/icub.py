@@ -140,16 +140,6 @@ class ICub(MujocoEmbodiment):
     def _hand(self) -> np.ndarray:
         return self.data.xpos[self.hand_body].copy()
 
-    def _carry(self) -> None:
-        if self._held is not None:
-            mujoco.mj_kinematics(self.model, self.data)
-            self.physics.set_object(self._held, self._hand() + self._offset)
-
-    def _collide(self, name: str, on: bool) -> None:
-        g = self.physics.geom[name]
-        self.model.geom_contype[g] = 1 if on else 0
-        self.model.geom_conaffinity[g] = 3 if on else 0
-
     # -- world API -----------------------------------------------------------------------------
     def _survey(self) -> dict[str, list[Location]]:
         near: list[Location] = []

@@ -10,19 +10,19 @@ generic :class:`pschema.body.generic.SpecEmbodiment` driven by its spec.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 from pschema import library
 from pschema.body.params import resolve
 from pschema.body.protocol import Embodiment
-from pschema.body.spec import RobotSpec, find_scene, spec_of
+from pschema.body.spec import KnownScenes, RobotSpec, find_scene, spec_of
 from pschema.errors import PschemaError, RenderingUnavailableError, UnknownNameError
 
 GENERIC = "pschema.body.generic:SpecEmbodiment"
 
 
-class _Scenes(Mapping[str, tuple[str, dict[str, Any]]]):
+class _Scenes(KnownScenes, Mapping[str, tuple[str, dict[str, Any]]]):
     """scene name -> ("module:factory", default parameters), read from the scene folders."""
 
     def __getitem__(self, scene: str) -> tuple[str, dict[str, Any]]:
@@ -31,21 +31,6 @@ class _Scenes(Mapping[str, tuple[str, dict[str, Any]]]):
         except UnknownNameError:
             raise KeyError(scene) from None
         return (spec.hook or GENERIC, spec.defaults())
-
-    def __contains__(self, scene: object) -> bool:
-        if not isinstance(scene, str):
-            return False
-        try:
-            find_scene(scene)
-        except PschemaError:
-            return False
-        return True
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(library.scenes())
-
-    def __len__(self) -> int:
-        return len(library.scenes())
 
 
 #: The scenes found now (a live view of the scene folders).
