@@ -436,9 +436,17 @@ class SpecEmbodiment(MujocoEmbodiment):
         return np.asarray(self.data.geom_xpos[self.effector_geom]).copy()
 
     def touching(self) -> str | None:
-        hits = [n for n in self.physics.touching(self.effector_geom, self.present_objects(), self.within)
-                if n != self._held]
+        hits = self._felt()
         return hits[0] if hits else None
+
+    def _felt(self) -> list[str]:
+        """The blocks the effector touches. While it holds a block it feels no other: the held
+        block is carried clear of the blocks on the table (lifted one block height) and the
+        closed gripper is at it, so holding it over another block is not touching that one
+        (Fig. 5.44: "Holding obj. 3" over obj. 1; touching both only after the release, §5.13)."""
+        if self._held is not None:
+            return []
+        return self.physics.touching(self.effector_geom, self.present_objects(), self.within)
 
     def pointed_at(self) -> str | None:
         if not self.config.pointing or self.touching() is not None:
@@ -501,9 +509,7 @@ class SpecEmbodiment(MujocoEmbodiment):
                 if f is not None:
                     obs.append(Observation("visual", id=self.ids[n], colour=n, field=f))
         by_object = self._touch_by_object
-        for n in self.physics.touching(self.effector_geom, self.present_objects(), self.within):
-            if n == self._held:
-                continue
+        for n in self._felt():
             obs.append(Observation("touch", id=self.ids[n]) if by_object else Observation("touch"))
             if not by_object:
                 break

@@ -155,6 +155,44 @@ def test_planar3_grasps_carries_and_stacks_with_its_gripper():
     assert [o for o in e.perceive() if o.type == "stacked"]
 
 
+def test_planar3_holding_a_block_over_another_does_not_touch_it():
+    """Fig. 5.44: holding obj. 3 over obj. 1 is not touching obj. 1; after the release it is."""
+    e = make_embodiment("planar3", {}, "state", 0)
+    near = e.locations("reachable")
+    e.place("red", near[3])
+    e.place("blue", near[10])
+    by_field: dict = {}  # the configuration that made each field: the one over its spot
+    for a in e.actions():
+        if a.name == "move" and e.effector_uv.get(a):
+            by_field.setdefault(e.survey_fields.lookup(e.effector_uv[a]), a)
+    from pschema.agent.observation import Action
+
+    e.execute(by_field[near[3].label])
+    assert e.touching() == "red"  # the bare effector over red touches it
+    e.execute(by_field[near[10].label])
+    e.execute(Action.of("grasp"))
+    e.execute(by_field[near[3].label])
+    assert e.held() == "blue" and e.touching() is None
+    assert not [o for o in e.perceive() if o.type == "touch"]
+    e.execute(Action.of("release"))
+    assert e.touching() is not None
+    assert [o for o in e.perceive() if o.type == "stacked"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_planar3_stacks_with_the_word_drop(tmp_path, seed):
+    """The iCub's stacking stage on planar3 (§5.13): 'drop', heard while holding one block over
+    the other, excites the releasing schema it was associated with in initial learning; the
+    release stacks the blocks and a schema predicting ``stacked`` is learnt."""
+    run = execute(prepare(ROOT / "curricula/planar3_stacking.yaml", perception="state", seed=seed), tmp_path)
+    assert run.status == "COMPLETED"
+    stack = next(r for r in run.rows if r["stage"] == "stacking objects")
+    assert stack["end_reason"] == "condition"
+    memory = load_memory(run.run_dir / "memory.json")
+    release = [s for s in memory.schemas if str(s.action) == "release"]
+    assert any("stacked" in {o.type for o in s.predicted()} for s in release)
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_planar3_learns_to_touch_and_generalises(tmp_path, seed):
     run = execute(prepare(ROOT / "curricula/planar3_touch.yaml", perception="state", seed=seed), tmp_path)
