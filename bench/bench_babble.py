@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 
 from pschema.body import smc
-from pschema.body.icub import HOVER
 from pschema.body.registry import make_embodiment
 from pschema.body.scene import BLOCK_HALF
 from pschema.run.api import execute, prepare
@@ -32,7 +31,7 @@ def precomputed(repeats: int) -> float:
     for _ in range(repeats):
         smc._CACHE.clear()
         t = time.perf_counter()
-        smc.learn(e.model, e.params, 0, HOVER, BLOCK_HALF, e.table)
+        smc.learn(e.model, e.params, 0, e.hover, BLOCK_HALF, e.table)
         times.append(time.perf_counter() - t)
     return statistics.median(times)
 

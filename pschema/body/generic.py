@@ -26,7 +26,7 @@ from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
-from pschema.body.spec import RobotSpec, SceneDir, resolve_value, spec_error
+from pschema.body.spec import Grid, RobotSpec, SceneDir, resolve_value, spec_error
 from pschema.errors import EmbodimentError, UnknownNameError, suggest
 
 OTHER_COLOUR = "cyan"
@@ -57,6 +57,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         params["table_size"] = [float(self._v(x, params)) for x in self._v(spec.table.size, params)]
         super().__init__(params, perception, seed)
         self.acts, self.perc, self.bodyspec = spec.actions, spec.perception, spec.body
+        assert self.acts.grid is not None  # a gaze robot is pschema.body.gaze.GazeEmbodiment
+        self.grid: Grid = self.acts.grid
         eff = self.bodyspec.effector
         self.effector_id, self.blob = eff.id, eff.blob
         self.reported_colour = eff.colour or eff.blob
@@ -117,8 +119,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         """The joints the robot drives (grid, held, poses, rest, pointing), each checked in the MJCF."""
         a = self.acts
         named: list[tuple[str, tuple[Any, ...]]] = [
-            (j.joint, ("actions", "grid", "joints", i, "joint")) for i, j in enumerate(a.grid.joints)]
-        named += [(n, ("actions", "grid", "hold_deg", n)) for n in a.grid.hold_deg]
+            (j.joint, ("actions", "grid", "joints", i, "joint")) for i, j in enumerate(self.grid.joints)]
+        named += [(n, ("actions", "grid", "hold_deg", n)) for n in self.grid.hold_deg]
         for pose, degs in a.poses.items():
             named += [(n, ("actions", "poses", pose, n)) for n in degs]
         named += [(n, ("body", "rest_deg", n)) for n in self.bodyspec.rest_deg]
@@ -131,7 +133,7 @@ class SpecEmbodiment(MujocoEmbodiment):
     # -- the repertoire (§5.1.1) ---------------------------------------------------------------
     def _pose(self, degs: dict[str, Any], base: dict[str, float] | None = None) -> tuple[float, ...]:
         """Joint targets (rad) of the driven joints: ``degs`` over ``base`` over the hold values."""
-        q = {n: self._q(n, self.v(d)) for n, d in self.acts.grid.hold_deg.items()}
+        q = {n: self._q(n, self.v(d)) for n, d in self.grid.hold_deg.items()}
         q.update(base or {})
         q.update({n: self._q(n, self.v(d)) for n, d in degs.items()})
         return tuple(q.get(n, 0.0) for n in self.joint_names)
@@ -155,7 +157,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         return np.arange(lo, hi + 1e-9, step)
 
     def _repertoire(self) -> list[Config]:
-        g = self.acts.grid
+        g = self.grid
         params = [j.param or j.joint for j in g.joints]
         grids = [self._values(j) for j in g.joints]
         near: list[Config] = []
@@ -283,6 +285,9 @@ class SpecEmbodiment(MujocoEmbodiment):
             return "inside the robot"
         for k in self.bodyspec.keep_out:
             if math.hypot(x - float(self.v(k.x)), y - float(self.v(k.y))) < float(self.v(k.r)):
+                return "inside the robot"
+        for b in self.bodyspec.keep_out_boxes:
+            if abs(x - float(self.v(b.x0))) < float(self.v(b.half_x)) and y < float(self.v(b.max_y)):
                 return "inside the robot"
         if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
             return "off the table"

@@ -4,7 +4,8 @@ A scene is a folder ``<name>/scene.xml`` + ``robot.yaml`` found by name under th
 directories (``$PSCHEMA_SCENES``, ``--scenes DIR``, then the shipped ``scenes/``) or given as a
 path in ``robot.scene``; no registry edit is needed to add one (docs/ROBOTS.md). The spec's
 ``hook`` (``module:Class``) names a robot implemented in code; without one the robot is the
-generic :class:`pschema.body.generic.SpecEmbodiment` driven by its spec.
+generic :class:`pschema.body.generic.SpecEmbodiment` (visual fields) or, with
+``perception.gaze``, :class:`pschema.body.gaze.GazeEmbodiment` (gaze reaches), driven by its spec.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from pschema.body.spec import KnownScenes, RobotSpec, find_scene, spec_of
 from pschema.errors import PschemaError, RenderingUnavailableError, UnknownNameError
 
 GENERIC = "pschema.body.generic:SpecEmbodiment"
+#: a robot that perceives in gaze coordinates and reaches to them (``perception.gaze``)
+GAZE = "pschema.body.gaze:GazeEmbodiment"
 
 
 class _Scenes(KnownScenes, Mapping[str, tuple[str, dict[str, Any]]]):
@@ -30,7 +33,7 @@ class _Scenes(KnownScenes, Mapping[str, tuple[str, dict[str, Any]]]):
             spec = spec_of(scene)
         except UnknownNameError:
             raise KeyError(scene) from None
-        return (spec.hook or GENERIC, spec.defaults())
+        return (factory_of(spec), spec.defaults())
 
 
 #: The scenes found now (a live view of the scene folders).
@@ -44,7 +47,7 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
         raise UnknownNameError("scene", scene, library.scenes())
     spec: RobotSpec = spec_of(scene)
     resolved = resolve(scene, spec.defaults(), params)
-    module, factory = (spec.hook or GENERIC).split(":")
+    module, factory = factory_of(spec).split(":")
     try:
         cls = getattr(importlib.import_module(module), factory)
     except RuntimeError as exc:  # mujoco refuses a bad MUJOCO_GL at import time
@@ -61,6 +64,13 @@ def make_embodiment(scene: str, params: dict[str, Any] | None = None, perception
         # a hook robot in a user's folder (a variant of the shipped scene.xml)
         cls = type(cls.__name__, (cls,), {"scene_xml": where.xml})
     return cls(resolved, perception, seed)  # type: ignore[no-any-return]
+
+
+def factory_of(spec: RobotSpec) -> str:
+    """The class that builds ``spec``'s robot: its hook, else the generic one for its perception."""
+    if spec.hook is not None:
+        return spec.hook
+    return GAZE if spec.perception is not None and spec.perception.gaze is not None else GENERIC
 
 
 def _shipped_xml(name: str) -> Any:

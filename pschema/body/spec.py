@@ -14,9 +14,12 @@ the closest allowed key suggested (exit 2).
 A value that a curriculum may change is written ``$name`` and declared under ``params``; e.g.
 ``radius_px: $field_radius_px`` with ``params: {field_radius_px: {default: 10, doc: ...}}``.
 
-A robot whose behaviour needs code (the iCub's sensorimotor gaze learner, the Adept's
-historical encoding of its pointing plane) names a ``hook`` (``module:Class``) and uses the
-spec only for its parameters; everything else is :class:`pschema.body.generic.SpecEmbodiment`.
+Perception is either by visual fields (:class:`pschema.body.generic.SpecEmbodiment`) or in gaze
+coordinates learnt by babbling, with reaches (``perception.gaze`` + ``actions.reach``:
+:class:`pschema.body.gaze.GazeEmbodiment`, the iCub); what only code can say — the gaze learner
+and its arm IK — is named as a small ``module:function`` hook inside those sections. A robot
+that needs a whole class of its own names a ``hook`` (``module:Class``) and uses the spec only
+for its parameters.
 """
 
 from __future__ import annotations
@@ -112,8 +115,26 @@ class Gripper(StrictModel):
     open: Num = 0.0
 
 
+class GazeReach(StrictModel):
+    """Reaches in gaze coordinates (§4.2.3): one action ``<action>(x=az, y=el)`` per reach field
+    the gaze learner links (``perception.gaze``), driving ``joints`` to the field's arm
+    configuration. The hand reaches ``2 block halves + hand_radius + hover_gap`` above the
+    table (slightly above a block); carrying a block, a reach is raised by one block height plus
+    ``lift_gap`` while staying in its gaze cell (the lifted carry, §4.2.3), the arm
+    configuration found by the ``ik`` hook (``module:function``)."""
+
+    action: Name = "reach"
+    joints: list[Name] = Field(min_length=1)
+    hand_radius: Num = 0.012
+    hover_gap: Num = 0.003
+    lift_gap: Num = 0.003
+    ik: str  # "module:function" (body, q0, target) -> q: the arm configuration placing the hand at target
+
+
 class Actions(StrictModel):
-    grid: Grid
+    #: exactly one of ``grid`` (a joint grid, the Adept) or ``reach`` (gaze reaches, the iCub)
+    grid: Grid | None = None
+    reach: GazeReach | None = None
     poses: dict[Name, dict[Name, Num]] = Field(default_factory=dict)  # name -> joint -> deg
     pointing: Pointing | None = None
     workspace: Workspace = Field(default_factory=Workspace)
@@ -129,10 +150,48 @@ class Fields(StrictModel):
     object_fields: bool | str = False  # also make a field where a block is seen outside all
 
 
+class Gaze(StrictModel):
+    """Gaze coordinates (§4.2.2, appendix A.3): an object is located by the gaze (pan, tilt in
+    degrees) that would fixate it, quantised to a grid of ``step_deg`` cells within the limits.
+    The maps behind it are learnt by sensorimotor babbling: ``learner`` (``module:function``,
+    ``(model, params, seed, hover, block_half, table) -> maps``) babbles them at build time
+    with ``seed``, ``maps`` (``module:Class`` with ``from_json``) reads those saved with a memory;
+    babble stages replace them as they are learnt (pschema.run.babble). The maps give ``rest``
+    (the rest gaze, set on the first of ``joints`` at reset, the others zero), ``eye.lookup``
+    (retina px -> gaze offset) and ``reaches`` (the reach fields)."""
+
+    learner: str
+    maps: str
+    seed: Num
+    joints: list[Name] = Field(min_length=1)
+    step_deg: Num
+    az_limits_deg: Pair
+    el_limits_deg: Pair
+
+
+class Stereo(StrictModel):
+    """A second camera: with ``reachable`` true, each seen object carries ``reachable`` — its
+    stereo disparity gives its depth, hence whether the hand can get above it (§4.2.3, §5.3)."""
+
+    camera: Name
+    reachable: bool | str = False
+
+
+class Memory(StrictModel):
+    """Short-term memory (§3.2.3): an object no longer seen is still reported for
+    ``forget_after`` s of simulated time, then reported gone."""
+
+    forget_after: Num
+
+
 class Perception(StrictModel):
-    camera: Name  # an MJCF camera
+    camera: Name  # an MJCF camera (with ``gaze``: the eye the gaze is computed from)
     image_size: Pair = (320.0, 240.0)
+    #: exactly one way of locating things: Adept-style ``fields`` (the default) or ``gaze``
     fields: Fields = Field(default_factory=Fields)
+    gaze: Gaze | None = None
+    stereo: Stereo | None = None
+    memory: Memory | None = None
 
 
 class Effector(StrictModel):
@@ -142,6 +201,8 @@ class Effector(StrictModel):
     id: Name = "hand"
     blob: Name  # the colour of its rendered marker (pschema/body/colours.py)
     colour: Name | None = None  # the colour reported (default: the blob colour)
+    #: where the effector is: this MJCF body's origin (default: the geom's centre)
+    body: Name | None = None
 
 
 class Touch(StrictModel):
@@ -168,12 +229,30 @@ class KeepOut(StrictModel):
     r: Num
 
 
+class KeepOutBox(StrictModel):
+    """A strip of the table inside the robot: ``|x - x0| < half_x`` and ``y < max_y``."""
+
+    x0: Num = 0.0
+    half_x: Num
+    max_y: Num
+
+
+class Reach(StrictModel):
+    """How far the arm reaches: the sum of the lengths of these bodies' offsets from their
+    parents, times ``fraction`` (the spots within it from the ``base`` are reachable)."""
+
+    along: list[Name] = Field(min_length=1)
+    fraction: Num = 0.97
+
+
 class Body(StrictModel):
     effector: Effector
     touch: Touch = Field(default_factory=Touch)
     base: Name  # the MJCF body whose position is the centre of reach
     rest_deg: dict[Name, Num] = Field(default_factory=dict)  # start pose, out of view (§4.1.2)
     keep_out: list[KeepOut] = Field(default_factory=list)
+    keep_out_boxes: list[KeepOutBox] = Field(default_factory=list)
+    reach: Reach | None = None  # the arm's reach (gaze robots; grid robots survey theirs)
     clearance: Clearance = Field(default_factory=Clearance)
     inside: str = "its base"  # what is there, in "cannot place ...: inside the robot (its base)"
     min_y: Num = 0.0  # the robot's side of the table: nothing is placed at y below this
@@ -395,6 +474,16 @@ def _check_refs(spec: RobotSpec, root: Node) -> None:
                 _, src, path = locate(root, (section,), missing=True)
                 raise fail(src, path, f"missing required key {section!r} (a robot without a "
                            "hook declares its actions, perception and body)")
+        acts, perc = spec.actions, spec.perception
+        assert acts is not None and perc is not None
+        if (acts.grid is None) == (acts.reach is None):
+            _, src, path = locate(root, ("actions",))
+            raise fail(src, path, "declare exactly one of actions.grid (a joint grid) or "
+                       "actions.reach (reaches in gaze coordinates, with perception.gaze)")
+        if (acts.reach is None) != (perc.gaze is None):
+            _, src, path = locate(root, ("actions", "reach") if acts.reach is not None else ("perception", "gaze"))
+            raise fail(src, path, "actions.reach and perception.gaze go together: reaches are "
+                       "learnt in gaze coordinates")
         table_size = spec.table.size
         if isinstance(table_size, str) and table_size[1:] not in declared:
             raise fail(root.src, ("table", "size"), f"unknown parameter {table_size!r}; "

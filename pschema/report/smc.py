@@ -151,12 +151,11 @@ def release_curves(seed: int, release: int, body: Any) -> tuple[np.ndarray, np.n
     """Coverage (fraction of the reference reaches whose gaze cell has a babbled configuration)
     and reach error (mm: the best babbled hand position in the cell, from the reference reach's
     hand, over the covered ones) every ``EVERY`` arm babbles, for one babbling seed."""
-    from pschema.body.icub import HOVER
     from pschema.body.scene import BLOCK_HALF
     from pschema.body.smc import ArmStage, Learner
 
     p = body.params
-    ln = Learner(body.model, p, seed, HOVER, BLOCK_HALF)
+    ln = Learner(body.model, p, seed, body.hover, BLOCK_HALF)
     ln.table = body.table
     eye = ln.learn_saccades("eye", 900, (45.0, 38.0))
     rest = np.array(Learner.HEAD_REST_DEG)

@@ -13,7 +13,7 @@ A babble stage develops one map; its ``constraints.joints`` say which joint grou
 
 Each babble is one time step; the stage ends when its map saturates (``end.saturation.
 map_growth``) or its budget runs out. After an iCub stage the body is given the maps learnt so
-far (``ICub.develop``): its perception and reaches use them from then on. The maps of the
+far (``GazeEmbodiment.develop``): its perception and reaches use them from then on. The maps of the
 stepwise learners are those of :func:`pschema.body.smc.learn` when run on the same budgets.
 """
 
@@ -53,7 +53,6 @@ class Babbler:
     # -- iCub ----------------------------------------------------------------------------
     def _learner(self) -> Learner:
         if self._ln is None:
-            from pschema.body.icub import HOVER
             from pschema.body.scene import BLOCK_HALF
             from pschema.body.smc import Learner
 
@@ -63,7 +62,7 @@ class Babbler:
                 w, h = body.params["image_size"]
                 renderer = body.renderer(int(w), int(h))
                 stimulus = body.object_names()[0]
-            self._ln = Learner(body.model, body.params, int(body.params["smc_seed"]), HOVER,
+            self._ln = Learner(body.model, body.params, int(body.params["smc_seed"]), body.hover,
                                BLOCK_HALF, renderer=renderer, stimulus=stimulus)
             self._ln.table = body.table
         return self._ln

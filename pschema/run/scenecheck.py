@@ -244,7 +244,7 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
     """
     from pathlib import Path
 
-    from pschema.body.registry import make_embodiment
+    from pschema.body.registry import factory_of, make_embodiment
     from pschema.body.spec import find_scene, spec_of
 
     where = find_scene(scene)
@@ -277,7 +277,7 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
         body.close()
     return RobotReport(
         scene=where.name, folder=str(where.folder), spec=str(where.spec_file),
-        implementation=spec.hook or "spec (pschema.body.generic)", actions=actions,
+        implementation=spec.hook or f"spec ({factory_of(spec).split(':')[0]})", actions=actions,
         perception=perception, reachable=[_loc(x) for x in near],
         unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes)
 

@@ -7,7 +7,6 @@ import pytest
 
 from pschema.body import smc
 from pschema.body.camera import Renderer
-from pschema.body.icub import HOVER
 from pschema.body.registry import make_embodiment
 from pschema.body.scene import BLOCK_HALF
 
@@ -19,7 +18,7 @@ def icub():
 
 def _learner(body, seed=0, rendered=False):
     r = Renderer(body.model, 160, 120) if rendered else None
-    ln = smc.Learner(body.model, body.params, seed, HOVER, BLOCK_HALF, renderer=r,
+    ln = smc.Learner(body.model, body.params, seed, body.hover, BLOCK_HALF, renderer=r,
                      stimulus="red" if rendered else None)
     ln.table = body.table
     return ln
@@ -78,7 +77,7 @@ def test_elbow_constraint_holds_the_elbow_and_lifting_it_grows_the_reach_map(icu
 
 def test_learn_is_the_stepwise_stages_run_on_fixed_budgets(icub):
     smc._CACHE.clear()
-    got = smc.learn(icub.model, icub.params, 3, HOVER, BLOCK_HALF, icub.table)
+    got = smc.learn(icub.model, icub.params, 3, icub.hover, BLOCK_HALF, icub.table)
     ln = _learner(icub, seed=3)
     eye = smc.SaccadeStage(ln, "eye")
     for _ in range(900):

@@ -1,0 +1,407 @@
+"""A robot that reaches in gaze coordinates, from its spec (``perception.gaze`` + ``actions.reach``).
+
+The iCub's machinery (§4.2, §5.1.2) generalised to a spec: objects are located by the gaze that
+would fixate them, quantised to a grid (§4.2.2), through maps learnt by sensorimotor babbling
+(the spec's ``gaze.learner`` hook; babble stages replace them as they are learnt, :meth:`develop`).
+The actions are one reach per reach field of those maps, and press / virtual grasp / release
+(§5.1.2); carrying a block, a reach is raised clear of the blocks on the table while staying in
+its gaze cell (the lifted carry, §4.2.3, through the ``actions.reach.ik`` hook). A second camera
+gives a stereo ``reachable`` flag (``perception.stereo``, §5.3) and a short-term memory keeps
+unseen objects a while (``perception.memory``, §3.2.3). Placement spots are surveyed from the
+reach fields: reachable ones under the hand, unreachable ones where the gaze meets the table.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from pschema.agent.observation import Action, Observation, Ontology, WorldState
+from pschema.body.base import MujocoEmbodiment
+from pschema.body.camera import Camera, find_blobs
+from pschema.body.protocol import Location
+from pschema.body.scene import BLOCK_HALF
+from pschema.body.smc import quantise
+from pschema.body.spec import Body, Gaze, GazeReach, RobotSpec, SceneDir, resolve_value, spec_error
+
+OTHER_COLOUR = "cyan"
+
+
+class GazeEmbodiment(MujocoEmbodiment):
+    """A robot that sees in gaze coordinates and reaches to them, driven by its spec."""
+
+    def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
+        assert spec.actions is not None and spec.perception is not None and spec.body is not None
+        self.spec, self.scene_dir = spec, scene
+        self.name = spec.name
+        self.scene_xml = scene.xml
+        params = dict(params)
+        params["table_size"] = [float(resolve_value(x, params)) for x in resolve_value(spec.table.size, params)]
+        super().__init__(params, perception, seed)
+        perc, acts, body = spec.perception, spec.actions, spec.body
+        assert acts.reach is not None and perc.gaze is not None
+        self.reach_spec: GazeReach = acts.reach
+        self.gaze_spec: Gaze = perc.gaze
+        self.bodyspec: Body = body
+        eff = body.effector
+        self.effector_id, self.blob = eff.id, eff.blob
+        self.reported_colour = eff.colour or eff.blob
+        self.ontology = Ontology(self_ids=frozenset({("visual", "id", self.effector_id)}))
+        w, h = (int(self.v(x)) for x in self.v(perc.image_size))
+        self.image_size = (w, h)
+        eyes = [perc.camera] + ([perc.stereo.camera] if perc.stereo is not None else [])
+        self.eyes = tuple(Camera(self.model, c, w, h) for c in eyes)
+        self.stereo = perc.stereo is not None and bool(self.v(perc.stereo.reachable))
+        self.forget_after = float(self.v(perc.memory.forget_after)) if perc.memory is not None else 0.0
+        j = lambda n: int(self.model.joint(n).qposadr[0])  # noqa: E731
+        self.head_q = np.array([j(n) for n in self.gaze_spec.joints])
+        self.arm_q = np.array([j(n) for n in self.reach_spec.joints])
+        self.rest_arm = np.radians([float(self.v(body.rest_deg.get(n, 0.0))) for n in self.reach_spec.joints])
+        self.hand_geom = self.model.geom(eff.geom).id
+        self.hand_body = self.model.body(eff.body).id if eff.body is not None else None
+        self.hand_r = float(self.v(self.reach_spec.hand_radius))
+        #: §4.2: the hand reaches slightly above an object
+        self.hover = 2 * BLOCK_HALF + self.hand_r + float(self.v(self.reach_spec.hover_gap))
+        self.lift = 2 * BLOCK_HALF + float(self.v(self.reach_spec.lift_gap))
+        self._ik = self._hook(self.reach_spec.ik, ("actions", "reach", "ik"))
+        self._maps_cls = self._hook(self.gaze_spec.maps, ("perception", "gaze", "maps"))
+        learner = self._hook(self.gaze_spec.learner, ("perception", "gaze", "learner"))
+        self.smc: Any = learner(self.model, params, int(self.v(self.gaze_spec.seed)), self.hover, BLOCK_HALF, self.table)
+        self.step = float(self.v(self.gaze_spec.step_deg))
+        self.az_limits = self.v(self.gaze_spec.az_limits_deg)
+        self.el_limits = self.v(self.gaze_spec.el_limits_deg)
+        self._set_reaches(self.smc.reaches)
+        self.shoulder = self.model.body(body.base).pos.copy()  # the centre of reach
+        reach = body.reach
+        self.reach_len = (sum(float(np.linalg.norm(self.model.body(b).pos)) for b in reach.along)
+                          if reach is not None else 0.0)
+        self.reach_fraction = float(self.v(reach.fraction)) if reach is not None else 1.0
+        self.reset(seed)
+        self._locs = self._survey()
+
+    # -- spec values and hooks -------------------------------------------------------------
+    def v(self, value: Any) -> Any:
+        return resolve_value(value, self.params)
+
+    def _hook(self, ref: str, path: tuple[Any, ...]) -> Any:
+        module, _, attr = ref.partition(":")
+        try:
+            return getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError, ValueError) as exc:
+            raise spec_error(self.scene_dir.spec_file, path, f"cannot load hook {ref!r} ({exc}); "
+                             "write it as module:name") from None
+
+    def _set_reaches(self, reaches: list[Any]) -> None:
+        name = self.reach_spec.action
+        self._reach = {Action.of(name, x=r.gaze[0], y=r.gaze[1]): r for r in reaches}
+        gr = self.spec.actions.gripper if self.spec.actions is not None else None
+        extra = []
+        if gr is not None:
+            extra += [Action.of("press")] if gr.press else []
+            extra += [Action.of("grasp")] if gr.grasp is not None else []
+            extra += [Action.of("release")] if gr.release else []
+        self._actions = [*self._reach, *extra]
+
+    def develop(self, smc: Any) -> None:
+        """Use maps learnt in babble stages (pschema.run.babble): perception reads the learnt
+        eye map, the reaches are the learnt reach fields, the places are surveyed again."""
+        self.smc = smc
+        if smc.reaches:
+            self._set_reaches(smc.reaches)
+            self._reach_now = smc.reaches[0]
+        self._locs = self._survey()
+        self.developed = True
+
+    def develop_from_json(self, data: dict) -> None:
+        """A developed body from the maps saved with a memory (``--from-memory``)."""
+        self.develop(self._maps_cls.from_json(data))
+
+    # -- actions (§5.1.2) -----------------------------------------------------------------------
+    def actions(self) -> list[Action]:
+        return list(self._actions)
+
+    def reset(self, seed: int) -> None:
+        self.seed = seed
+        for n in self.physics.objects:
+            self._collide(n, True)
+        self._reset_world()
+        rest = [*self.smc.rest]
+        self.data.qpos[self.head_q] = np.radians([*rest, *[0.0] * (len(self.head_q) - len(rest))])
+        # the arm starts at its rest pose (the iCub's lowered at the side, out of both eyes'
+        # view, so the first reach of initial learning is seen to move the hand, §5.1.2)
+        self.data.qpos[self.arm_q] = self.rest_arm
+        self._held: str | None = None
+        self._offset = np.zeros(3)
+        self._grasp_empty = False
+        self._memory: dict[str, tuple[Observation, float]] = {}
+        self._reach_now = self.smc.reaches[0]
+        mujoco.mj_forward(self.model, self.data)
+
+    def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
+        if action not in self._actions:
+            raise self._unknown_action(action)
+        self._clear_other()
+        self._grasp_empty = False
+        steps = int(self.params["motion_steps"])
+        start = self.data.qpos[self.arm_q].copy()
+        if action.name == self.reach_spec.action and action in self._reach:
+            r = self._reach[action]
+            target = r.q
+            if self._held is not None:  # carry the held block above the table and other blocks
+                target = self._lifted(r)
+            self._step_motion(self.arm_q, start, target, steps, during, self._carry)
+            self._reach_now = r
+        elif action.name == "press":  # no effect (§5.1.2): a small dip and back
+            self._step_motion(self.arm_q, start, start, steps, during, self._carry)
+        elif action.name == "grasp":
+            hits = self.physics.touching(self.hand_geom, self.present_objects())
+            if self._held is None and hits:
+                self._held = hits[0]
+                self._offset = self.physics.object_pos(hits[0]) - self._hand()
+                self._collide(hits[0], False)
+            elif self._held is None:
+                self._grasp_empty = True  # the hand closes on itself (§5.1.2)
+            self._step_motion(self.arm_q, start, start, steps, during, self._carry)
+        elif action.name == "release":
+            held, self._held = self._held, None
+            if held is not None:
+                self._collide(held, True)
+                self._where.pop(held, None)
+            self._step_motion(self.arm_q, start, start, steps, during)
+
+    def _lifted(self, r: Any) -> np.ndarray:
+        """The reach to ``r`` while holding a block: raised to clear the blocks on the table.
+
+        §4.2.3: a reach goes "as close as possible to an object along a given gaze direction".
+        Straight up from ``r``'s hand position can leave the gaze cell it reaches to (the eyes
+        look down obliquely), so the raised hand goes to the point at the clearance height that
+        is still in ``r``'s gaze cell and nearest the point straight above: moving towards the
+        eye along the line of sight until the cell is reached. The hand over the lower block is
+        then seen at its gaze, as in Fig. 5.44.
+        """
+        lift = self.lift
+        hand = np.asarray(r.hand, dtype=float)
+        up = hand + np.array([0.0, 0.0, lift])
+        eye = self.data.cam_xpos[self.eyes[0].id]
+        along = hand + (eye - hand) * (lift / float(eye[2] - hand[2]))  # same line of sight
+        target = along
+        for s in np.linspace(0.0, 1.0, 21):
+            p = up + (along - up) * s
+            if self._gaze_of_point(p) == r.gaze:
+                target = p
+                break
+        return np.asarray(self._ik(self, r.q, target))
+
+    def _hand(self) -> np.ndarray:
+        if self.hand_body is not None:
+            return self.data.xpos[self.hand_body].copy()
+        return self.data.geom_xpos[self.hand_geom].copy()
+
+    # -- world API -----------------------------------------------------------------------------
+    def _survey(self) -> dict[str, list[Location]]:
+        near: list[Location] = []
+        far: list[Location] = []
+        for r in self.smc.reaches:
+            if r.reachable:
+                xyz = (float(r.hand[0]), float(r.hand[1]), BLOCK_HALF)
+            else:
+                xyz = (float(r.table_spot[0]), float(r.table_spot[1]), float(r.table_spot[2]))
+            if self._gaze_of_point(np.array(xyz)) != r.gaze:
+                continue
+            lst = near if r.reachable else far
+            lst.append(Location(f"{'near' if r.reachable else 'far'}-{len(lst) + 1}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF), r.gaze, r.reachable))
+        return {"reachable": near, "unreachable": far}
+
+    def _inside(self, x: float, y: float) -> bool:
+        """On the robot's side of the table, or in one of its keep-out regions."""
+        b = self.bodyspec
+        if y < float(self.v(b.min_y)):
+            return True
+        for k in b.keep_out_boxes:
+            if abs(x - float(self.v(k.x0))) < float(self.v(k.half_x)) and y < float(self.v(k.max_y)):
+                return True
+        return any(np.hypot(x - float(self.v(k.x)), y - float(self.v(k.y))) < float(self.v(k.r)) for k in b.keep_out)
+
+    def place_problem(self, name: str, location: Location) -> str | None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        if self._inside(x, y):
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({self.bodyspec.inside})"
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            return problem
+        h = self._hand()
+        r = self.hand_r
+        if abs(h[0] - x) < BLOCK_HALF + r and abs(h[1] - y) < BLOCK_HALF + r and h[2] - r < xyz[2] + BLOCK_HALF:
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its {self.effector_id} is there)"
+        return None
+
+    def _within_reach(self, x: float, y: float) -> bool:
+        """The hand can get above (x, y): hovering there is within the arm's reach."""
+        return bool(np.linalg.norm(np.array([x, y, self.hover]) - self.shoulder) <= self.reach_fraction * self.reach_len)
+
+    def _do_place(self, name: str, location: Location) -> None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        if self._held == name:
+            self._held = None
+            self._collide(name, True)
+        self._put(name, Location(location.name, xyz, location.label, self._within_reach(x, y)))
+        self.physics.settle()
+
+    def remove(self, name: str) -> None:
+        """Take an object away — out of the hand too, if it is being held."""
+        if self._held == name:
+            self._held = None
+            self._collide(name, True)
+        super().remove(name)
+
+    def held(self) -> str | None:
+        return self._held
+
+    def cameras(self) -> list[Any]:
+        return list(self.eyes)
+
+    @property
+    def camera(self) -> Camera:
+        """The camera gaze is computed from (``perception.camera``)."""
+        return self.eyes[0]
+
+    def end_effector(self) -> np.ndarray:
+        return np.asarray(self._hand()).copy()
+
+    def touching(self) -> str | None:
+        """The block the hand is touching (not the one it holds), without perceiving."""
+        hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects())
+                if n != self._held]
+        return hits[0] if hits else None
+
+    def pointed_at(self) -> str | None:
+        if self._reach_now.reachable or self.physics.touching(self.hand_geom, self.present_objects()):
+            return None
+        for n in self.present_objects():
+            if n != self._held and self._gaze_of_point(self.physics.object_pos(n)) == self._reach_now.gaze:
+                return n
+        return None
+
+    # -- perception (§4.2.2, §5.3) -------------------------------------------------------------
+    def _gaze(self, uv: tuple[float, float]) -> tuple[float, float] | None:
+        g = self.smc.rest + self.smc.eye.lookup(np.asarray(uv))
+        return quantise(g, self.step, self.az_limits, self.el_limits)
+
+    def _gaze_of_point(self, p: np.ndarray) -> tuple[float, float] | None:
+        uv = self.eyes[0].project(self.data, p)[0]
+        return self._gaze((float(uv[0]), float(uv[1]))) if self.eyes[0].in_view(uv) else None
+
+    def _pixels(self) -> list[dict[str, tuple[float, float]]]:
+        eff = self.effector_id
+        names = [*self.present_objects(), eff]
+        out: list[dict[str, tuple[float, float]]] = []
+        for cam in self.eyes:
+            if self.perception == "rendered":
+                w, h = self.image_size
+                img = self.renderer(w, h).render(self.data, cam.id)
+                blobs = find_blobs(img, [*self.present_objects(), self.blob])
+                if self.blob in blobs:
+                    blobs[eff] = blobs.pop(self.blob)
+                out.append(blobs)
+            else:
+                d = {}
+                for n in names:
+                    p = self._hand() if n == eff else self.physics.object_pos(n)
+                    uv = cam.project(self.data, p)[0]
+                    if cam.in_view(uv):
+                        d[n] = (float(uv[0]), float(uv[1]))
+                out.append(d)
+        return out
+
+    def _reachable(self, uv_l: tuple[float, float], uv_r: tuple[float, float] | None) -> bool:
+        """Stereo disparity -> depth -> within the arm's reach (§4.2.3)."""
+        if uv_r is None:
+            return False
+        cam = self.eyes[0]
+        disparity = uv_l[0] - uv_r[0]
+        if disparity <= 0.1:
+            return False
+        base = float(np.linalg.norm(self.data.cam_xpos[self.eyes[1].id] - self.data.cam_xpos[cam.id]))
+        depth = cam.f * base / disparity
+        o, d = cam.ray(self.data, uv_l)
+        axis = -self.data.cam_xmat[cam.id].reshape(3, 3)[:, 2]
+        p = o + d * depth / float(d @ axis)
+        return self._within_reach(p[0], p[1])
+
+    def perceive(self) -> WorldState:
+        pixels = self._pixels()
+        left = pixels[0]
+        right = pixels[1] if len(pixels) > 1 else {}
+        eff = self.effector_id
+        obs: list[Observation] = []
+        now = self.sim_time
+        if eff in left:
+            g = self._gaze(left[eff])
+            if g is not None:
+                obs.append(Observation("visual", id=eff, colour=self.reported_colour, x=g[0], y=g[1]))
+        for n in self.present_objects():
+            g = self._gaze(left[n]) if n in left else None
+            if g is None:
+                continue
+            props: dict[str, Any] = {"id": self.ids[n], "colour": n, "x": g[0], "y": g[1]}
+            if self.stereo:
+                props["reachable"] = self._reachable(left[n], right.get(n))
+            o = Observation("visual", props)
+            self._memory[n] = (o, now)
+            obs.append(o)
+        # §3.2.3: short-term memory keeps unseen objects for forget_after s, then reports them gone
+        seen = {self.ids[n] for n in self.present_objects() if n in left and self._gaze(left[n]) is not None}
+        for n, (o, t) in list(self._memory.items()):
+            if self.ids[n] in seen:
+                continue
+            if now - t <= self.forget_after:
+                obs.append(o)
+            else:
+                obs.append(self.ontology.disappearance(o))
+                del self._memory[n]
+        if self._held is not None:
+            obs.append(Observation("holding", id=self.ids[self._held]))
+        for n in self.physics.touching(self.hand_geom, self.present_objects()):
+            if n != self._held:
+                obs.append(Observation("touch", id=self.ids[n]))
+        if self._grasp_empty:
+            # felt once as the empty grasp closes (§5.1.2); the hand then relaxes open, so the
+            # sensation is not a standing context for whatever the robot does next (Fig. 5.42)
+            obs.append(Observation("touch", id=eff))
+            self._grasp_empty = False
+        obs.extend(self._stacks())
+        other = self._other_touching()
+        if other is not None:
+            g = self._gaze_of_point(self.data.mocap_pos[self.other_mocap]) if self.perception == "state" else None
+            if self.perception == "rendered" and OTHER_COLOUR in (b := self._other_blob()):
+                g = self._gaze(b[OTHER_COLOUR])
+            if g is not None:
+                obs.append(Observation("visual", id="other_hand", x=g[0], y=g[1]))
+            obs.append(Observation("touch", id=self.ids[other], by="other"))
+        return WorldState(obs)
+
+    def _other_blob(self) -> dict[str, tuple[float, float]]:
+        img = self.renderer(*self.image_size).render(self.data, self.eyes[0].id)
+        return find_blobs(img, [OTHER_COLOUR])
+
+    def _stacks(self) -> list[Observation]:
+        """``stacked`` from resting contact between two blocks (§5.13)."""
+        out = []
+        geoms = {self.physics.geom[n]: n for n in self.present_objects() if n != self._held}
+        pairs = set()
+        for c in self.data.contact[: self.data.ncon]:
+            a, b = geoms.get(int(c.geom1)), geoms.get(int(c.geom2))
+            if a and b and a != b:
+                pairs.add(tuple(sorted((a, b))))
+        for a, b in sorted(pairs):
+            pa, pb = self.physics.object_pos(a), self.physics.object_pos(b)
+            top, bottom = (a, b) if pa[2] > pb[2] else (b, a)
+            if abs(pa[2] - pb[2]) > BLOCK_HALF:
+                out.append(Observation("stacked", top=self.ids[top], bottom=self.ids[bottom]))
+        return out
