@@ -20,7 +20,7 @@ import numpy as np
 
 from pschema.body.camera import Camera, Renderer, find_blobs
 
-HAND_COLOUR = "yellow"  # the iCub's hand marker (pschema.body.icub)
+HAND_COLOUR = "yellow"  # the iCub's hand marker (scenes/icub/robot.yaml body.effector.blob)
 
 
 class FieldMap:

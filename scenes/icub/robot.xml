@@ -1,6 +1,6 @@
 <!-- Simplified iCub (thesis §4.2, appendix A.3): torso, head with pan/tilt, eyes with pan/tilt
      carrying two cameras (stereo baseline 68 mm), and one right arm (shoulder yaw/pitch, elbow)
-     ending in a yellow hand. Joints are driven kinematically by pschema.body.icub; links are in
+     ending in a yellow hand. Joints are driven kinematically by pschema.body.gaze; links are in
      geom group 2, which the eye cameras do not render. -->
 <mujoco>
   <worldbody>

@@ -65,7 +65,7 @@ def test_spec_parameters_are_the_defaults_and_robot_params_override_them():
 
 
 def test_the_adept_and_icub_take_their_parameters_from_their_spec(tmp_path):
-    # the hook classes see the spec's defaults: a user's copy with a coarser grid has fewer moves
+    # the robots see the spec's defaults: a user's copy with a coarser grid has fewer moves
     d = _user_robot(tmp_path, "adept2", "adept")
     shutil.copy(ROOT / "scenes" / "adept" / "robot.xml", d / "robot.xml")
     _edit(d / "robot.yaml", "grid_step_deg: {default: 10.0", "grid_step_deg: {default: 20.0")
@@ -302,3 +302,41 @@ def test_scenes_dir_option_finds_a_users_robot_by_name(tmp_path, monkeypatch, ca
     assert capsys.readouterr().out.startswith("ok: arm")
     main(["run", str(cur), "--scenes", str(tmp_path / "robots"), "--out", str(tmp_path), "--quiet"])
     assert list(tmp_path.glob("arm/*/log.mcap"))
+
+
+# -- the iCub as a gaze spec -----------------------------------------------------------------
+
+
+def test_the_icub_is_a_spec_over_the_gaze_machinery_and_its_sections_drive_it(tmp_path):
+    from pschema.body.gaze import GazeEmbodiment
+
+    spec = spec_of("icub")
+    assert spec.hook is None and spec.perception is not None and spec.perception.gaze is not None
+    stereo = make_embodiment("icub", {"depth": True}, "state", 0)
+    assert isinstance(stereo, GazeEmbodiment)
+    # without perception.stereo the robot has one eye and objects carry no reachable flag
+    d = _user_robot(tmp_path, "mono", "icub")
+    _edit(d / "robot.yaml", "  stereo: {camera: right_eye, reachable: $depth}\n", "")
+    mono = make_embodiment(str(d), {"depth": True}, "state", 0)
+    assert [c.name for c in mono.cameras()] == ["left_eye"] and len(stereo.cameras()) == 2
+    loc = stereo.locations("reachable")[0]
+    for e in (mono, stereo):
+        e.place("blue", loc)
+    blue = {id(e): next(o for o in e.perceive().of_type("visual") if o.get("id") == 1) for e in (mono, stereo)}
+    assert blue[id(stereo)].get("reachable") is True
+    assert "reachable" not in dict(blue[id(mono)].props)
+    # body.keep_out_boxes: a torso reaching further forward refuses the spot
+    d2 = _user_robot(tmp_path, "big_torso", "icub")
+    _edit(d2 / "robot.yaml", "half_x: 0.12, max_y: 0.1", "half_x: 2.0, max_y: 1.0")
+    big = make_embodiment(str(d2), {}, "state", 0)
+    assert big.place_problem("blue", loc) == (
+        f"cannot place blue at ({loc.xyz[0]:.3f}, {loc.xyz[1]:.3f}): inside the robot (its torso)")
+    assert stereo.place_problem("red", stereo.locations("reachable")[1]) is None
+
+
+def test_a_spec_with_both_a_grid_and_gaze_reaches_is_refused_at_its_line(tmp_path):
+    d = _user_robot(tmp_path, "both", "icub")
+    _edit(d / "robot.yaml", "  gripper: {press: true",
+          "  grid: {joints: [{joint: elbow, limits_deg: [0, 10], step_deg: 10}]}\n  gripper: {press: true")
+    with pytest.raises(CurriculumError, match=r"robot\.yaml:\d+:\d+: actions: declare exactly one of actions\.grid"):
+        load_robot_spec(d / "robot.yaml")
