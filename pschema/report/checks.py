@@ -394,8 +394,21 @@ def outcome(check: Callable[[Run], None], run: Run) -> str | None:
     try:
         check(run)
     except AssertionError as e:
-        return (str(e).splitlines() or ["assertion failed"])[0][:200] or "assertion failed"
+        return ((str(e).splitlines() or [""])[0] or _failed_assert(e))[:200]
     except (ValueError, KeyError, StopIteration, IndexError) as e:
         # a destructuring such as ``(s,) = touching_schemas(...)`` found none or several
         return f"{type(e).__name__}: {str(e)[:160]}"
     return None
+
+
+def _failed_assert(e: AssertionError) -> str:
+    """A bare ``assert`` says nothing: name the check's line that failed, as written."""
+    import linecache
+    import traceback
+
+    here = Path(__file__).name
+    for frame in reversed(traceback.extract_tb(e.__traceback__)):
+        if Path(frame.filename).name == here and frame.lineno is not None:
+            line = linecache.getline(frame.filename, frame.lineno).strip()
+            return f"{here}:{frame.lineno}: {line}"
+    return "assertion failed"
