@@ -8,7 +8,9 @@ byte-deterministic — no timings, timestamps or machine paths — so CI regener
 fails if they differ from the committed ``results/`` (``tests/reproduction``).
 
 Writes ``results/table_5_{1,2,3,4}.md``, ``results/experiments.md`` (each experiment's thesis
-check, :mod:`pschema.report.checks`, per seed) and ``results/summary.json``.
+check, :mod:`pschema.report.checks`, per seed), ``results/summary.json`` and
+``results/versions.json`` (the Python and package versions that produced them, and the hash of
+``requirements.lock``, so a byte difference can be traced to a version).
 
 Usage: ``python -m pschema.report.tables [--out results] [--seeds 20] [--seeds-long 3]
 [--executor process] [--jobs N]``
@@ -458,7 +460,35 @@ def write_all(sweeps: dict[str, Sweep], out: Path) -> dict[str, Any]:
     text, summary["experiments"] = experiments_table(sweeps)
     (out / "experiments.md").write_text(text)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    (out / "versions.json").write_text(json.dumps(versions(), indent=2, sort_keys=True) + "\n")
     return summary
+
+
+#: the packages whose versions can change a number in results/ (the runtime dependencies, Ray)
+VERSIONED = ("mujoco-core", "numpy", "opencv-python-headless", "PyOpenGL", "pydantic", "pyyaml",
+             "mcap", "matplotlib", "ray", "foxglove-sdk", "typer", "rich", "jsonschema")
+
+
+def versions() -> dict[str, Any]:
+    """What produced results/: Python (major.minor), the installed versions of
+    :data:`VERSIONED` and the sha256 of the committed ``requirements.lock`` (README, "Locked
+    dependencies"). Machine-independent, so it is byte-checked with the rest."""
+    import hashlib
+    from importlib import metadata
+
+    def have(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    lock = ROOT / "requirements.lock"
+    return {
+        "python": f"{sys.version_info.major}.{sys.version_info.minor}",
+        "packages": {name.lower(): have(name) for name in VERSIONED},
+        "requirements.lock sha256": (hashlib.sha256(lock.read_bytes()).hexdigest()
+                                     if lock.is_file() else "no lock"),
+    }
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -48,7 +48,7 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str,
         shutil.copytree(ROOT / name, src / name, symlinks=True,
                         ignore=shutil.ignore_patterns("__pycache__"))
     dist = tmp / "dist"
-    _sh(sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", dist, src, cwd=tmp, env=env)
+    _sh(sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", dist, src, cwd=tmp, env=env)
     (wheel,) = dist.glob("pschema-*.whl")
     venv = tmp / "venv"
     _sh(sys.executable, "-m", "venv", "--without-pip", venv, cwd=tmp, env=env)
