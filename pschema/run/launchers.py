@@ -473,6 +473,12 @@ def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
         ray.init(address=address, log_to_driver=False, **kw, **quiet)
     except (ConnectionError, TimeoutError, OSError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        if "token" in first.lower():  # Ray >= 2.52: the head wants a token this driver lacks
+            raise UsageError(
+                f"cannot join the Ray cluster at {address}: it uses token authentication and "
+                "this machine has not its token: copy the head's ~/.ray/auth_token here or set "
+                "$RAY_AUTH_TOKEN (a head started with RAY_AUTH_MODE=disabled: set "
+                "RAY_AUTH_MODE=disabled here too; docs/SCALING.md)") from None
         raise UsageError(_unreachable(address, first) + "; a cluster with token authentication "
                          "needs its token here: $RAY_AUTH_TOKEN or ~/.ray/auth_token") from None
 

@@ -2,9 +2,18 @@
 tool): ``ray start --head`` on loopback as its own process, ``pschema compare --executor ray
 --ray-address`` against it gives the serial table; an unreachable cluster is one line, exit 2.
 
-Both ways ``ray start --head`` comes up are run: with token authentication (Ray turns it on
-when ``~/.ray/auth_token`` exists, which the first local ``ray.init()`` writes) and without.
-Each gets its own ``$HOME``, shared by the head and the driver as on one user's machines.
+Every way ``ray start --head`` comes up per docs/SCALING.md is run, each with its own ``$HOME``
+shared by the head and the driver as on one user's machines:
+
+* ``token``: ``~/.ray/auth_token`` exists already (the first local ``ray.init()`` writes one);
+  every Ray with token authentication (>= 2.52) turns it on.
+* ``generated``: no token yet, so it is made first with ``ray get-auth-token --generate``, as
+  Ray documents — since Ray 2.61 ``ray start --head`` refuses to start without one (before
+  that it started without authentication).
+* ``disabled``: ``RAY_AUTH_MODE=disabled`` for the head and the driver (trusted networks only).
+
+The driver is never given the token by the test: pschema presents ``~/.ray/auth_token`` to the
+explicit address itself (:func:`pschema.run.launchers._use_token_if_any`).
 
 The head is stopped by ending the ``ray start --block`` process this test started (and its
 process group), never with ``ray stop``, which would stop every Ray instance on the machine.
@@ -40,18 +49,21 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _env(home: Path | None = None) -> dict[str, str]:
+def _env(home: Path | None = None, disabled: bool = False) -> dict[str, str]:
     drop = ("RAY_ADDRESS", "RAY_AUTH_MODE", "RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")
     env = {k: v for k, v in os.environ.items() if k not in drop}
     env.update(PYTHONPATH=str(ROOT), RAY_USAGE_STATS_ENABLED="0")
     if home is not None:
         env["HOME"] = str(home)
+    if disabled:
+        env["RAY_AUTH_MODE"] = "disabled"
     return env
 
 
-def pschema(*args: str, cwd: Path, home: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "pschema", *args], cwd=cwd, env=_env(home),
-                          capture_output=True, text=True, timeout=600)
+def pschema(*args: str, cwd: Path, home: Path | None = None,
+            disabled: bool = False) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "pschema", *args], cwd=cwd,
+                          env=_env(home, disabled), capture_output=True, text=True, timeout=600)
 
 
 @dataclass
@@ -59,9 +71,10 @@ class Cluster:
     address: str
     home: Path  # the $HOME of the head, with or without ~/.ray/auth_token
     log: Path
+    disabled: bool = False  # RAY_AUTH_MODE=disabled for the head and the driver
 
 
-@pytest.fixture(scope="module", params=["token", "no-token"])
+@pytest.fixture(scope="module", params=["token", "generated", "disabled"])
 def cluster(request: pytest.FixtureRequest) -> Iterator[Cluster]:
     """A Ray head node on 127.0.0.1, its own process, stopped afterwards."""
     if not RAY.exists():
@@ -71,12 +84,17 @@ def cluster(request: pytest.FixtureRequest) -> Iterator[Cluster]:
     (home / ".ray").mkdir(parents=True)
     if request.param == "token":
         (home / ".ray" / "auth_token").write_text(secrets.token_hex(32))
+    elif request.param == "generated":
+        made = subprocess.run([str(RAY), "get-auth-token", "--generate"], env=_env(home),
+                              capture_output=True, text=True, timeout=120)
+        assert made.returncode == 0, made.stderr
+        assert (home / ".ray" / "auth_token").read_text().strip(), "no token written"
     port = _free_port()
     ports = [a for flag in ("--ray-client-server-port", "--dashboard-agent-listen-port",
                             "--dashboard-agent-grpc-port", "--metrics-export-port",
                             "--runtime-env-agent-port", "--node-manager-port",
                             "--object-manager-port") for a in (flag, str(_free_port()))]
-    env = _env(home)
+    env = _env(home, disabled=request.param == "disabled")
     # Without this Ray replaces 127.0.0.1 by the machine's network address (ray 2.x).
     env["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
     log = Path(temp) / "ray-start.log"
@@ -92,7 +110,7 @@ def cluster(request: pytest.FixtureRequest) -> Iterator[Cluster]:
             if proc.poll() is not None or time.monotonic() > deadline:
                 pytest.fail(f"ray start did not come up (exit {proc.poll()}):\n{log.read_text()}")
             time.sleep(0.5)
-        yield Cluster(f"127.0.0.1:{port}", home, log)
+        yield Cluster(f"127.0.0.1:{port}", home, log, request.param == "disabled")
     finally:
         proc.terminate()  # ray start --block stops the processes it started
         with contextlib.suppress(subprocess.TimeoutExpired):
@@ -127,7 +145,7 @@ def test_a_sweep_on_a_separate_ray_cluster_gives_the_serial_table(
     cluster: Cluster, serial: list[dict], tmp_path: Path
 ) -> None:
     ray = pschema(*SWEEP, "--executor", "ray", "--ray-address", cluster.address, "--out", "ray",
-                  cwd=tmp_path, home=cluster.home)
+                  cwd=tmp_path, home=cluster.home, disabled=cluster.disabled)
     assert ray.returncode == 0, f"{ray.stderr}\n--- ray start:\n{cluster.log.read_text()}"
     # The head listens on loopback only, so a driver on another address could not join it.
     joined = [line for line in ray.stderr.splitlines() if "Connecting to existing" in line]
@@ -188,3 +206,26 @@ def test_a_local_instance_runs_on_loopback() -> None:
     finally:
         ray.shutdown()
     assert os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER") == before  # left as found
+
+
+@pytest.mark.ray_cluster
+def test_a_driver_without_the_clusters_token_is_told_where_to_put_it(
+    cluster: Cluster, tmp_path: Path
+) -> None:
+    """The driver's own ``$HOME`` has no token: a cluster with authentication refuses it with
+    one line naming where the token goes; one started with authentication disabled takes it."""
+    stranger = tmp_path / "home"
+    (stranger / ".ray").mkdir(parents=True)
+    p = pschema("compare", CURRICULUM, "--seeds", "1", "--perception", "state", "--executor",
+                "ray", "--ray-address", cluster.address, "--out", "runs", cwd=tmp_path,
+                home=stranger, disabled=cluster.disabled)
+    if cluster.disabled:
+        assert p.returncode == 0, p.stderr
+        return
+    assert p.returncode == 2, p.stderr
+    error = [line for line in p.stderr.splitlines() if not line.startswith("sweep: ")]
+    assert len(error) == 1 and error[0].startswith("Error: "), p.stderr
+    assert f"cannot join the Ray cluster at {cluster.address}: it uses token authentication" \
+        in error[0]
+    assert "~/.ray/auth_token" in error[0] and "$RAY_AUTH_TOKEN" in error[0]
+    assert not list((tmp_path / "runs").rglob("log.mcap"))  # no job ran
