@@ -143,6 +143,32 @@ class MapMsg(_Msg):
     fields: int  # the map's size after the change
 
 
+class WordScore(_Msg):
+    word: str
+    score: float
+
+
+class AnswerMsg(_Msg):
+    """``/agent/answer``: the robot's answer to a question (§6.2.4, docs/LANGUAGE.md): the word
+    of the asked language most associated with what is attended, the schema being executed, or
+    (``translate``) what the asked word is associated with in the current context."""
+
+    step: int
+    stage: str
+    rule: int  # the caregiver rule that asked (-2: a person)
+    question: Literal["name", "translate", "doing"]
+    text: str  # the question as a person would put it
+    lang: str | None = None  # the language asked for (None: any)
+    word: str | None = None  # translate: the word asked about
+    object: str | None = None  # name: what was pointed at
+    answer: str | None = None  # None: "don't know" (nothing above the threshold)
+    answer_lang: str | None = None
+    score: float = 0.0
+    threshold: float = 0.0
+    candidates: list[WordScore] = Field(default_factory=list)
+    referents: list[str] = Field(default_factory=list)  # what a translation went through
+
+
 TOPICS: dict[str, type[_Msg]] = {
     "/world/state": WorldStateMsg,
     "/agent/action": ActionMsg,
@@ -152,4 +178,10 @@ TOPICS: dict[str, type[_Msg]] = {
     "/caregiver/event": CaregiverMsg,
     "/curriculum/stage": StageMsg,
     "/smc/map": MapMsg,
+}
+
+#: Topics whose channel is registered when first written, not at the log's start, so logs of
+#: runs that never use them are byte-identical to logs made before they existed.
+ON_DEMAND_TOPICS: dict[str, type[_Msg]] = {
+    "/agent/answer": AnswerMsg,
 }

@@ -506,6 +506,8 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
                 obj_ok((*rp, "do", key, "object"), spec.object)
         if d.other_agent is not None:
             obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+        if d.ask is not None and d.ask.object is not None:  # §6.2.4: what is pointed at
+            obj_ok((*rp, "do", "ask", "object"), d.ask.object)
         if d.say is not None and c.words is not None:
             for word in d.say.tokens:
                 if word not in c.words:

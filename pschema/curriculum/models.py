@@ -30,6 +30,7 @@ __all__ = [
     "KNOWN_OBSERVATION_TYPES",
     "ActionTrigger",
     "Agent",
+    "Ask",
     "Babble",
     "Joint",
     "MapGrowth",
@@ -48,6 +49,7 @@ __all__ = [
     "OtherAgent",
     "Perception",
     "Placement",
+    "Question",
     "Planner",
     "Region",
     "Remove",
@@ -143,6 +145,14 @@ class Timing(StrEnum):
     during = "during"
 
 
+class Question(StrEnum):
+    """What a caregiver's ``ask`` asks the robot (§6.2.4, docs/LANGUAGE.md)."""
+
+    name = "name"  # what is this called (in L)?
+    translate = "translate"  # what is X in L?
+    doing = "doing"  # what are you doing?
+
+
 class SchemaKind(StrEnum):
     """The kind of schema an action executed, as the caregiver sees it."""
 
@@ -208,6 +218,7 @@ SenseField = Annotated[Sense, _enum_check(Sense, "sense")]
 RegionField = Annotated[Region, _enum_check(Region, "region")]
 TimingField = Annotated[Timing, _enum_check(Timing, "timing")]
 SchemaKindField = Annotated[SchemaKind, _enum_check(SchemaKind, "schema kind")]
+QuestionField = Annotated[Question, _enum_check(Question, "question")]
 ThesisTableField = Annotated[ThesisTable, _enum_check(ThesisTable, "thesis table")]
 
 
@@ -437,10 +448,48 @@ class Say(StrictModel):
     #: taught) unless ``between``: then it is heard before the next decision (how it steers)
     timing: TimingField | None = None
 
+    #: the language the words are in (§6.2.4); default: the stage's ``lang``, else none
+    lang: Name | None = None
+
     @property
     def tokens(self) -> list[str]:
         """The words of the sentence."""
         return self.words.split()
+
+    @model_serializer(mode="wrap")
+    def _no_lang_as_before(self, handler: Any) -> Any:
+        # words without a language serialise (and hash) exactly as before the field existed
+        out = handler(self)
+        if isinstance(out, dict) and self.lang is None:
+            out.pop("lang", None)
+        return out
+
+
+class Ask(StrictModel):
+    """Ask the robot a question; it answers from its memory (§6.2.4, docs/LANGUAGE.md).
+
+    ``name``: the word of ``lang`` most associated with what is attended (``object``, the one
+    the caregiver points at, or everything in view); ``translate``: what ``word`` is in
+    ``lang``, through what ``word`` is associated with in the current context; ``doing``: the
+    word of ``lang`` most associated with the schema being executed. Below ``threshold`` the
+    answer is "don't know".
+    """
+
+    question: QuestionField = Question.name
+    lang: Name | None = None  # the language of the answer (default: the stage's ``lang``)
+    word: Name | None = None  # translate: the word asked about
+    word_lang: Name | None = None  # translate: the language of ``word`` (default: any)
+    object: Name | None = None  # name: what the caregiver points at
+    threshold: Probability = 0.2
+
+    @model_validator(mode="after")
+    def _word_for_translate(self) -> Ask:
+        if (self.question == Question.translate) != (self.word is not None):
+            raise _error("ask", "'word' is given exactly when 'question: translate' "
+                         "(what is WORD in LANG?)")
+        if self.object is not None and self.question != Question.name:
+            raise _error("ask", "'object' (what is pointed at) is for 'question: name'")
+        return self
 
 
 class OtherAgent(StrictModel):
@@ -462,6 +511,7 @@ class Response(OneOf):
     interfere: Interference | None = None
     request_goal: Annotated[Goal, Field(min_length=1)] | None = None
     other_agent: OtherAgent | None = None
+    ask: Ask | None = None
 
 
 class Rule(StrictModel):
@@ -576,6 +626,8 @@ class Stage(StrictModel):
     babble: Babble | None = None  # mode: babble — the map it develops
     end: End = Field(default_factory=End)
     thesis_row: ThesisRow | None = None
+    #: the language of the words said in this stage unless a ``say`` gives one (§6.2.4)
+    lang: Name | None = None
 
     @model_serializer(mode="wrap")
     def _scripted_as_before(self, handler: Any) -> Any:
@@ -583,6 +635,8 @@ class Stage(StrictModel):
         out = handler(self)
         if isinstance(out, dict) and not self.interactive:
             out.pop("interactive", None)
+        if isinstance(out, dict) and self.lang is None:
+            out.pop("lang", None)
         return out
 
     @model_validator(mode="before")

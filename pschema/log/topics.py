@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel
 
-from pschema.messages import TOPICS
+from pschema.messages import ON_DEMAND_TOPICS, TOPICS
 
 #: Name of the metadata record every pschema log carries (replay refuses files without it).
 RUN_METADATA = "pschema.run"
@@ -50,7 +50,7 @@ def model_schema_bytes(model: type[BaseModel]) -> bytes:
 
 def topic_model(topic: str) -> type[BaseModel] | None:
     """The pydantic model of a pschema topic, or None for Foxglove and unknown topics."""
-    return TOPICS.get(topic)
+    return TOPICS.get(topic) or ON_DEMAND_TOPICS.get(topic)
 
 
 # -- Foxglove well-known schemas ----------------------------------------------------------------

@@ -18,13 +18,14 @@ otherwise"):
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
 from pschema.agent import Observation, WorldState
+from pschema.agent.naming import Answer, Question, Word
 from pschema.body.protocol import Embodiment, Location
 from pschema.curriculum.models import RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
 from pschema.errors import UsageError
@@ -55,6 +56,8 @@ class Act:
     response: str
     detail: dict[str, Any] = field(default_factory=dict)
     placement: bool = False
+    answer: Answer | None = None  # an ``ask``: the robot's answer (logged on /agent/answer)
+    question: Question | None = None
 
 
 class Caregiver:
@@ -82,6 +85,8 @@ class Caregiver:
         self._interfere: tuple[int, Any] | None = None
         self._during_acts: list[Act] = []  # interference carried out mid-motion, to report
         self.placements = 0
+        #: answers a question from the robot's memory (set by the runner, §6.2.4)
+        self.answerer: Callable[[Question], Answer] | None = None
 
     def stop_stage(self) -> bool:
         """Asked before each step: has the caregiver ended the stage (a person's ``next``)?"""
@@ -194,7 +199,7 @@ class Caregiver:
             return str(getattr(spec.timing, "value", spec.timing)) != "during"
         if kind == "say":
             return str(getattr(spec.timing, "value", spec.timing)) == "between"
-        return kind in ("request_goal", "other_agent")
+        return kind in ("request_goal", "other_agent", "ask")
 
     def between(self, info: StepInfo) -> list[Act]:
         """After the step was perceived and learnt from (``info.new_schema`` is known)."""
@@ -276,6 +281,14 @@ class Caregiver:
             words = list(spec.tokens)
             if spec.noise is not None and float(self.rng.random()) < spec.noise.probability:
                 words = list(spec.noise.words) + words  # 'this is touch' (§5.10)
+            lang = spec.lang if spec.lang is not None else getattr(self.stage, "lang", None)
+            if lang is not None:  # §6.2.4: the words heard carry their language
+                heard = [Word(w, lang) for w in words]
+                if phase == "post_motion":
+                    self.words_now += heard
+                else:
+                    self.words_next += heard
+                return Act(i, trig, kind, {"words": words, "lang": lang})
             # One utterance is heard once: said during the robot's act it belongs to that step's
             # outcome ('touch' while touching, §5.9); said between steps it is heard before the
             # next decision ('drop' over the other block, §5.13). Hearing a during-act word again
@@ -285,6 +298,8 @@ class Caregiver:
             else:
                 self.words_next += words
             return Act(i, trig, kind, {"words": words})
+        if kind == "ask":
+            return self._ask(i, trig, spec)
         if kind == "interfere":
             self._interfere = (i, spec)
             return Act(i, trig, kind, {"object": spec.object, "armed": True})
@@ -298,6 +313,20 @@ class Caregiver:
             self.observed.append((before, after, spec.touch))
             return Act(i, trig, kind, {"touch": spec.touch})
         raise UsageError(f"caregiver response {kind!r} is not implemented")
+
+    def _ask(self, i: int, trig: str, spec: Any) -> Act:
+        """Ask the robot (§6.2.4); it answers from its memory, by the runner's answerer."""
+        lang = spec.lang if spec.lang is not None else getattr(self.stage, "lang", None)
+        q = Question(str(getattr(spec.question, "value", spec.question)), lang, spec.word,
+                     spec.word_lang, spec.object, spec.threshold)
+        if self.answerer is None:
+            raise UsageError("the robot cannot be asked here (no memory to answer from)")
+        ans = self.answerer(q)
+        detail: dict[str, Any] = {"question": q.kind, "text": q.text()}
+        detail.update({k: v for k, v in (("lang", q.lang), ("word", q.word),
+                                         ("object", q.object)) if v is not None})
+        detail.update({"answer": ans.word, "score": ans.score})
+        return Act(i, trig, "ask", detail, answer=ans, question=q)
 
     def _choose(self, at: Any, region: str, obj: str) -> Location | None:
         """Resolve a placement target: random_unused, random, a location name or weighted."""
@@ -368,6 +397,9 @@ PERSON_COMMANDS: dict[str, str] = {
     "goal TYPE [OBJECT|key=value ...] [and TYPE ...]": "ask for a target state, e.g. "
     "'goal holding blue' or 'goal touch id=3'",
     "other OBJECT": "another agent touches the object (the robot watches)",
+    "ask [OBJECT|WORD|doing] [in LANG]": "ask the robot: what is this (OBJECT) called, what "
+    "is WORD, what are you doing — answered from its memory, e.g. 'ask red in cy', "
+    "'ask what is fruit in cy'",
     "step [N]": "let the robot play N steps (default 1; an empty line is 'step')",
     "next": "end this stage",
 }
@@ -587,6 +619,8 @@ class PersonCaregiver(Caregiver):
         elif verb == "goal":
             spec = self._goal(args)
             verb = "request_goal"
+        elif verb == "ask":
+            spec = self._question(args)
         elif verb == "other":
             if len(args) != 1:
                 raise PersonError("other OBJECT: another agent touches it, e.g. 'other red'")
@@ -606,6 +640,32 @@ class PersonCaregiver(Caregiver):
         rule = Rule.model_validate({"when": trig, "do": response.model_dump(by_alias=True)})
         return Command(" ".join([words[0].lower(), *args] + (["--during"] if during else [])),
                        rule=rule, during=during)
+
+    #: words a person may put around a question ('ask what is this called in cy')
+    _FILLER = frozenset({"what", "is", "this", "called", "the", "are", "you", "?", "it"})
+
+    def _question(self, args: list[str]) -> dict[str, Any]:
+        """``ask [OBJECT|WORD|doing] [in LANG]`` as an ``ask`` rule's spec (§6.2.4)."""
+        spec: dict[str, Any] = {}
+        rest = [a.rstrip("?") for a in args if a.rstrip("?")]
+        if "in" in rest:
+            k = rest.index("in")
+            if k + 1 >= len(rest):
+                raise PersonError("ask ... in LANG: which language? e.g. 'ask red in cy'")
+            spec["lang"] = rest[k + 1]
+            rest = rest[:k] + rest[k + 2:]
+        rest = [a for a in rest if a.lower() not in self._FILLER]
+        if len(rest) > 1:
+            raise PersonError(f"ask one thing: an object, a word or 'doing'; got {' '.join(rest)!r}")
+        if not rest:
+            spec["question"] = "name"
+        elif rest[0].lower() == "doing":
+            spec["question"] = "doing"
+        elif rest[0] in self.objects:
+            spec.update(question="name", object=rest[0])
+        else:
+            spec.update(question="translate", word=rest[0])
+        return spec
 
     def _object(self, name: str) -> str:
         if name not in self.objects:
@@ -678,6 +738,9 @@ class PersonCaregiver(Caregiver):
             raise PersonError(f"{spec.object} is not on the table (place it first)")
         if kind == "fetch" and self.body.pointed_at() is None:
             raise PersonError("the robot is not pointing at anything to fetch")
+        if kind == "ask" and spec.object is not None \
+                and spec.object not in self.body.present_objects():
+            raise PersonError(f"{spec.object} is not on the table: the robot cannot see it")
 
     def _carry_out(self, cmd: Command, k: int, phase: str, when: str) -> Act | None:
         """Do ``cmd`` with the scripted caregiver's code; the logged act, or None if there
@@ -690,7 +753,9 @@ class PersonCaregiver(Caregiver):
             if not isinstance(self.person, RecordedSession):
                 self.person.tell(f"{cmd.line}: nowhere to do it (no free place of that kind)")
             return None
-        return self._act(cmd, k, phase, act.response, act.detail, act.placement)
+        out = self._act(cmd, k, phase, act.response, act.detail, act.placement)
+        out.answer, out.question = act.answer, act.question
+        return out
 
     def _act(self, cmd: Command, k: int, phase: str, response: str, detail: dict[str, Any],
              placement: bool = False) -> Act:
@@ -728,4 +793,6 @@ def _act_text(act: Act) -> str:
         what.append(" ".join(d["words"]))
     if d.get("goal"):
         what.append(", ".join(f"{g['type']}{g.get('props') or ''}" for g in d["goal"]))
+    if act.answer is not None and act.question is not None:  # §6.2.4
+        return f"ask {act.question.text()} robot: {act.answer.text()}"
     return " ".join([act.response, *what])

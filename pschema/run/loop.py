@@ -23,6 +23,7 @@ from pschema.agent import Action, Observation, WorldState
 from pschema.agent.controller import Agent, Decision, GoalRun
 from pschema.agent.interpret import explain, predict_goal
 from pschema.agent.memory import Excitation, MemoryConfig, SchemaEvent, SchemaMemory
+from pschema.agent.naming import Answer, Question, word_observation
 from pschema.agent.persist import memory_to_json
 from pschema.agent.schema import Instance
 from pschema.body.protocol import Embodiment
@@ -177,7 +178,7 @@ class Runner:
         hears = senses is None or any(str(getattr(s, "value", s)) == "audio" for s in senses)
         if words and hears:
             ws = [w for w in words if allowed_words is None or w in allowed_words]
-            world = world.union(Observation("word", word=w) for w in ws)
+            world = world.union(word_observation(w) for w in ws)  # with its lang (§6.2.4)
         return self._attend(world)
 
     # -- messages --------------------------------------------------------------------------
@@ -229,6 +230,39 @@ class Runner:
                 step=self.state.step, stage=self.state.stage, rule=a.rule, trigger=a.trigger,
                 response=a.response, detail=a.detail,
             ))
+            if a.answer is not None and a.question is not None:
+                self._emit_answer(a.rule, a.question, a.answer)
+
+    # -- questions (§6.2.4, pschema.agent.naming) ------------------------------------------
+    def _answerer(self, stage: Stage) -> Callable[[Question], Answer]:
+        """How the robot answers a caregiver's question in ``stage``: from its memory, about
+        what it perceives now (the object pointed at, or all in view) and the schema it is
+        executing (the last one executed)."""
+        from pschema.agent import naming
+
+        def answer(q: Question) -> Answer:
+            world = self.perceive(stage)
+            present = sorted(world.conditions(self.memory.ontology), key=Observation.sort_key)
+            attended = None
+            if q.object is not None:
+                oid = getattr(self.body, "ids", {}).get(q.object, q.object)
+                attended = [o for o in present if o.get("id") == oid]
+            inst = getattr(self, "_doing", None)
+            return naming.answer(self.memory, q, present, attended,
+                                 None if inst is None else inst.schema)
+
+        return answer
+
+    def _emit_answer(self, rule: int, q: Question, a: Answer) -> None:
+        from pschema.messages import AnswerMsg, WordScore
+
+        self._emit("/agent/answer", AnswerMsg(
+            step=self.state.step, stage=self.state.stage, rule=rule,
+            question=q.kind, text=q.text(), lang=q.lang, word=q.word,  # type: ignore[arg-type]
+            object=q.object, answer=a.word, answer_lang=a.lang, score=a.score,
+            threshold=q.threshold, candidates=[WordScore(word=w, score=v) for w, v in a.candidates],
+            referents=list(a.referents),
+        ))
 
     def _emit_excitation(self, ex: Excitation | None, world: WorldState) -> None:
         if ex is None or not self.recording:
@@ -314,6 +348,7 @@ class Runner:
         reason: str | None = None,
     ) -> tuple[StepInfo, bool]:
         held_before = self.body.held()
+        self._doing = inst  # what the robot is doing, if it is asked (§6.2.4)
         self._execute(prims, care)
         info = StepInfo(
             self._stage_step,
@@ -465,6 +500,7 @@ class Runner:
             self.body.remove(name)
         care = make_caregiver(self.body, stage, self.rng, self.used_locations, self.person,
                               self.cur.robot.objects)
+        care.answerer = self._answerer(stage)
         self._emit_acts(care.stage_start())
         self._observe(care)
         end = stage.end
