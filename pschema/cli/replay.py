@@ -296,7 +296,7 @@ def replay(
     elif plot is not None:
         wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
-        wanted = TIMELINE_TOPICS
+        wanted = (*TIMELINE_TOPICS, "/agent/answer")
     log = read_log(log_path, topics=wanted)
 
     if topics:
@@ -336,6 +336,9 @@ def replay(
 
         rows = timeline(log, rng)
         sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
+        answers = _answer_lines(log, rng)
+        if answers:
+            sys.stdout.write("\n".join(answers) + "\n")
         print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
 
     if log.truncated:
@@ -343,6 +346,21 @@ def replay(
             f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
             f"{log.recovered} messages; the rest is lost"
         )
+
+
+def _answer_lines(log: Any, rng: Any) -> list[str]:
+    """The robot's answers to questions (``/agent/answer``, §6.2.4), one line each."""
+    from pschema.log.timeline import iter_entries
+
+    out = []
+    for e, m in iter_entries(log, rng):
+        if e.topic != "/agent/answer":
+            continue
+        said = m.get("answer") or "don't know"
+        lang = f" [{m['answer_lang']}]" if m.get("answer") and m.get("answer_lang") else ""
+        out.append(f"  step {m['step']:>5}  {m['stage']}: {m['text']}  robot: {said}{lang} "
+                   f"({float(m.get('score') or 0.0):.2f})")
+    return ["", "answers (/agent/answer):", *out] if out else []
 
 
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")

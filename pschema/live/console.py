@@ -145,6 +145,11 @@ class TerminalPerson:
             what = " ".join(str(x) for x in (d.get("object"), d.get("location"),
                                               " ".join(d.get("words") or [])) if x)
             who = "you" if e.get("trigger") == "person" else f"rule {e.get('rule')}"
+            if e.get("response") == "ask":  # a question and the robot's answer (§6.2.4)
+                said = d.get("answer") or "don't know"
+                c.print(f"caregiver ({who}): {d.get('text')}  robot: {said} "
+                        f"({float(d.get('score') or 0):.2f})")
+                continue
             c.print(f"caregiver ({who}): {e.get('response')} {what}".rstrip())
         ex = v.excitation
         if stage_step > 0 and ex is not None and ex.get("candidates"):
@@ -222,6 +227,8 @@ class _Completer(_completer_base()):  # type: ignore[misc]
                 options = _TARGETS + _REGIONS + locs
             elif verb == "goal":
                 options = ["touch", "holding", "stacked", "visual", "and", *care.objects]
+            elif verb == "ask":
+                options = ["doing", "in", *care.objects, *sorted(self.view.words)]
             else:
                 options = []
         for o in options:

@@ -40,6 +40,8 @@ def _rule_lines(event: dict[str, Any]) -> list[str]:
         done = f"; it went to {d['location']}"
     if d.get("words"):
         done = f"; said: {' '.join(d['words'])}"
+    if event.get("response") == "ask":  # §6.2.4: what the robot answered in the session
+        done = f"; the robot answered: {d.get('answer') or 'do not know'}"
     return [
         f"    # from the session: '{d['command']}' {moment} (global step {event['step']}){done}",
         f"    - when: {_flow(when)}",

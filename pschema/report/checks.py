@@ -314,6 +314,19 @@ def check_exp13_others(run: Run) -> None:
     assert [touch.id, grasp.id] in obs["predicted_chains"]
 
 
+def check_exp14_translation(run: Run) -> None:
+    """§6.2.4: every block named in both languages; names and the word for every block
+    translated through what is in view"""
+    from pschema.report.translation import trials
+
+    asked = trials(run.dir)
+    kinds = {t.kind for t in asked}
+    assert kinds == {"naming", "translation", "contextual"}, kinds
+    wrong = [(t.kind, t.lang, t.asked, t.answers["embodied"]) for t in asked
+             if not t.ok("embodied")]
+    assert not wrong, f"wrong answers: {wrong[:3]}"
+
+
 CHECKS: dict[str, Callable[[Run], None]] = {
     name.removeprefix("check_"): f for name, f in globals().items() if name.startswith("check_")
 }

@@ -515,6 +515,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.smc import write_smc
 
     write_smc(a.out, range(a.seeds))
+    # Exp. 14 (§6.2.4): naming and translation through experience, against two baselines
+    from pschema.report.translation import write_translation
+
+    write_translation(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 
