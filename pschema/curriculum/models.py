@@ -148,8 +148,9 @@ class Timing(StrEnum):
 class Question(StrEnum):
     """What a caregiver's ``ask`` asks the robot (§6.2.4, docs/LANGUAGE.md)."""
 
-    name = "name"  # what is this called (in L)?
-    translate = "translate"  # what is X in L?
+    # member names avoid str's and Enum's own attributes (str.translate, Enum.name)
+    called = "name"  # what is this called (in L)?
+    word = "translate"  # what is X in L?
     doing = "doing"  # what are you doing?
 
 
@@ -475,7 +476,7 @@ class Ask(StrictModel):
     answer is "don't know".
     """
 
-    question: QuestionField = Question.name
+    question: QuestionField = Question.called
     lang: Name | None = None  # the language of the answer (default: the stage's ``lang``)
     word: Name | None = None  # translate: the word asked about
     word_lang: Name | None = None  # translate: the language of ``word`` (default: any)
@@ -484,10 +485,10 @@ class Ask(StrictModel):
 
     @model_validator(mode="after")
     def _word_for_translate(self) -> Ask:
-        if (self.question == Question.translate) != (self.word is not None):
+        if (self.question == Question.word) != (self.word is not None):
             raise _error("ask", "'word' is given exactly when 'question: translate' "
                          "(what is WORD in LANG?)")
-        if self.object is not None and self.question != Question.name:
+        if self.object is not None and self.question != Question.called:
             raise _error("ask", "'object' (what is pointed at) is for 'question: name'")
         return self
 

@@ -99,3 +99,30 @@ def test_the_exported_curriculum_asks_the_same_and_gets_the_same_answers(
     a = [{k: v for k, v in m.items() if k not in strip} for m in _answers(run_dir)]
     b = [{k: v for k, v in m.items() if k not in strip} for m in _answers(Path(again))]
     assert json.dumps(a) == json.dumps(b)
+
+
+@pytest.mark.parametrize(("line", "spec"), [
+    ("ask", {"question": "name"}),
+    ("ask red in cy", {"question": "name", "object": "red", "lang": "cy"}),
+    ("ask what is this called in cy?", {"question": "name", "lang": "cy"}),
+    ("ask what is fruit in cy", {"question": "translate", "word": "fruit", "lang": "cy"}),
+    ("ask what are you doing", {"question": "doing"}),
+])
+def test_ask_is_the_rule_a_curriculum_would_write(line: str, spec: dict) -> None:
+    import numpy as np
+
+    from pschema.body.registry import make_embodiment
+    from pschema.curriculum import load_curriculum
+    from pschema.run.caregiver import PersonCaregiver, PersonError
+
+    cur = load_curriculum(CURRICULUM)
+    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), "state", 0)
+    care = PersonCaregiver(body, cur.stage("asking"), np.random.default_rng(0), set(),
+                           TerminalPerson(RunView()), cur.robot.objects)
+    cmd = care.parse(line)
+    assert cmd.rule is not None and cmd.rule.do.kind == "ask"
+    got = cmd.rule.do.model_dump(mode="json", by_alias=True, exclude_none=True)["ask"]
+    assert {k: got[k] for k in spec} == spec
+    assert not ({"object", "word", "lang"} - set(spec)) & set(got)
+    with pytest.raises(PersonError, match="ask ... in LANG: which language"):
+        care.parse("ask red in")
