@@ -33,7 +33,7 @@ stages:
         do: {move: {object: red, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: apple}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "en: pear"
     mode: observe
     lang: en
@@ -50,7 +50,7 @@ stages:
         do: {move: {object: green, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: pear}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "en: plum"
     mode: observe
     lang: en
@@ -67,7 +67,7 @@ stages:
         do: {move: {object: blue, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: plum}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "en: fruit"
     mode: observe
     lang: en
@@ -110,7 +110,25 @@ stages:
         do: {place: {object: blue, at: random, region: reachable}}
       - when: {step: 5}
         do: {say: {words: fruit}}
-    end: {max_steps: 6}
+      - when: {step: 6}
+        do: {remove: {object: blue}}
+      - when: {step: 6}
+        do: {place: {object: red, at: random, region: reachable}}
+      - when: {step: 6}
+        do: {say: {words: fruit}}
+      - when: {step: 7}
+        do: {remove: {object: red}}
+      - when: {step: 7}
+        do: {place: {object: green, at: random, region: reachable}}
+      - when: {step: 7}
+        do: {say: {words: fruit}}
+      - when: {step: 8}
+        do: {remove: {object: green}}
+      - when: {step: 8}
+        do: {place: {object: blue, at: random, region: reachable}}
+      - when: {step: 8}
+        do: {say: {words: fruit}}
+    end: {max_steps: 9}
   - name: "cy: ffrwyth"
     mode: observe
     lang: cy
@@ -153,7 +171,25 @@ stages:
         do: {place: {object: red, at: random, region: reachable}}
       - when: {step: 5}
         do: {say: {words: ffrwyth}}
-    end: {max_steps: 6}
+      - when: {step: 6}
+        do: {remove: {object: red}}
+      - when: {step: 6}
+        do: {place: {object: green, at: random, region: reachable}}
+      - when: {step: 6}
+        do: {say: {words: ffrwyth}}
+      - when: {step: 7}
+        do: {remove: {object: green}}
+      - when: {step: 7}
+        do: {place: {object: blue, at: random, region: reachable}}
+      - when: {step: 7}
+        do: {say: {words: ffrwyth}}
+      - when: {step: 8}
+        do: {remove: {object: blue}}
+      - when: {step: 8}
+        do: {place: {object: red, at: random, region: reachable}}
+      - when: {step: 8}
+        do: {say: {words: ffrwyth}}
+    end: {max_steps: 9}
   - name: "cy: eirinen"
     mode: observe
     lang: cy
@@ -170,7 +206,7 @@ stages:
         do: {move: {object: blue, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: eirinen}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "cy: afal"
     mode: observe
     lang: cy
@@ -187,7 +223,7 @@ stages:
         do: {move: {object: red, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: afal}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "cy: gellygen"
     mode: observe
     lang: cy
@@ -204,7 +240,7 @@ stages:
         do: {move: {object: green, at: random, region: reachable}}
       - when: {every: 1}
         do: {say: {words: gellygen}}
-    end: {max_steps: 4}
+    end: {max_steps: 6}
   - name: "asking 1"
     mode: observe
     constraints:
