@@ -66,6 +66,7 @@ def main(argv: list[str] | None = None) -> None:
     _watch_sigint()
     try:
         _register()
+        argv = optional_values(sys.argv[1:] if argv is None else list(argv))
         rv = app(args=argv, standalone_mode=False, prog_name="pschema")
         # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
         if isinstance(rv, int) and not isinstance(rv, bool) and rv:
@@ -105,6 +106,35 @@ def main(argv: list[str] | None = None) -> None:
 
 
 _SIGINT_SEEN = SIGINT_SEEN
+
+#: Options whose value may be left out (click has no optional option values that cannot eat
+#: the next argument): option -> the value it means alone.
+OPTIONAL_VALUES = {"--realtime": "1"}
+
+
+def optional_values(argv: list[str]) -> list[str]:
+    """``--realtime`` alone means ``--realtime 1``: given without a number after it (at the
+    end, before another option or before the curriculum), its value is put in."""
+    out: list[str] = []
+    for i, arg in enumerate(argv):
+        if arg == "--":
+            out += argv[i:]
+            break
+        if arg in OPTIONAL_VALUES:
+            nxt = argv[i + 1] if i + 1 < len(argv) else None
+            if nxt is None or not _is_number(nxt):
+                out.append(f"{arg}={OPTIONAL_VALUES[arg]}")
+                continue
+        out.append(arg)
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _watch_sigint() -> None:

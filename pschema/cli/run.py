@@ -47,8 +47,8 @@ def register(app: typer.Typer) -> None:
         host: Annotated[str, typer.Option(help="--live: interface to bind.")] = "127.0.0.1",
         port: Annotated[int, typer.Option(help="--live: port (0: any free one).")] = 8765,
         realtime: Annotated[float | None, typer.Option(
-            metavar="FACTOR",
-            help="Pace the run: simulated time at FACTOR x wall-clock time (1: real time).")] = None,
+            metavar="[FACTOR]",
+            help="Pace the run: simulated time at FACTOR x wall-clock time (alone: 1, real time).")] = None,
         wait: Annotated[bool, typer.Option(
             help="--live: start stepping once a client has subscribed.")] = False,
         caregiver: Annotated[str | None, typer.Option(

@@ -3,16 +3,23 @@
 The server is a tap on the :class:`~pschema.log.writer.Recorder`: every message the log
 records (same topic, same JSON Schema, same bytes, same log time) is logged on a
 ``foxglove-sdk`` channel of its own context, so a live view shows exactly what the log holds.
-Nothing here changes what is recorded.
+Clients connect to a :class:`~pschema.live.bridge.ProtocolBridge` in front of the SDK server,
+which accepts the protocol under its old name too (``foxglove.websocket.v1``) and closes
+cleanly (code 1000) at the run's end. Nothing here changes what is recorded.
 """
 
 from __future__ import annotations
 
 import threading
 import time
+from pathlib import Path
 from typing import Any
 
 from pschema.errors import UsageError
+
+#: The shipped Foxglove layout (3-D scene, cameras, excitation plot, schema events, words and
+#: the caregiver's acts): in Foxglove, Layouts -> Import from file (docs/LIVE.md).
+LAYOUT = Path(__file__).resolve().parents[1] / "data" / "foxglove_layout.json"
 
 
 class LiveServer:
@@ -33,20 +40,27 @@ class LiveServer:
         self._subscribed = threading.Event()
         self._last_subscribe = 0.0
         self.subscriptions: set[str] = set()
+        from pschema.live.bridge import ProtocolBridge
+
+        # the SDK server listens on a private loopback port; clients reach it via the bridge
+        self.server = foxglove.start_server(
+            name="pschema", host="127.0.0.1", port=0, context=self.context,
+            capabilities=[Capability.Time], server_listener=self,  # type: ignore[arg-type]
+            message_backlog_size=1 << 16,  # a slow client is not dropped messages
+        )
         try:
-            self.server = foxglove.start_server(
-                name="pschema", host=host, port=port, context=self.context,
-                capabilities=[Capability.Time], server_listener=self,  # type: ignore[arg-type]
-            )
-        except Exception as exc:  # bind errors come from the Rust side as RuntimeError
-            raise UsageError(f"--live: cannot serve on {host}:{port}: {exc}") from None
+            self.bridge = ProtocolBridge(host, port, int(self.server.port))
+        except OSError as exc:
+            self.server.stop()
+            raise UsageError(f"--live: cannot serve on {host}:{port}: {exc.strerror or exc}"
+                             ) from None
         self.host = host
         self._channels: dict[str, Any] = {}
         self.messages = 0
 
     @property
     def port(self) -> int:
-        return int(self.server.port)
+        return self.bridge.port
 
     @property
     def url(self) -> str:
@@ -88,9 +102,12 @@ class LiveServer:
         self.messages += 1
 
     def close(self) -> None:
+        """End the session: every message logged so far reaches the clients, then each gets a
+        close frame (1000, "the run ended")."""
         for ch in self._channels.values():
             ch.close()
         self.server.stop()
+        self.bridge.close()
 
 
 class Pacer:

@@ -16,6 +16,28 @@ def make_interactive(cur: Curriculum) -> Curriculum:
     return cur.model_copy(update={"stages": stages})
 
 
+def image_channels(job: Job) -> list[tuple[str, str, bytes]]:
+    """(topic, schema name, schema) of the channels ``--record-images`` writes: one
+    ``/camera/<name>`` per perception camera of the robot spec (the stereo one too) and
+    ``/scene``, known before the first frame so a client hears of them all at once."""
+    from pschema.body.spec import spec_of
+    from pschema.log.topics import (
+        CAMERA_PREFIX,
+        COMPRESSED_IMAGE_SCHEMA,
+        IMAGE_SCHEMA_NAME,
+        SCENE_SCHEMA_NAME,
+        SCENE_TOPIC,
+        SCENE_UPDATE_SCHEMA,
+        foxglove_schema_bytes,
+    )
+
+    perc = spec_of(job.curriculum.robot.scene).perception
+    cams = [perc.camera] + ([perc.stereo.camera] if perc.stereo is not None else [])
+    image = foxglove_schema_bytes(COMPRESSED_IMAGE_SCHEMA)
+    out = [(CAMERA_PREFIX + c, IMAGE_SCHEMA_NAME, image) for c in cams]
+    return [*out, (SCENE_TOPIC, SCENE_SCHEMA_NAME, foxglove_schema_bytes(SCENE_UPDATE_SCHEMA))]
+
+
 def run_live(
     job: Job,
     out: Path,
@@ -50,8 +72,14 @@ def run_live(
 
             for topic, model in TOPICS.items():
                 server.advertise(topic, schema_name(model), model_schema_bytes(model))
+            if job.record_images:
+                for topic, name, schema in image_channels(job):
+                    server.advertise(topic, name, schema)
+            from pschema.live.server import LAYOUT
+
             print(f"live: serving {server.url} (in Foxglove: Open connection, Foxglove "
-                  "WebSocket)", file=sys.stderr, flush=True)
+                  f"WebSocket; layout: Layouts, Import from file, {LAYOUT})", file=sys.stderr,
+                  flush=True)
 
         def attach(recorder: Any) -> None:
             if server is not None:
