@@ -57,8 +57,10 @@ class ProtocolBridge:
     async def _serve(self, host: str, port: int) -> Any:
         from websockets.asyncio.server import serve
 
-        return await serve(self._handle, host, port, subprotocols=list(SUBPROTOCOLS),
-                           select_subprotocol=_select, compression=None, max_size=None,
+        return await serve(self._handle, host, port,
+                           subprotocols=list(SUBPROTOCOLS),  # type: ignore[arg-type]
+                           select_subprotocol=_select,  # type: ignore[arg-type]
+                           compression=None, max_size=None,
                            ping_interval=None)
 
     async def _handle(self, client: Any) -> None:

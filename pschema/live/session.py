@@ -32,7 +32,8 @@ def image_channels(job: Job) -> list[tuple[str, str, bytes]]:
     )
 
     perc = spec_of(job.curriculum.robot.scene).perception
-    cams = [perc.camera] + ([perc.stereo.camera] if perc.stereo is not None else [])
+    cams = [] if perc is None else [perc.camera] + (
+        [perc.stereo.camera] if perc.stereo is not None else [])
     image = foxglove_schema_bytes(COMPRESSED_IMAGE_SCHEMA)
     out = [(CAMERA_PREFIX + c, IMAGE_SCHEMA_NAME, image) for c in cams]
     return [*out, (SCENE_TOPIC, SCENE_SCHEMA_NAME, foxglove_schema_bytes(SCENE_UPDATE_SCHEMA))]
