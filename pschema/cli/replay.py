@@ -310,8 +310,8 @@ def replay(
         draw = {Plot.excitation: plot_excitation, Plot.words: plot_words,
                 Plot.maps: plot_maps}[plot]
         n = draw(log, output, _steps_in(log, rng))
-        print(f"wrote {output} ({n} {'map events' if plot is Plot.maps else 'steps'})",
-              file=sys.stderr)
+        what = "map event" if plot is Plot.maps else "step"
+        print(f"wrote {output} ({n} {what}{'' if n == 1 else 's'})", file=sys.stderr)
     elif verify:
         from pschema.log.verify import verify as run_verify
 

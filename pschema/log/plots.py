@@ -66,9 +66,10 @@ def _with_gaps(xs: list[int]) -> tuple[list[float], list[int]]:
 
 
 def _title(log: LogData, what: str) -> str:
+    """``what`` over a second line naming the run (one line was cut at the figure's edge)."""
     meta = log.metadata
     run = log.path.parent.name if log.path.name.startswith("log.mcap") else log.path.stem
-    return f"{what} — {meta.get('curriculum', '?')} seed {meta.get('seed', '?')} ({run})"
+    return f"{what}\n{meta.get('curriculum', '?')} seed {meta.get('seed', '?')} ({run})"
 
 
 def plot_excitation(log: LogData, out: Path, steps: set[int] | None = None) -> int:
@@ -159,44 +160,75 @@ def _word_colours(words: list[str], cycle: Sequence[str] = _CYCLE) -> list[str]:
     return out
 
 
-def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
-    """Fig. 5.31: the contribution of each heard word to the selected schema's excitation, one
-    group of bars per step that had words (``steps``: only these). Returns the number of steps plotted."""
+def _word_of(key: str) -> str:
+    """A word observation's text as its word: ``word(word=touch)`` -> ``touch``."""
+    inner = key.removeprefix("word(").removesuffix(")")
+    return inner.split("=", 1)[1] if "=" in inner else inner
+
+
+#: Groups of bars a words plot makes room for at least, so one step's bar does not fill it.
+_MIN_GROUPS = 4
+
+
+def words_figure(log: LogData, steps: set[int] | None = None) -> tuple[object, int]:
+    """The figure of :func:`plot_words` and the number of steps in it."""
     per_step: dict[int, dict[str, float]] = {}
+    selected: dict[int, float] = {}
     for m in _views(log, ExcitationView):
         if not _keep(steps, m.step) or m.selected is None or not m.selected.contributions:
             continue
         words = {k: v for k, v in m.selected.contributions.items() if k.startswith("word(")}
         if words:
             per_step[m.step] = words
+            selected[m.step] = m.selected.excitation
     if not per_step:
         raise LogError(f"{log.path}: no word contributions to plot (no step heard words)")
     names = sorted({w for d in per_step.values() for w in d})
     xs = sorted(per_step)
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9 if len(xs) > 12 else 6, 4))
-    width = 0.8 / len(names)
-    colours = _word_colours([w.removeprefix("word(word=").removesuffix(")") for w in names])
+    fig, ax = plt.subplots(figsize=(9 if len(xs) > 12 else 7, 4.4))
+    # a bar is at most a quarter of a step's slot wide, however few words were heard
+    width = min(0.8 / len(names), 0.25)
+    group = width * len(names)
+    colours = _word_colours([_word_of(w) for w in names])
     few = len(xs) <= 40
     pos = list(range(len(xs))) if few else xs  # few steps: one labelled group per step
     for i, w in enumerate(names):
-        xw = [p + i * width - 0.4 + width / 2 for p in pos]
+        xw = [p + i * width - group / 2 + width / 2 for p in pos]
         ys = [per_step[s].get(w, 0.0) for s in xs]
-        label = w.removeprefix("word(").removesuffix(")")
         if few:
-            ax.bar(xw, ys, width=width, label=label, color=colours[i])
+            ax.bar(xw, ys, width=width, label=_word_of(w), color=colours[i])
         else:  # thousands of steps: lines draw in one collection, bars one patch each
-            ax.vlines(xw, 0, ys, label=label, color=colours[i], linewidth=1)
+            ax.vlines(xw, 0, ys, label=_word_of(w), color=colours[i], linewidth=1)
+    # §5.11: the contributions are measured before habituation and the path length diminish
+    # the schema's excitation; the excitation it was selected with is drawn beside them
+    ax.scatter(pos, [selected[s] for s in xs], marker="D", color="black", s=16, zorder=3,
+               label="selected schema's excitation")
     if few:
         ax.set_xticks(pos, [str(s) for s in xs])
+        pad = max(0.0, (_MIN_GROUPS - len(xs)) / 2)
+        ax.set_xlim(-0.6 - pad, len(xs) - 0.4 + pad)
     ax.set_xlabel("step")
-    ax.set_ylabel("contribution to excitation")
-    ax.set_title(_title(log, "Word contributions to the selected schema"), fontsize="small")
+    ax.set_ylabel("excitation\n(bars: each word's share, before habituation and distance)",
+                  fontsize="small")
+    ax.set_ylim(0, max([*(v for d in per_step.values() for v in d.values()),
+                        *selected.values()]) * 1.15)
+    ax.set_title(_title(log, "Word contributions to the selected schema (Fig. 5.31)"),
+                 fontsize="small")
     ax.legend(fontsize="small")
     fig.tight_layout()
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return len(xs)
+    return fig, len(xs)
+
+
+def plot_words(log: LogData, out: Path, steps: set[int] | None = None) -> int:
+    """Fig. 5.31: the contribution of each heard word to the selected schema's excitation
+    (measured, as in the thesis, before habituation and distance diminish it; the excitation
+    the schema was selected with is marked beside), one group of bars per step that had words
+    (``steps``: only these). Returns the number of steps plotted."""
+    fig, n = words_figure(log, steps)
+    fig.savefig(out, dpi=100)  # type: ignore[attr-defined]
+    _pyplot().close(fig)
+    return n
 
 
 _MAP_AXES = {  # map -> (sensor axes, motor axes) as in the appendix figures
@@ -212,6 +244,14 @@ def plot_maps(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     appendix figures: for each map its fields in sensor space and the motor values they link
     to, side by side, a field and its motor value in the same colour (arm: the reach links);
     and the growth of every map over the steps. Returns the number of map events plotted."""
+    fig, n = maps_figure(log, steps)
+    fig.savefig(out, dpi=100)  # type: ignore[attr-defined]
+    _pyplot().close(fig)
+    return n
+
+
+def maps_figure(log: LogData, steps: set[int] | None = None) -> tuple[object, int]:
+    """The figure of :func:`plot_maps` and the number of map events in it."""
     if "/smc/map" not in log.channels:
         raise LogError(f"{log.path}: no /smc/map messages (the run had no babble stage)")
     from pschema.messages import MapMsg
@@ -249,14 +289,20 @@ def plot_maps(log: LogData, out: Path, steps: set[int] | None = None) -> int:
         a.set_ylabel(ys_label)
         if name != "arm":
             a.invert_yaxis()  # image rows grow downwards
-        a.set_title(f"{name}: {len(pts)} fields in sensor space", fontsize="small")
+        created = growth[name][-1][1] if growth.get(name) else len(pts)
+        if name == "arm":  # a gaze field is linked to a reach only once the arm reached it
+            a.set_title(f"arm: {len(pts)} of {created} gaze fields linked to a reach",
+                        fontsize="small")
+        else:
+            a.set_title(f"{name}: {created} fields in sensor space", fontsize="small")
         b.scatter([q[0] for _, q in pts], [q[1] for _, q in pts], c=c, s=12)
         b.set_xlabel(xm_label)
         b.set_ylabel(ym_label)
         b.set_title(f"{name}: linked motor values", fontsize="small")
     g = axes[-1][0]
     for name, grown in sorted(growth.items()):
-        g.step([s for s, _ in grown], [n for _, n in grown], where="post", label=name)
+        g.step([s for s, _ in grown], [n for _, n in grown], where="post",
+               label=f"{name} (fields created)")
     for _st, first, _last in _stage_spans(log):
         g.axvline(first, color="0.8", linewidth=0.8)
     g.set_xlabel("step")
@@ -266,6 +312,4 @@ def plot_maps(log: LogData, out: Path, steps: set[int] | None = None) -> int:
     axes[-1][1].axis("off")
     fig.suptitle(_title(log, "Sensorimotor maps"), fontsize="small")
     fig.tight_layout()
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return len(msgs)
+    return fig, len(msgs)

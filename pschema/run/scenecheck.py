@@ -329,9 +329,11 @@ def _render(body: Any, near: list[Any], far: list[Any], out: Any, name: str) -> 
     if acts:
         body.execute(acts[0])
     images = []
+    cams = {c.name: c for c in body.cameras()}
     for cam, img in body.camera_images().items():
         path = out / f"{name}_{cam}.png"
-        cv2.imwrite(str(path), img[:, :, ::-1])
+        drawn = annotate(img, cams[cam], body, near, far) if cam in cams else img
+        cv2.imwrite(str(path), drawn[:, :, ::-1])
         images.append(str(path))
         blob = getattr(body, "blob", None)
         if blob is not None and cam == body.camera.name:
@@ -344,3 +346,78 @@ def _render(body: Any, near: list[Any], far: list[Any], out: Any, name: str) -> 
                     warnings.append(f"camera {cam}: the {o} block placed at a survey spot is not seen")
     body.reset(0)
     return images, warnings
+
+
+#: RGB colours of what :func:`annotate` draws.
+FIELD_RGB = (0, 255, 255)
+REACHABLE_RGB = (0, 200, 0)
+UNREACHABLE_RGB = (230, 0, 0)
+LABEL_RGB = (255, 255, 255)
+
+
+def spots_in_view(cam: Any, body: Any, locs: list[Any]) -> list[tuple[Any, tuple[float, float]]]:
+    """The spots ``cam`` sees, with their pixel in its frame."""
+    import numpy as np
+
+    out = []
+    for loc in locs:
+        uv = cam.project(body.data, np.asarray(loc.xyz, dtype=float))[0]
+        if cam.in_view(uv):
+            out.append((loc, (float(uv[0]), float(uv[1]))))
+    return out
+
+
+#: ``scene check`` images are drawn at least this wide (a camera's frame is scaled up, whole
+#: pixels, so the labels can be read).
+MIN_WIDTH = 640
+
+
+def annotate(img: Any, cam: Any, body: Any, near: list[Any], far: list[Any]) -> Any:
+    """A ``scene check`` camera frame, scaled up to :data:`MIN_WIDTH` or more, with what
+    perception works with drawn on it: the visual fields (cyan circles with their ids, on the
+    perception camera of a robot with fields), the placement spots (green: reachable, red:
+    unreachable) with their names, the placed blocks named, and a legend. Markers go on last,
+    so each spot's centre pixel has its colour."""
+    import cv2
+    import numpy as np
+
+    k = max(1, -(-MIN_WIDTH // img.shape[1]))
+    out = np.ascontiguousarray(cv2.resize(img, (img.shape[1] * k, img.shape[0] * k),
+                                          interpolation=cv2.INTER_NEAREST))
+
+    def px(uv: tuple[float, float]) -> tuple[int, int]:  # a frame pixel's centre, scaled
+        return int(round((uv[0] + 0.5) * k - 0.5)), int(round((uv[1] + 0.5) * k - 0.5))
+
+    font, small = cv2.FONT_HERSHEY_SIMPLEX, 0.38
+    fields = getattr(body, "survey_fields", None)
+    main = getattr(body, "camera", None)
+    with_fields = fields is not None and main is not None and cam.name == main.name
+    if with_fields:
+        for fid, uv in zip(fields.ids, fields.centres, strict=True):
+            c = px(uv)
+            cv2.circle(out, c, int(round(fields.radius * k)), FIELD_RGB, 1, cv2.LINE_8)
+            cv2.putText(out, str(fid), (c[0] - 8, c[1] - 6), font, small, FIELD_RGB, 1,
+                        cv2.LINE_AA)
+    spots = [(loc, px(uv), REACHABLE_RGB) for loc, uv in spots_in_view(cam, body, near)]
+    spots += [(loc, px(uv), UNREACHABLE_RGB) for loc, uv in spots_in_view(cam, body, far)]
+    for loc, (u, v), rgb in spots:
+        cv2.putText(out, loc.name, (u + 6, v + 4), font, small, rgb, 1, cv2.LINE_AA)
+    for obj in body.present_objects():
+        where = body.location_of(obj)
+        if where is None:
+            continue
+        for _loc, uv in spots_in_view(cam, body, [where]):
+            u, v = px(uv)
+            cv2.putText(out, obj, (u + 6, v + 18), font, 0.5, LABEL_RGB, 1, cv2.LINE_AA)
+    for _loc, c, rgb in spots:
+        cv2.circle(out, c, 4, rgb, -1, cv2.LINE_8)
+    legend = [(f"reachable spot ({sum(r == REACHABLE_RGB for *_, r in spots)} in view)",
+               REACHABLE_RGB),
+              (f"unreachable spot ({sum(r == UNREACHABLE_RGB for *_, r in spots)} in view)",
+               UNREACHABLE_RGB)]
+    if with_fields:
+        legend.insert(0, (f"visual field ({len(fields.ids)})", FIELD_RGB))
+    cv2.rectangle(out, (0, 0), (230, 8 + 16 * len(legend)), (0, 0, 0), -1)
+    for i, (text, rgb) in enumerate(legend):
+        cv2.putText(out, text, (6, 18 + 16 * i), font, 0.45, rgb, 1, cv2.LINE_AA)
+    return out
