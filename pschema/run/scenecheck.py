@@ -389,7 +389,7 @@ def annotate(img: Any, cam: Any, body: Any, near: list[Any], far: list[Any]) -> 
         return int(round((uv[0] + 0.5) * k - 0.5)), int(round((uv[1] + 0.5) * k - 0.5))
 
     font, small = cv2.FONT_HERSHEY_SIMPLEX, 0.38
-    fields = getattr(body, "survey_fields", None)
+    fields: Any = getattr(body, "survey_fields", None)
     main = getattr(body, "camera", None)
     with_fields = fields is not None and main is not None and cam.name == main.name
     if with_fields:
