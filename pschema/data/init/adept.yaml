@@ -13,7 +13,7 @@ seed: 0
 robot:
   scene: adept                # a shipped scene (pschema list scenes)
   perception: rendered        # rendered | state
-  objects: [blue]             # blocks in the scene: blue, red, green, orange, purple
+  objects: [blue]             # blocks used (the scene has blue, red, green; orange, purple once listed in params.objects)
 stages:
   # 1. A stage from the shipped library: every joint configuration tried once with no object
   #    present. `pschema:` means the shipped library; a plain `stages/x.yaml` is looked up

@@ -14,7 +14,7 @@ robot:
   scene: icub                 # a shipped scene (pschema list scenes)
   perception: rendered        # rendered | state
   params: {depth: true, forget_after: 0.0}   # depth: near / far; forget_after: how long (sim s) an unseen block is remembered
-  objects: [blue, red]        # blocks in the scene: blue, red, green, orange, purple
+  objects: [blue, red]        # blocks used (the scene has blue, red, green; orange, purple once listed in params.objects)
 stages:
   # 1. A stage from the shipped library: every movement tried once with no object present.
   #    `pschema:` means the shipped library; a plain `stages/x.yaml` is looked up next to
