@@ -10,6 +10,27 @@ import typer
 from pschema import __version__
 from pschema.errors import SIGINT_SEEN, PschemaError
 
+def _flags_without_type() -> None:
+    """typer 0.29 labels every flag ``<bool>`` in ``--help`` (``--version <bool>``) as if it
+    took a value; a flag takes none, so its help shows none."""
+    from typer import core
+
+    option = getattr(core, "TyperOption", None)
+    shown = getattr(option, "display_type_rich", None)
+    if option is None or shown is None or getattr(shown, "_pschema", False):
+        return
+
+    def display_type_rich(self, ctx):  # type: ignore[no-untyped-def]
+        if getattr(self, "is_flag", False) and self.metavar is None:
+            return None
+        return shown(self, ctx)
+
+    display_type_rich._pschema = True  # type: ignore[attr-defined]
+    option.display_type_rich = display_type_rich
+
+
+_flags_without_type()
+
 app = typer.Typer(
     name="pschema",
     help=(

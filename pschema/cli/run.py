@@ -19,7 +19,7 @@ Example:
 
 Watch it in Foxglove while it runs (open ws://127.0.0.1:8765), at real-time speed:
 
-    pschema run exp01_touch --live --realtime 1
+    pschema run exp01_touch --live --realtime
 
 Be the caregiver yourself (a prompt between the robot's steps; docs/LIVE.md):
 
@@ -91,23 +91,49 @@ def register(app: typer.Typer) -> None:
             typer.echo(resolved_yaml(job.curriculum), nl=False)
             return
         interactive = any(getattr(s, "interactive", False) for s in job.curriculum.stages)
-        if interactive or live or realtime is not None:
-            from pschema.live.session import run_live
+        try:
+            if interactive or live or realtime is not None:
+                from pschema.live.session import run_live
 
-            result = run_live(job, out, live=live, host=host, port=port, realtime=realtime,
-                              wait=wait, interactive=interactive, quiet=quiet)
-        else:
-            show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
-            result = _run_with_progress(job, out, show, execute)
+                result = run_live(job, out, live=live, host=host, port=port,
+                                  realtime=realtime, wait=wait, interactive=interactive,
+                                  quiet=quiet)
+            else:
+                show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+                result = _run_with_progress(job, out, show, execute)
+        except KeyboardInterrupt as exc:
+            # Ctrl-C: the table of what was done (stages so far), then exit 130
+            stopped = getattr(exc, "run_result", None)
+            if stopped is not None:
+                _print_summary(stopped, fmt)
+            raise
         _print_summary(result, fmt)
 
 
 def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
+    """A plain run (a progress bar on a terminal); on Ctrl-C the KeyboardInterrupt carries
+    the stopped run's result (``run_result``) for the table."""
+    run_dirs: list[Path] = []
+
+    def attach(recorder) -> None:  # type: ignore[no-untyped-def]
+        run_dirs.append(Path(recorder.path).parent)
+
+    try:
+        return _execute_with_progress(job, out, show, execute, attach)
+    except KeyboardInterrupt as exc:
+        from pschema.live.session import stopped_result
+
+        if run_dirs:
+            exc.run_result = stopped_result(run_dirs[0])  # type: ignore[attr-defined]
+        raise
+
+
+def _execute_with_progress(job, out, show, execute, attach):  # type: ignore[no-untyped-def]
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     if not show:
-        return execute(job, out)
+        return execute(job, out, on_record=attach)
     console = Console(stderr=True)
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=console, transient=False) as prog:
@@ -120,7 +146,7 @@ def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
                 tasks[stage] = prog.add_task(stage, total=budget)
             prog.update(tasks[stage], completed=step)
 
-        result = execute(job, out, progress=progress)
+        result = execute(job, out, progress=progress, on_record=attach)
         for t in tasks.values():
             prog.update(t, total=prog.tasks[t].completed)  # type: ignore[index]
         return result

@@ -91,6 +91,9 @@ class TerminalPerson:
                  console: Console | None = None, top: int = 3) -> None:
         self.view = view
         self.quit = False
+        #: how the person ended the run: "quit" (the command), "eof" (Ctrl-D); None: not
+        #: (Ctrl-C, or the run went on to its end)
+        self.ended_by: str | None = None
         self.stdin = stdin or sys.stdin
         self.console = console or Console(highlight=False)
         self.top = top
@@ -109,6 +112,7 @@ class TerminalPerson:
         while True:
             line = self._read(care, stage_step)
             if line is None:
+                self.ended_by = "eof"
                 return None
             word = line.strip().split()[0].lower() if line.strip() else ""
             if word == "help":
@@ -116,6 +120,7 @@ class TerminalPerson:
             elif word == "show":
                 self.show(care, stage_step)
             elif word == "quit":
+                self.ended_by = "quit"
                 return None
             else:
                 return line

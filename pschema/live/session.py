@@ -10,6 +10,20 @@ from pschema.curriculum.models import Curriculum
 from pschema.run.api import Job, RunResult, execute
 
 
+def stopped_result(run_dir: Path) -> RunResult | None:
+    """The result of a run that stopped early (Ctrl-C, a person's ``quit``), from what its
+    run directory recorded (``summary.json``, ``manifest.json``); None if it has no summary."""
+    import json
+
+    try:
+        summary = json.loads((run_dir / "summary.json").read_text())
+        manifest = json.loads((run_dir / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return RunResult(run_dir, str(summary.get("status", manifest.get("status", "INTERRUPTED"))),
+                     list(summary.get("stages", [])), float(manifest.get("seconds") or 0.0))
+
+
 def make_interactive(cur: Curriculum) -> Curriculum:
     """``--caregiver interactive``: every stage gets a person besides its scripted rules."""
     stages = [s.model_copy(update={"interactive": True}) for s in cur.stages]
@@ -60,6 +74,7 @@ def run_live(
     from pschema.live.server import LiveServer, Pacer
 
     err = Console(stderr=True, highlight=False)
+    run_dirs: list[Path] = []
     server = LiveServer(host, port) if live else None
     view = RunView()
     if interactive and person is None:
@@ -83,6 +98,7 @@ def run_live(
                   flush=True)
 
         def attach(recorder: Any) -> None:
+            run_dirs.append(Path(recorder.path).parent)
             if server is not None:
                 for _cid, (topic, name, schema) in sorted(recorder.channel_info.items()):
                     server.advertise(topic, name, schema)
@@ -100,7 +116,15 @@ def run_live(
             if not quiet and not interactive and sys.stderr.isatty():
                 err.print(f"\r{stage}: step {step}/{budget}", end="")
 
-        return execute(job, out, person=person, on_record=attach, progress=progress)
+        try:
+            return execute(job, out, person=person, on_record=attach, progress=progress)
+        except KeyboardInterrupt as exc:
+            result = stopped_result(run_dirs[0]) if run_dirs else None
+            if result is not None and getattr(person, "ended_by", None) in ("quit", "eof"):
+                return result  # the person ended the run: its table, exit 0
+            if result is not None:
+                exc.run_result = result  # type: ignore[attr-defined]  # Ctrl-C: the table, 130
+            raise
     finally:
         if server is not None:
             server.close()

@@ -180,10 +180,13 @@ def test_a_person_teaches_touch_and_the_word_brings_it_back(tmp_path: Path) -> N
     assert _action_at(ctl, recalled)["schema_kind"] != "touching"
 
 
-@pytest.mark.parametrize("end", ["\x04", "\x03"], ids=["ctrl-d", "ctrl-c"])
-def test_ending_a_session_keeps_a_log_that_replays(tmp_path: Path, end: str) -> None:
-    """Ctrl-D or Ctrl-C at the prompt ends the run cleanly: exit 130, an INTERRUPTED
-    manifest, a closed log that ``replay --verify`` reproduces as far as it went."""
+@pytest.mark.parametrize(("end", "code"), [("quit\r", 0), ("\x04", 0), ("\x03", 130)],
+                         ids=["quit", "ctrl-d", "ctrl-c"])
+def test_ending_a_session_keeps_a_log_that_replays(tmp_path: Path, end: str, code: int) -> None:
+    """``quit`` or Ctrl-D at the prompt ends the run as the person asked (exit 0), Ctrl-C as
+    an interruption (exit 130); each prints the stage table of what was done and leaves an
+    INTERRUPTED manifest and a closed log that ``replay --verify`` reproduces as far as it
+    went."""
     child = pexpect.spawn(
         sys.executable, ["-m", "pschema", "run", str(CURRICULUM), "--out", str(tmp_path)],
         env=_env(), cwd=str(tmp_path), encoding="utf-8", timeout=180, dimensions=(60, 200),
@@ -198,8 +201,11 @@ def test_ending_a_session_keeps_a_log_that_replays(tmp_path: Path, end: str) -> 
     child.expect(r"teaching touch \d+>")
     child.send(end)
     child.expect(pexpect.EOF)
+    screen = ANSI.sub("", child.before or "")
     child.close()
-    assert child.exitstatus == 130
+    assert child.exitstatus == code, screen[-2000:]
+    assert "INTERRUPTED" in screen and "teaching touch" in screen.split("INTERRUPTED")[-1]
+    assert ("Error: interrupted" in screen) == (code == 130)
     (run_dir,) = (tmp_path / "teach_touch").iterdir()
     manifest = json.loads((run_dir / "manifest.json").read_text())
     assert manifest["status"] == "INTERRUPTED"
