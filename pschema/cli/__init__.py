@@ -10,6 +10,7 @@ import typer
 from pschema import __version__
 from pschema.errors import SIGINT_SEEN, PschemaError
 
+
 def _flags_without_type() -> None:
     """typer 0.29 labels every flag ``<bool>`` in ``--help`` (``--version <bool>``) as if it
     took a value; a flag takes none, so its help shows none."""
