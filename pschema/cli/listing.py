@@ -66,15 +66,24 @@ def _field(path: Path | None, key: str, depth: int = 0) -> str:
 
 
 def _comment(path: Path | None) -> str:
-    """The file's first comment line (ablations describe themselves there)."""
+    """The first sentence of the file's leading comment (ablations describe themselves there),
+    whole, however many comment lines it runs over."""
+    import re
+
     if path is None:
         return ""
+    lines: list[str] = []
     for line in path.read_text(encoding="utf-8").splitlines():
         if line.startswith("#"):
-            return line.lstrip("# ").strip()
-        if line.strip():
+            lines.append(line.lstrip("#").strip())
+            continue
+        if lines or line.strip():
             break
-    return ""
+    text = " ".join(x for x in lines if x)
+    # a full stop ends the sentence, not the one of an abbreviation (Exp. 3, Alg. 9, e.g.)
+    end = re.search(r"(?<!\bExp)(?<!\bAlg)(?<!\bFig)(?<!\bEq)(?<!\be\.g)(?<!\bi\.e)(?<!\bvs)"
+                    r"\.(?=\s|$)", text)
+    return text[: end.end()] if end else text
 
 
 def render(kind: str) -> str:

@@ -187,7 +187,18 @@ def _show_memory(log: LogData, step: int, fmt: Format) -> None:
     console = _console()
     for s in memory.values():
         console.print(_schema_table(s))
-    print(f"{len(memory)} schemas after step {step}", file=sys.stderr)
+    print(schema_count_line(memory, step), file=sys.stderr)
+
+
+def schema_count_line(memory: dict[int, Any], step: int) -> str:
+    """``N schemas after step S``, and how that N is the run table's schemas + generalised
+    (the table counts them apart, as the thesis's Tables 5.3/5.4 do)."""
+    gen = sum(1 for s in memory.values() if s.get("kind") == "generalised")
+    line = f"{len(memory)} schemas after step {step}"
+    if gen:
+        line += (f" ({gen} generalised; the run's table counts them apart: schemas "
+                 f"{len(memory) - gen}, generalised {gen})")
+    return line
 
 
 def _steps_in(log: LogData, rng: StepRange | None) -> set[int] | None:
@@ -296,7 +307,7 @@ def replay(
     elif plot is not None:
         wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
-        wanted = TIMELINE_TOPICS
+        wanted = (*TIMELINE_TOPICS, "/curriculum/stage")  # the stage ends: the run's steps
     log = read_log(log_path, topics=wanted)
 
     if topics:
@@ -332,11 +343,11 @@ def replay(
         epoch = log.epoch_ns
         _echo_ndjson(entry_json(e, d, epoch) for e, d in iter_entries(log, rng))
     else:
-        from pschema.log.timeline import timeline
+        from pschema.log.timeline import timeline, timeline_footer
 
         rows = timeline(log, rng)
         sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
-        print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
+        print(timeline_footer(log, rows, rng is not None), file=sys.stderr)
 
     if log.truncated:
         raise TruncatedLogError(

@@ -160,6 +160,32 @@ def timeline(log: LogData, rng: StepRange | None = None) -> list[StepRow]:
     return out
 
 
+def run_steps(log: LogData) -> int | None:
+    """How many steps the run took: the step of its last stage message (steps count over the
+    whole run, babble steps too); None for a log with no ``/curriculum/stage`` read."""
+    if "/curriculum/stage" not in log.channels:
+        return None
+    steps = [int(e.json()["step"]) for e in log.entries if e.topic == "/curriculum/stage"]
+    return max(steps) if steps else None
+
+
+def timeline_footer(log: LogData, rows: list[StepRow], ranged: bool) -> str:
+    """The line under the timeline: what it lists and why that may be fewer than the run's
+    steps (a babble step is recorded only when it changed a map)."""
+    total = run_steps(log)
+    read = f"{len(log.entries)} messages read"
+    if total is None or (len(rows) == total and not ranged):
+        return f"{len(rows)} steps, {read}"
+    listed = f"{len(rows)} steps listed of the run's {total}"
+    why = []
+    if ranged:
+        why.append("those in --from/--to")
+    if any(r.reason == "babble" for r in rows):
+        why.append("a step is listed when it recorded something; babble steps that changed "
+                   "no map record nothing")
+    return f"{listed} ({'; '.join(why)}), {read}"
+
+
 def iter_entries(log: LogData, rng: StepRange | None = None) -> Iterator[tuple[Entry, Any]]:
     """Every entry with its decoded JSON, filtered by step/time.
 

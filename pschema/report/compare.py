@@ -37,10 +37,9 @@ class Stat:
             return "-"
         if len(self.values) == 1:
             return str(self.values[0])
-        m, s = self.mean, self.sd
-        fm = f"{m:.0f}" if m == int(m) else f"{m:.1f}"
-        fs = f"{s:.0f}" if s == int(s) else f"{s:.1f}"
-        return f"{fm} ± {fs}"
+        # one decimal for every mean and sd, so a column reads alike ("26.0 ± 7.0" beside
+        # "136.7 ± 6.7", not "26 ± 7"), as results/ writes them
+        return f"{self.mean:.1f} ± {self.sd:.1f}"
 
 
 @dataclass

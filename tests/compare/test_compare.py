@@ -102,7 +102,7 @@ def test_csv_and_markdown_formats_have_one_row_per_stage_and_variant(sweep, caps
     lines = out.strip().splitlines()
     assert code == 0 and lines[0].startswith("variant,stage,n,schemas,thesis schemas")
     # 2 variants x 4 stages (motor babbling, then the thesis's three)
-    assert len(lines) == 1 + 8 and "base,learning to point,2,135 ± 0,135" in out
+    assert len(lines) == 1 + 8 and "base,learning to point,2,135.0 ± 0.0,135" in out
     code, out, _ = cli(capsys, "compare", sweep_dir, "--format", "markdown")
     assert out.count("\n") == 2 + 8
 
