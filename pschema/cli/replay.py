@@ -187,7 +187,18 @@ def _show_memory(log: LogData, step: int, fmt: Format) -> None:
     console = _console()
     for s in memory.values():
         console.print(_schema_table(s))
-    print(f"{len(memory)} schemas after step {step}", file=sys.stderr)
+    print(schema_count_line(memory, step), file=sys.stderr)
+
+
+def schema_count_line(memory: dict[int, Any], step: int) -> str:
+    """``N schemas after step S``, and how that N is the run table's schemas + generalised
+    (the table counts them apart, as the thesis's Tables 5.3/5.4 do)."""
+    gen = sum(1 for s in memory.values() if s.get("kind") == "generalised")
+    line = f"{len(memory)} schemas after step {step}"
+    if gen:
+        line += (f" ({gen} generalised; the run's table counts them apart: schemas "
+                 f"{len(memory) - gen}, generalised {gen})")
+    return line
 
 
 def _steps_in(log: LogData, rng: StepRange | None) -> set[int] | None:
@@ -296,7 +307,8 @@ def replay(
     elif plot is not None:
         wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
-        wanted = (*TIMELINE_TOPICS, "/agent/answer")
+        # the stage ends give the run's steps; the answers are listed after the timeline
+        wanted = (*TIMELINE_TOPICS, "/curriculum/stage", "/agent/answer")
     log = read_log(log_path, topics=wanted)
 
     if topics:
@@ -310,8 +322,8 @@ def replay(
         draw = {Plot.excitation: plot_excitation, Plot.words: plot_words,
                 Plot.maps: plot_maps}[plot]
         n = draw(log, output, _steps_in(log, rng))
-        print(f"wrote {output} ({n} {'map events' if plot is Plot.maps else 'steps'})",
-              file=sys.stderr)
+        what = "map event" if plot is Plot.maps else "step"
+        print(f"wrote {output} ({n} {what}{'' if n == 1 else 's'})", file=sys.stderr)
     elif verify:
         from pschema.log.verify import verify as run_verify
 
@@ -332,14 +344,14 @@ def replay(
         epoch = log.epoch_ns
         _echo_ndjson(entry_json(e, d, epoch) for e, d in iter_entries(log, rng))
     else:
-        from pschema.log.timeline import timeline
+        from pschema.log.timeline import timeline, timeline_footer
 
         rows = timeline(log, rng)
         sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
         answers = _answer_lines(log, rng)
         if answers:
             sys.stdout.write("\n".join(answers) + "\n")
-        print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
+        print(timeline_footer(log, rows, rng is not None), file=sys.stderr)
 
     if log.truncated:
         raise TruncatedLogError(
