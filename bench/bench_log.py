@@ -4,7 +4,11 @@
    per step, excitation with 60 candidates and their contributions, action, schema event,
    caregiver act every third step) without writing them (baseline), then build and record
    them with each chunk compression. Median of repeats; bytes per step.
-2. Replay: `pschema replay` of a 10,000-step log printing its timeline to /dev/null (target
+2. Flushing (issue 27): the same prebuilt messages recorded with the chunk closed at every
+   step end (and every second), against the old behaviour (chunks closed only when full, 256 KiB)
+   as the baseline in the same run: time, bytes per step, and how many messages a SIGKILL at a
+   random moment would lose (messages written but not yet handed to the OS).
+3. Replay: `pschema replay` of a 10,000-step log printing its timeline to /dev/null (target
    <= 5 s).
 
 Run: .venv/bin/python bench/bench_log.py [--steps N] [--repeats R]
@@ -57,6 +61,25 @@ def record_only(prebuilt: list[tuple[str, Any, float]], path: Path, compression:
         for topic, msg, t in prebuilt:
             rec.write(topic, msg, t)
     return time.perf_counter() - t0
+
+
+def record_flushing(
+    prebuilt: list[tuple[str, Any, float]], path: Path, steps: bool, seconds: float | None,
+) -> tuple[float, int, float]:
+    """Record with ``end_step`` at every step boundary; (seconds, bytes, mean messages a kill
+    at a random message would lose)."""
+    lost = 0
+    t0 = time.perf_counter()
+    with Recorder(path, metadata=METADATA, flush_steps=steps, flush_seconds=seconds) as rec:
+        step = 0
+        for topic, msg, t in prebuilt:
+            s = getattr(msg, "step", step)
+            if s != step:
+                rec.end_step()  # what the runner does when a step is complete
+                step = s
+            rec.write(topic, msg, t)
+            lost += rec.message_count - rec.flushed_count
+    return time.perf_counter() - t0, path.stat().st_size, lost / max(len(prebuilt), 1)
 
 
 def icub_step_seconds() -> float | None:
@@ -113,6 +136,25 @@ def main() -> None:
             " a real run also steps the simulator and the agent, so its share of run time is"
             " smaller."
         )
+        print(f"\nFlushing (issue 27), zstd, {args.steps} steps, median of {args.repeats}; "
+              "baseline = old behaviour (chunks closed only when full)")
+        print(f"{'variant':<28}{'s':>8}{'us/step':>10}{'overhead':>10}{'bytes/step':>12}"
+              f"{'lost at kill':>14}")
+        old = None
+        for label, steps, secs in (("old: full chunks only", False, None),
+                                   ("every step end", True, None),
+                                   ("every step end or 1 s", True, 1.0)):
+            runs = [record_flushing(prebuilt, d / "f.mcap", steps, secs)
+                    for _ in range(args.repeats)]
+            t = statistics.median(r[0] for r in runs)
+            old = t if old is None else old
+            print(f"{label:<28}{t:>8.3f}{t / args.steps * 1e6:>10.1f}{(t - old) / old:>10.0%}"
+                  f"{runs[-1][1] / args.steps:>12.0f}{runs[-1][2]:>11.1f} msg")
+            if secs is not None:
+                flush_cost = (t - old) / args.steps
+        print("lost at kill = mean over every moment of messages written but not yet in a closed "
+              "chunk handed to the OS")
+
         body = icub_step_seconds()
         if body is not None:
             rec = w_zstd / args.steps
@@ -122,6 +164,8 @@ def main() -> None:
                 f"{rec * 1e3:.2f} ms/step = {rec / step:.1%} of body + messages "
                 f"(target <= 15%: {'ok' if rec / step <= 0.15 else 'OVER'})"
             )
+            print(f"flushing every step end: +{flush_cost * 1e3:.3f} ms/step = "
+                  f"{flush_cost / step:.1%} of body + messages")
 
         log = d / "replay.mcap"
         t0 = time.perf_counter()

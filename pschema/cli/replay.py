@@ -339,10 +339,39 @@ def replay(
         print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
 
     if log.truncated:
-        raise TruncatedLogError(
-            f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
-            f"{log.recovered} messages; the rest is lost"
-        )
+        raise TruncatedLogError(truncated_line(log))
+
+
+def truncated_line(log: Any) -> str:
+    """What a truncated log is and what to do about it (one line)."""
+    from pschema.run.rundir import read_manifest
+
+    man = read_manifest(Path(log.path).parent) if Path(log.path).name.startswith("log.mcap") \
+        else None
+    if man is None:
+        return (f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
+                f"{log.recovered} messages; the rest is lost")
+    status = man["status"]
+    why = {"CRASHED": f"the run CRASHED: process {man.get('pid')} on {man.get('host')} is gone",
+           "RUNNING": "the run is still going"}.get(status, f"the run is {status}")
+    hint = ""
+    if status == "CRASHED":
+        hint = f"; continue it with: pschema run --resume {Path(log.path).parent}"
+    return (f"{log.path}: truncated log ({why}): recovered {log.recovered} messages up to "
+            f"step {_last_step(log)}{hint}")
+
+
+def _last_step(log: Any) -> int:
+    import json as _json
+
+    for e in reversed(log.entries):
+        try:
+            step = _json.loads(e.data).get("step")
+        except ValueError:
+            continue
+        if isinstance(step, int):
+            return step
+    return 0
 
 
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")

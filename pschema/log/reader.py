@@ -114,6 +114,8 @@ def resolve_log_path(path: Path) -> Path:
     path = Path(path)
     if path.is_dir():
         path = path / "log.mcap"
+        if not path.exists() and partial_path(path).is_file():
+            return partial_path(path)  # an unfinished run: read what it recorded
     if not path.exists():
         part = partial_path(path)
         if part.exists():

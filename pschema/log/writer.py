@@ -5,14 +5,23 @@
 same seed write the same messages. The file is written as ``<name>.partial`` and renamed when
 finished; used as a context manager it finishes and renames even when the block raises, so what
 was recorded survives Ctrl-C and exceptions (docs/ARCHITECTURE.md §7).
+
+A hard crash (SIGKILL, power loss) cannot finish the file; what it costs is bounded by closing
+the chunk under way and handing it to the operating system at every :meth:`Recorder.end_step`
+(the runner calls it when a step is complete) and, within a long step, whenever
+``flush_seconds`` of wall time passed since the last flush. A ``.partial`` log therefore holds
+every message up to the last finished step (or second), readable by ``pschema replay``.
 """
 
 from __future__ import annotations
 
 import base64
+import contextlib
 import json
 import os
-from collections.abc import Callable, Mapping, Sequence
+import signal
+import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import IO, Literal
@@ -52,8 +61,11 @@ _COMPRESSION = {
     "none": CompressionType.NONE,
 }
 
-#: Chunk size: small enough that a hard crash (SIGKILL) loses little, big enough to compress.
+#: Chunk size: the most a chunk holds when no step ends or second passes before it fills.
 DEFAULT_CHUNK_SIZE = 256 * 1024
+
+#: Wall seconds after which the chunk under way is closed even within a step.
+DEFAULT_FLUSH_SECONDS = 1.0
 
 
 def partial_path(path: Path) -> Path:
@@ -72,6 +84,11 @@ class Recorder:
         epoch_ns: log time of simulated time 0.
         compression: chunk compression, ``zstd`` (default), ``lz4`` or ``none``.
         chunk_size: bytes of messages per chunk.
+        flush_seconds: close the chunk under way (and flush it to the OS) when this many wall
+            seconds passed since the last flush; ``None``: only at :meth:`end_step` / a full
+            chunk.
+        flush_steps: close the chunk at every :meth:`end_step` (the default); ``False`` keeps
+            the old behaviour (chunks closed only when full), for the benchmark.
 
     Example::
 
@@ -88,12 +105,20 @@ class Recorder:
         epoch_ns: int = FIXED_EPOCH,
         compression: Literal["zstd", "lz4", "none"] = "zstd",
         chunk_size: int = DEFAULT_CHUNK_SIZE,
+        flush_seconds: float | None = DEFAULT_FLUSH_SECONDS,
+        flush_steps: bool = True,
     ) -> None:
         self.path = Path(path)
         self.partial = partial_path(self.path)
         self.epoch_ns = int(epoch_ns)
         self.status: Status | None = None
         self.message_count = 0
+        #: messages handed to the OS (in closed chunks): what a SIGKILL now would leave
+        self.flushed_count = 0
+        self.flushes = 0
+        self.flush_seconds = flush_seconds
+        self.flush_steps = flush_steps
+        self._last_flush = time.monotonic()
         self._last_time: dict[int, int] = {}
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
@@ -130,6 +155,7 @@ class Recorder:
                 )
             for topic, model in TOPICS.items():
                 self._channel(topic, schema_name(model), model_schema_bytes(model))
+            self._file.flush()  # metadata, config and channels: on disk before the first step
         except BaseException:
             self._file.close()
             raise
@@ -165,6 +191,9 @@ class Recorder:
             channel_id=cid, log_time=t, data=data, publish_time=t, sequence=self.message_count
         )
         self.message_count += 1
+        if self.flush_seconds is not None and \
+                time.monotonic() - self._last_flush >= self.flush_seconds:
+            self.flush()
         if self.taps:
             topic, name, schema = self.channel_info[cid]
             for tap in self.taps:
@@ -202,6 +231,30 @@ class Recorder:
         t = self._time(cid, sim_time)
         body = scene_update(list(entities), t)
         self._add(cid, t, json.dumps(body, separators=(",", ":")).encode())
+
+    # -- bounding what a crash loses ---------------------------------------------------------
+    def flush(self) -> None:
+        """Close the chunk under way and hand everything written so far to the OS.
+
+        After it, a SIGKILL of this process loses nothing recorded (an OS crash may still lose
+        what the kernel had not written: no fsync, which would cost a disk round trip).
+        """
+        if self.status is not None:
+            return
+        if self.message_count != self.flushed_count:
+            # finishes the chunk, writes it and its message indexes; a Ctrl-C waits until the
+            # chunk is whole (one landing half-way would leave the writer writing it twice)
+            with _signals_deferred():
+                self._writer.flush()
+            self.flushes += 1
+        self._file.flush()
+        self.flushed_count = self.message_count
+        self._last_flush = time.monotonic()
+
+    def end_step(self) -> None:
+        """A step is complete: close its chunk, so a crash from now on keeps the whole step."""
+        if self.flush_steps:
+            self.flush()
 
     # -- finishing ---------------------------------------------------------------------------
     def close(self, status: Status = "complete") -> Path:
@@ -244,6 +297,19 @@ class Recorder:
             self.close("interrupted")
         else:
             self.close("failed")
+
+
+_DEFERRED = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextlib.contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT/SIGTERM for this thread while a chunk is written; delivered right after."""
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _media_type(name: str) -> str:

@@ -69,6 +69,13 @@ def load_runs(paths: Sequence[Path]) -> list[RunRecord]:
 def _load_run_dir(d: Path, variant: str = "") -> RunRecord:
     summary = d / "summary.json"
     if not summary.exists():
+        from pschema.run.rundir import read_manifest
+
+        man0 = read_manifest(d)
+        if man0 is not None and man0["status"] == "CRASHED":
+            raise UsageError(f"{d}: the run CRASHED (process {man0.get('pid')} on "
+                             f"{man0.get('host')} is gone): continue it with 'pschema run "
+                             f"--resume {d}', or replay {d} to read what it recorded")
         if (d / "log.mcap").exists():
             raise UsageError(f"{d}: no summary.json; give {d / 'log.mcap'} to read the log "
                              "instead")

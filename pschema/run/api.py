@@ -215,7 +215,10 @@ def execute(
     stop = interrupt.requested
 
     def tick(stage: str, step: int, budget: int) -> None:
-        # called by the runner when a step is complete: the place to stop on Ctrl-C
+        # called by the runner when a step is complete: the place to stop on Ctrl-C, and to
+        # bound what a crash loses (the step's chunk to the OS, the manifest's heartbeat)
+        recorder.end_step()
+        manifest.heartbeat(steps=runner.state.step)
         if stop():
             raise KeyboardInterrupt
         if stop_after_step is not None and runner.state.step >= stop_after_step:

@@ -129,10 +129,10 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
         d = _latest_run_dir(out)
         status = "CANCELLED"
         if d is not None:
-            try:
-                status = str(json.loads((Path(d) / "manifest.json").read_text())["status"])
-            except (OSError, ValueError, KeyError):
-                status = "RUNNING"
+            from pschema.run.rundir import read_manifest
+
+            man = read_manifest(Path(d))  # a worker killed outright: CRASHED, not RUNNING
+            status = str(man["status"]) if man is not None else "RUNNING"
         if status != "RUNNING" or time.monotonic() >= deadline:
             break
         time.sleep(0.1)
@@ -140,7 +140,9 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
         return _cancelled(spec)
     if status == "RUNNING":  # the worker died before closing its run: say so
         status = "INTERRUPTED"
-    error = None if status == "COMPLETED" else "interrupted (Ctrl-C / SIGINT)"
+    error = None if status == "COMPLETED" else (
+        "crashed (its process was killed)" if status == "CRASHED"
+        else "interrupted (Ctrl-C / SIGINT)")
     return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out),
                       seconds, error, worker)
 

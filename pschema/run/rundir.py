@@ -5,6 +5,12 @@
 RUNNING while the run goes and COMPLETED / FAILED / INTERRUPTED at the end, with the reason,
 the seed, argv, git commit and dirty flag, package versions and start/stop times
 (docs/ARCHITECTURE.md §8).
+
+A process killed outright (SIGKILL, OOM killer, a lost machine) cannot rewrite its manifest; it
+is recognised afterwards by :func:`manifest_status`: the manifest records the host, the pid and
+that process's start time, and a heartbeat rewritten every few seconds while the run goes. A
+RUNNING manifest whose process is gone (same host) or whose heartbeat is stale (another host)
+is CRASHED, never RUNNING.
 """
 
 from __future__ import annotations
@@ -12,7 +18,9 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
+import socket
 import subprocess
+import time
 import sys
 from importlib import metadata
 from pathlib import Path
@@ -89,11 +97,76 @@ def versions() -> dict[str, str]:
     return out
 
 
+#: seconds between heartbeats of a running run's manifest
+HEARTBEAT_SECONDS = 5.0
+#: a RUNNING manifest of another host whose heartbeat is older than this is CRASHED
+STALE_SECONDS = 120.0
+
+
+def process_start(pid: int) -> str | None:
+    """The start time of process ``pid`` (clock ticks since boot, ``/proc``), None if unknown:
+    with the pid it names one process, not a later one that reused the number."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    # the command name (field 2) may hold spaces and parentheses: split after the last ')'
+    fields = stat[stat.rfind(")") + 2:].split()
+    return fields[19] if len(fields) > 19 else None
+
+
+def _alive(pid: int, start: str | None) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass  # exists, owned by someone else
+    if start is not None:
+        now = process_start(pid)
+        if now is not None and now != start:
+            return False  # the pid was reused by another process
+    return True
+
+
+def manifest_status(data: dict[str, Any], now: float | None = None) -> str:
+    """The status a manifest stands for: its own, except that a RUNNING run whose process died
+    is ``CRASHED`` (same host: the pid with its start time is gone; another host: no heartbeat
+    for :data:`STALE_SECONDS`)."""
+    status = str(data.get("status", "UNKNOWN"))
+    if status != "RUNNING":
+        return status
+    host = data.get("host")
+    pid = data.get("pid")
+    if (host is None or host == socket.gethostname()) and isinstance(pid, int):
+        return "RUNNING" if _alive(pid, data.get("pid_start")) else "CRASHED"
+    beat = data.get("heartbeat_unix")
+    if isinstance(beat, (int, float)) and (now or time.time()) - beat > STALE_SECONDS:
+        return "CRASHED"
+    return "RUNNING"
+
+
+def read_manifest(run_dir: Path) -> dict[str, Any] | None:
+    """A run directory's manifest with ``status`` as :func:`manifest_status` sees it (the
+    recorded one kept as ``recorded_status``); None if there is none or it is unreadable."""
+    try:
+        data = json.loads((Path(run_dir) / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict):
+        return None
+    data["recorded_status"] = data.get("status")
+    data["status"] = manifest_status(data)
+    return data
+
+
 class Manifest:
-    """``manifest.json``: written at start (RUNNING) and rewritten at the end."""
+    """``manifest.json``: written at start (RUNNING), its heartbeat rewritten every
+    :data:`HEARTBEAT_SECONDS` while the run goes (:meth:`heartbeat`), rewritten at the end."""
 
     def __init__(self, run_dir: Path, **fields: Any) -> None:
         self.path = run_dir / "manifest.json"
+        pid = os.getpid()
         self.data: dict[str, Any] = {
             "status": "RUNNING",
             "started": utc_now(),
@@ -101,9 +174,22 @@ class Manifest:
             "argv": list(sys.argv),
             "git": git_info(),
             "versions": versions(),
-            "pid": os.getpid(),
+            "pid": pid,
+            "pid_start": process_start(pid),
+            "host": socket.gethostname(),
+            "heartbeat": utc_now(),
+            "heartbeat_unix": round(time.time(), 3),
             **fields,
         }
+        self._beat = time.monotonic()
+        self.write()
+
+    def heartbeat(self, **progress: Any) -> None:
+        """Say the run is alive (at most every :data:`HEARTBEAT_SECONDS`), with its progress."""
+        if time.monotonic() - self._beat < HEARTBEAT_SECONDS:
+            return
+        self._beat = time.monotonic()
+        self.data.update(heartbeat=utc_now(), heartbeat_unix=round(time.time(), 3), **progress)
         self.write()
 
     def write(self) -> None:
