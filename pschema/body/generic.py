@@ -26,7 +26,14 @@ from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
-from pschema.body.spec import Grid, RobotSpec, SceneDir, resolve_value, spec_error
+from pschema.body.spec import (
+    Grid,
+    RobotSpec,
+    SceneDir,
+    check_joint_ranges,
+    resolve_value,
+    spec_error,
+)
 from pschema.errors import EmbodimentError, UnknownNameError, suggest
 
 OTHER_COLOUR = "cyan"
@@ -77,6 +84,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         self._object_fields = bool(self.v(self.perc.fields.object_fields))
         self._touch_by_object = self.bodyspec.touch.report == "object"
         self.joint_names = self._driven()
+        check_joint_ranges(spec, scene.spec_file, self.model, self.params, self._slide)
         self.qadr = np.array([self.model.joint(j).qposadr[0] for j in self.joint_names])
         self.vadr = np.array([self.model.joint(j).dofadr[0] for j in self.joint_names])
         mujoco.mj_kinematics(self.model, self.data)

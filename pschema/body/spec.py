@@ -25,8 +25,9 @@ for its parameters.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
-from collections.abc import Collection, Iterator
+from collections.abc import Callable, Collection, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -36,7 +37,7 @@ from pydantic import Field, ValidationError
 
 from pschema import library
 from pschema.curriculum.models import Name, StrictModel
-from pschema.curriculum.source import Node, display_path, fail, locate, read_yaml, to_plain
+from pschema.curriculum.source import Node, Src, display_path, fail, locate, read_yaml, to_plain
 from pschema.errors import CurriculumError, PschemaError, UsageError
 
 SPEC_FILE = "robot.yaml"
@@ -433,7 +434,156 @@ def _load(path: Path, _mtime: int) -> RobotSpec:
     except ValidationError as exc:
         raise _translate(exc, root) from None
     _check_refs(spec, root)
+    _check_values(spec, root)
     return spec
+
+
+#: at most this many values along one grid joint (a tiny step makes a repertoire of millions)
+MAX_GRID_VALUES = 1000
+#: camera images: each side in pixels
+IMAGE_SIDE = (16, 4096)
+
+
+def _check_values(spec: RobotSpec, root: Node) -> None:
+    """Values, not just types: ranges, ordered limits, positive steps, image sizes, and the
+    defaults of the parameters standing for numbers — each at its ``file:line:col``."""
+    defaults = spec.defaults()
+
+    def where(path: tuple[Any, ...]) -> tuple[Src, tuple[Any, ...]]:
+        _, src, found = locate(root, path)
+        return src, found
+
+    def number(path: tuple[Any, ...], value: Any) -> float:
+        if isinstance(value, str) and value.startswith("$") and value[1:] in defaults:
+            d = defaults[value[1:]]
+            if isinstance(d, bool) or not isinstance(d, (int, float)):
+                ppath = ("params", value[1:], "default")
+                src, found = where(ppath)
+                if found != ppath:
+                    src, found = where(path)
+                raise fail(src, found, f"{d!r} is not a number (the parameter is used as "
+                           f"{'.'.join(map(str, path))})")
+            return float(d)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            src, found = where(path)
+            raise fail(src, found, f"{value!r} is not a number")
+        return float(value)
+
+    def check(path: tuple[Any, ...], value: Any, *, gt: float | None = None,
+              ge: float | None = None, le: float | None = None, integer: bool = False) -> float:
+        x = number(path, value)
+        src, found = where(path)
+        shown = f"{value} = {x:g}" if isinstance(value, str) else f"{x:g}"
+        if not math.isfinite(x):
+            raise fail(src, found, f"{shown} is not a finite number")
+        if gt is not None and not x > gt:
+            raise fail(src, found, f"{shown} must be more than {gt:g}")
+        if ge is not None and not x >= ge:
+            raise fail(src, found, f"{shown} must be {ge:g} or more")
+        if le is not None and not x <= le:
+            raise fail(src, found, f"{shown} must be at most {le:g}")
+        if integer and x != int(x):
+            raise fail(src, found, f"{shown} must be a whole number")
+        return x
+
+    def pair(path: tuple[Any, ...], value: Any) -> tuple[Any, Any]:
+        v = value
+        if isinstance(v, str) and v.startswith("$"):
+            v = defaults.get(v[1:])
+        if not isinstance(v, (list, tuple)) or len(v) != 2:
+            ppath = ("params", str(value)[1:], "default") if isinstance(value, str) else path
+            src, found = where(ppath)
+            raise fail(src, found, f"{v!r} is not a pair of numbers [a, b]")
+        return v[0], v[1]
+
+    def ordered(path: tuple[Any, ...], value: Any, unit: str) -> tuple[float, float]:
+        a, b = pair(path, value)
+        lo, hi = check((*path, 0), a), check((*path, 1), b)
+        if not lo < hi:
+            src, found = where(path)
+            raise fail(src, found, f"limits [{lo:g}, {hi:g}] are not in order: give [low, high] "
+                       f"with low < high ({unit})")
+        return lo, hi
+
+    acts, perc, body = spec.actions, spec.perception, spec.body
+    if acts is not None and acts.grid is not None:
+        for i, j in enumerate(acts.grid.joints):
+            base = ("actions", "grid", "joints", i)
+            lo, hi = ordered((*base, "limits_deg"), j.limits_deg, "degrees, or metres for a "
+                             "slide joint")
+            step = check((*base, "step_deg"), j.step_deg, gt=0)
+            n = int((hi - lo) / step) + 1
+            if n > MAX_GRID_VALUES:
+                src, found = where((*base, "step_deg"))
+                raise fail(src, found, f"a step of {step:g} makes {n} values between {lo:g} and "
+                           f"{hi:g} (at most {MAX_GRID_VALUES}); give a larger step")
+    if acts is not None and acts.reach is not None:
+        for k in ("hand_radius", "hover_gap", "lift_gap"):
+            check(("actions", "reach", k), getattr(acts.reach, k), ge=0)
+    if perc is not None:
+        w, h = pair(("perception", "image_size"), perc.image_size)
+        for i, v in enumerate((w, h)):
+            check(("perception", "image_size", i), v, ge=IMAGE_SIDE[0], le=IMAGE_SIDE[1],
+                  integer=True)
+        check(("perception", "fields", "radius_px"), perc.fields.radius_px, gt=0)
+        check(("perception", "fields", "id_max"), perc.fields.id_max, ge=1, integer=True)
+        if perc.gaze is not None:
+            g = perc.gaze
+            check(("perception", "gaze", "step_deg"), g.step_deg, gt=0)
+            for k in ("az_limits_deg", "el_limits_deg"):
+                ordered(("perception", "gaze", k), getattr(g, k), "degrees")
+        if perc.memory is not None:
+            check(("perception", "memory", "forget_after"), perc.memory.forget_after, ge=0)
+    if body is not None:
+        check(("body", "touch", "within"), body.touch.within, gt=0)
+        check(("body", "clearance", "xy"), body.clearance.xy, ge=0)
+        check(("body", "clearance", "z"), body.clearance.z, ge=0)
+        for i, ko in enumerate(body.keep_out):
+            check(("body", "keep_out", i, "r"), ko.r, gt=0)
+        for i, kb in enumerate(body.keep_out_boxes):
+            check(("body", "keep_out_boxes", i, "half_x"), kb.half_x, gt=0)
+        if body.reach is not None:
+            check(("body", "reach", "fraction"), body.reach.fraction, gt=0, le=1)
+    if spec.hook is None:
+        ts = spec.table.size
+        a, b = pair(("table", "size"), ts)
+        for i, v in enumerate((a, b)):
+            check(("table", "size", i) if not isinstance(ts, str) else ("table", "size"), v, gt=0)
+        sv = spec.table.survey
+        check(("table", "survey", "nudge_mm"), sv.nudge_mm, gt=0)
+        check(("table", "survey", "nudge_steps"), sv.nudge_steps, ge=0, integer=True)
+        check(("table", "survey", "far_grid_mm"), sv.far_grid_mm, gt=0)
+
+
+def check_joint_ranges(spec: RobotSpec, spec_file: Path, model: Any, params: dict[str, Any],
+                       slide: Callable[[str], bool]) -> None:
+    """The grid limits, held values and poses inside the MJCF joints' ranges
+    (``range`` of a ``limited`` joint), at the spec's ``file:line:col``."""
+    acts, body = spec.actions, spec.body
+    if acts is None or acts.grid is None or body is None:
+        return
+    values: list[tuple[str, tuple[Any, ...], Any]] = []
+    for i, j in enumerate(acts.grid.joints):
+        lims = resolve_value(j.limits_deg, params)
+        for k in (0, 1):
+            values.append((j.joint, ("actions", "grid", "joints", i, "limits_deg", k), lims[k]))
+    values += [(n, ("actions", "grid", "hold_deg", n), v) for n, v in acts.grid.hold_deg.items()]
+    for pose, degs in acts.poses.items():
+        values += [(n, ("actions", "poses", pose, n), v) for n, v in degs.items()]
+    # not rest_deg: the rest pose is set kinematically, out of view, and may lie beyond the
+    # range the motors reach (tests/body/test_spec.py's gantry parks its finger off the table)
+    for joint, path, raw in values:
+        jid = model.joint(joint).id
+        if not int(model.jnt_limited[jid]):
+            continue
+        lo, hi = (float(x) for x in model.jnt_range[jid])
+        v = float(resolve_value(raw, params))
+        q = v if slide(joint) else math.radians(v)
+        if not (lo - 1e-9 <= q <= hi + 1e-9):
+            shown = (f"[{lo:g}, {hi:g}] m" if slide(joint)
+                     else f"[{math.degrees(lo):g}, {math.degrees(hi):g}] degrees")
+            raise spec_error(spec_file, path, f"{v:g} is outside the range of joint {joint!r}, "
+                             f"{shown} in {spec.scene}")
 
 
 def spec_of(scene: str) -> RobotSpec:

@@ -24,16 +24,19 @@ def export(
 
         pschema caregiver export runs/teach/<run>/log.mcap -o session.yaml
     """
-    from pschema.errors import UsageError
+    from pschema.errors import TruncatedLogError
     from pschema.live.export import export_session
     from pschema.log.reader import read_log
     from pschema.run.api import known_scenes
+    from pschema.run.rundir import check_out_file
 
-    if output.exists() and not force:
-        raise UsageError(f"-o {output}: exists; give --force to overwrite it")
-    if not output.parent.is_dir():
-        raise UsageError(f"-o {output}: folder {output.parent} does not exist")
-    text = export_session(read_log(log_path))
+    check_out_file(output, "-o", force=force, example="session.yaml")
+    log = read_log(log_path)
+    if log.truncated:
+        # the stage under way when the run stopped would be silently missing from the export
+        raise TruncatedLogError(f"{log.path}: truncated log (the run stopped before finishing "
+                                "it): cannot export a whole session from it")
+    text = export_session(log)
     # validated by the normal loader before anything is written
     from pschema.curriculum import load_curriculum
 

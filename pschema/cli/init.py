@@ -49,9 +49,26 @@ def write_curriculum(directory: Path, robot: str = "icub", force: bool = False) 
     """
     from pschema.curriculum import load_curriculum
     from pschema.errors import UsageError
+    from pschema.run.rundir import check_out_root
 
     text = template(robot)
     target = directory / FILE_NAME
+    if directory.exists() and not directory.is_dir():
+        raise UsageError(f"{directory}: is a file, not a folder (init writes "
+                         f"{target}); give a new or existing folder")
+    check_out_root(directory, "DIR") if directory.is_dir() else None
+    if str(directory.absolute()).startswith(("/proc/", "/sys/", "/dev/")):
+        raise UsageError(f"DIR {directory}: is under /{directory.absolute().parts[1]} (not a "
+                         "folder on disk)")
+    if target.exists() and not target.is_file():
+        raise UsageError(f"{target}: exists and is not a regular file")
+    existing = directory
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent  # init creates the missing folders: check the first one
+    if not existing.is_dir():
+        raise UsageError(f"{directory}: {existing} is a file, not a folder")
+    if existing != directory:
+        check_out_root(existing, "DIR")
     try:
         directory.mkdir(parents=True, exist_ok=True)
         with target.open("w" if force else "x", encoding="utf-8") as fh:

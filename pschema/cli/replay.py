@@ -237,6 +237,7 @@ def replay(
             "--verify", help="Re-run the attached curriculum with the recorded seed and compare."
         ),
     ] = False,
+    force: Annotated[bool, typer.Option("--force", help="-o: overwrite an existing file.")] = False,
 ) -> None:
     """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a reproduction check.
 
@@ -271,8 +272,10 @@ def replay(
         raise UsageError("--plot needs -o FILE.png")
     if output is not None and plot is None:
         raise UsageError("-o is only used with --plot")
+    if force and output is None:
+        raise UsageError("--force is only used with -o (it overwrites an existing plot file)")
     if output is not None:
-        check_plot_path(output)
+        check_plot_path(output, force)
     if at is not None and at < 0:
         raise UsageError(f"--at {at}: a step is 0 or more (0: before the first step)")
     rng = None
@@ -377,18 +380,19 @@ def _last_step(log: Any) -> int:
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def check_plot_path(output: Path) -> None:
-    """A plot file name matplotlib can write, in a folder that exists."""
+def check_plot_path(output: Path, force: bool = False) -> None:
+    """A plot file name matplotlib can write, in a writable folder that exists; an existing
+    file only with ``--force`` (the rule of every command that writes a named file)."""
+    from pschema.run.rundir import check_out_file
+
+    if output.is_dir():
+        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
     if output.suffix.lower() not in PLOT_SUFFIXES:
         raise UsageError(
             f"-o {output}: a plot is written as {', '.join(PLOT_SUFFIXES)}, not "
             f"{output.suffix or 'a name without suffix'!r}; e.g. -o {output.with_suffix('.png')}"
         )
-    if output.is_dir():
-        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
-    parent = output.parent
-    if not parent.is_dir():
-        raise UsageError(f"-o {output}: folder {parent} does not exist; create it first")
+    check_out_file(output, "-o", force=force, example="plot.png")
 
 
 def register(app: typer.Typer) -> None:

@@ -34,6 +34,10 @@ def check(
     from pschema.run.scenecheck import check_robot
 
     use_scene_dirs(scenes)
+    if not no_render:
+        from pschema.run.rundir import check_out_root
+
+        check_out_root(out, "--out")  # before anything is compiled or rendered
     r = check_robot(scene, out, render=not no_render)
     echo = typer.echo
     echo(f"robot {r.scene}: {r.folder}")

@@ -81,12 +81,27 @@ def _src(name: str, mark: Any) -> Src:
     return Src(name, mark.line + 1, mark.column + 1)
 
 
+#: the largest YAML document read (a curriculum or a robot spec is a few KiB)
+MAX_YAML_BYTES = 1 << 20
+#: the most values a document may expand to (aliases included): an alias bomb ("billion
+#: laughs") is a few lines that expand to billions of values
+MAX_YAML_VALUES = 100_000
+#: the deepest nesting (a recursive alias ``&a [*a]`` nests without end)
+MAX_YAML_DEPTH = 64
+
+
 def parse_yaml(text: str, name: str, *, line0: int = 0, col0: int = 0) -> Node | None:
     """Parse ``text`` into a :class:`Node` tree; ``None`` for an empty document.
 
     Raises:
-        CurriculumError: a syntax error, a duplicate key, or a key that is not a string.
+        CurriculumError: a syntax error, a duplicate key, a key that is not a string, or a
+            document too large (:data:`MAX_YAML_BYTES`), expanding to too many values
+            (:data:`MAX_YAML_VALUES`) or nested too deeply (:data:`MAX_YAML_DEPTH`).
     """
+    if len(text) > MAX_YAML_BYTES:
+        raise CurriculumError(f"{Src(name, 1, 1)}: (top level): the document is "
+                              f"{len(text):,} characters, more than the {MAX_YAML_BYTES:,} a "
+                              "curriculum or robot spec may have")
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
@@ -100,15 +115,55 @@ def parse_yaml(text: str, name: str, *, line0: int = 0, col0: int = 0) -> Node |
         raise CurriculumError(f"{Src(name, 1, 1)}: syntax: {exc}") from None
     if root is None:
         return None
-    return _build(root, name, ())
+    _check_expansion(root, name)
+    return _build(root, name, (), [MAX_YAML_VALUES])
 
 
-def _build(node: Any, name: str, path: Path_) -> Node:
+def _check_expansion(root: Any, name: str) -> None:
+    """Refuse an alias bomb before expanding it: the values each node stands for are counted
+    once per distinct node (aliases share their node), so this takes time linear in the text."""
+    sizes: dict[int, int] = {}
+
+    def size(node: Any, depth: int, path: Path_) -> int:
+        got = sizes.get(id(node))
+        if got is not None:
+            if got < 0:  # still being counted: the node contains itself
+                raise fail(_src(name, node.start_mark), path[:4] + ("...",),
+                           "an alias inside itself (endless nesting): refused")
+            return got
+        if depth > MAX_YAML_DEPTH:
+            raise fail(_src(name, node.start_mark), path[:4] + ("...",),
+                       f"nested more than {MAX_YAML_DEPTH} levels deep: refused")
+        sizes[id(node)] = -1
+        n = 1
+        if isinstance(node, SequenceNode):
+            n += sum(size(c, depth + 1, (*path, i)) for i, c in enumerate(node.value))
+        elif isinstance(node, MappingNode):
+            n += sum(size(k, depth + 1, path) + size(v, depth + 1, (*path, str(k.value)))
+                     for k, v in node.value)
+        sizes[id(node)] = n
+        if n > MAX_YAML_VALUES:
+            raise fail(_src(name, node.start_mark), path, f"expands to {n:,} values, more than "
+                       f"{MAX_YAML_VALUES:,} (aliases repeating aliases?): refused")
+        return n
+
+    size(root, 0, ())
+
+
+def _build(node: Any, name: str, path: Path_, budget: list[int]) -> Node:
     src = _src(name, node.start_mark)
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise fail(src, path, f"the document expands to more than {MAX_YAML_VALUES:,} values "
+                   "(aliases repeating aliases?): refused")
+    if len(path) > MAX_YAML_DEPTH:
+        raise fail(src, path[:4] + ("...",), f"nested more than {MAX_YAML_DEPTH} levels deep "
+                   "(an alias inside itself?): refused")
     if isinstance(node, ScalarNode):
         return Node(_scalars.construct_object(node, deep=True), src, raw=node.value)
     if isinstance(node, SequenceNode):
-        return Node([_build(n, name, (*path, i)) for i, n in enumerate(node.value)], src)
+        return Node([_build(n, name, (*path, i), budget) for i, n in enumerate(node.value)],
+                    src)
     if isinstance(node, MappingNode):
         out = Node({}, src)
         for knode, vnode in node.value:
@@ -128,7 +183,7 @@ def _build(node: Any, name: str, path: Path_) -> Node:
                     ksrc, (*path, key), f"duplicate key {key!r} (first at line {first.line})"
                 )
             out.key_src[key] = ksrc
-            out.value[key] = _build(vnode, name, (*path, key))
+            out.value[key] = _build(vnode, name, (*path, key), budget)
         return out
     raise fail(src, path, f"unsupported YAML node {type(node).__name__}")  # pragma: no cover
 

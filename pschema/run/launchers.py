@@ -153,7 +153,6 @@ def _latest_run_dir(out: Path) -> str | None:
 
 
 def _partial_rows(out: Path) -> list[dict[str, Any]]:
-    import json
 
     d = _latest_run_dir(out)
     if d is None or not (Path(d) / "summary.json").exists():

@@ -20,8 +20,8 @@ import json
 import os
 import socket
 import subprocess
-import time
 import sys
+import time
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -50,21 +50,94 @@ def utc_stamp() -> str:
     return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
 
 
+#: virtual file systems: nothing a run writes belongs there
+_VIRTUAL = ("/proc", "/sys", "/dev")
+
+
+def _virtual(path: Path) -> str | None:
+    real = Path(os.path.realpath(Path(path).absolute()))
+    for root in _VIRTUAL:
+        if real == Path(root) or Path(root) in real.parents:
+            return root
+    return None
+
+
+def _not_writable(folder: Path) -> str | None:
+    """Why nothing can be written in ``folder`` (None: it can). Tried, not guessed from the
+    mode bits (root ignores them; a read-only mount does not): an unnamed temporary file
+    (``O_TMPFILE`` where the file system has it), so nothing is left behind."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
 def check_out_root(root: Path, option: str = "--out") -> None:
     """The root of run/sweep directories: a folder, or a new one in a folder that exists
-    (a typo in a path should not silently create a tree of folders)."""
+    (a typo in a path should not silently create a tree of folders), where files can be
+    written; checked before any work, nothing is created.
+
+    Raises:
+        UsageError: (exit 2) one line saying what is wrong with the path.
+    """
     from pschema.errors import UsageError
 
     root = Path(root)
+    virtual = _virtual(root)
+    if virtual is not None:
+        raise UsageError(f"{option} {root}: is under {virtual} (not a folder on disk); give "
+                         "a folder such as runs")
     if root.exists() and not root.is_dir():
-        raise UsageError(f"{option} {root}: is a file, not a folder")
-    if not root.exists() and not root.absolute().parent.is_dir():
-        raise UsageError(
-            f"{option} {root}: folder {root.parent} does not exist; create it "
-            "first (only the last folder of the path is created)"
-        )
-    if root.exists() and not os.access(root, os.W_OK):
-        raise UsageError(f"{option} {root}: folder is not writable")
+        kind = "a file" if root.is_file() else "not a regular file"
+        raise UsageError(f"{option} {root}: is {kind}, not a folder")
+    folder = root
+    if not root.exists():
+        if root.is_symlink():
+            raise UsageError(f"{option} {root}: is a broken symbolic link")
+        folder = root.absolute().parent
+        if not folder.is_dir():
+            raise UsageError(
+                f"{option} {root}: folder {root.parent} does not exist; create it "
+                "first (only the last folder of the path is created)"
+            )
+    why = _not_writable(folder)
+    if why is not None:
+        raise UsageError(f"{option} {root}: folder {folder} is not writable ({why})")
+
+
+def check_out_file(path: Path, option: str, *, force: bool, example: str = "out.yaml") -> None:
+    """A named file a command writes (``-o FILE``): one rule for every command — a regular
+    file or a new name in a writable folder that exists, and an existing file only replaced
+    with ``--force``. Checked before any work; nothing is created.
+
+    Raises:
+        UsageError: (exit 2) one line saying what is wrong with the path.
+    """
+    from pschema.errors import UsageError
+
+    path = Path(path)
+    virtual = _virtual(path)
+    if virtual is not None:
+        raise UsageError(f"{option} {path}: is under {virtual} (not a file on disk)")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a folder; give a file name such as "
+                         f"{path / example}")
+    if path.exists() or path.is_symlink():
+        if not path.is_file():
+            raise UsageError(f"{option} {path}: exists and is not a regular file")
+        if not force:
+            raise UsageError(f"{option} {path}: exists; give --force to overwrite it")
+    folder = path.absolute().parent
+    if not folder.is_dir():
+        kind = "is not a folder" if folder.exists() else "does not exist; create it first"
+        raise UsageError(f"{option} {path}: folder {path.parent} {kind}")
+    why = _not_writable(folder)
+    if why is not None:
+        raise UsageError(f"{option} {path}: folder {path.parent} is not writable ({why})")
 
 
 def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:

@@ -99,6 +99,10 @@ def plan_sweep(
             job = prepare(base, ablations=v.ablations, overrides=overrides, seed=s,
                           perception=perception)
             cid, percept = job.curriculum.id, job.perception
+            if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
+                # a person at a terminal cannot attend a sweep's jobs: refuse before any output
+                raise UsageError(f"{base}: a stage has an interactive caregiver (a person at "
+                                 "the terminal): run it with 'pschema run', not in a sweep")
             specs.append(JobSpec(
                 key=f"{v.name}/seed-{s}", variant=v.name,
                 config_yaml=resolved_yaml(job.curriculum), source=str(base), seed=s,

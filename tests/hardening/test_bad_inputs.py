@@ -9,6 +9,7 @@ plot, no stray file.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -132,6 +133,35 @@ def _robot(old: str, new: str) -> Callable[[Path, Path], None]:
     return setup
 
 
+def _fifo(name: str) -> Callable[[Path, Path], None]:
+    def setup(folder: Path, _: Path) -> None:
+        shutil.copy(GOLDEN_LOG, folder / "log.mcap")
+        os.mkfifo(folder / name)
+    return setup
+
+
+def _target_folder(folder: Path, _: Path) -> None:
+    (folder / "exp" / "curriculum.yaml").mkdir(parents=True)
+
+
+def _broken_link(folder: Path, _: Path) -> None:
+    (folder / "good.yaml").write_text(GOOD)
+    (folder / "gone").symlink_to(folder / "nowhere")
+
+
+def _log_and_file(folder: Path, _: Path) -> None:
+    shutil.copy(GOLDEN_LOG, folder / "log.mcap")
+    (folder / "x.png").write_bytes(b"old plot")
+    (folder / "s.yaml").write_text("old: session\n")
+
+
+_BOMB = "id: bomb\na: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{b}: &{b} [{', '.join([f'*{a}'] * 9)}]\n" for a, b in zip("abcdefg", "bcdefgh", strict=True))
+_DEEP = "id: deep\nx: " + "[" * 70 + "]" * 70 + "\n"
+_BIG = "id: big\nx: \"" + "a" * (1 << 20) + "\"\n"
+_INTERACTIVE = _with(GOOD, "  - name: babble\n", "  - name: babble\n    caregiver: interactive\n")
+
+
 CASES = [
     # ---- curricula: shape ------------------------------------------------------------
     c("syntax", "validate bad.yaml", "Error: bad.yaml:3:1: syntax: expected ',' or '}', but got '<stream end>' (while parsing a flow mapping at line 2)",
@@ -241,6 +271,67 @@ CASES = [
     c("robot-no-folder", "scene check ./nowhere --no-render", "Error: ./nowhere: no scene.xml there (a scene folder holds scene.xml and robot.yaml; scenes by name: adept, icub, planar3)"),
     c("robot-run-bad-spec", "validate arm.yaml", "Error: myarm/robot.yaml:29:46: body.effector.blob: the effector's blob colour 'blue' must be a colour of pschema/body/colours.py that is not a block's nor the other agent's (cyan); expected one of: yellow, magenta", setup=_robot("blob: yellow", "blob: blue"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
+    # ---- output paths: checked before any work (issue 27) ----------------------------------
+    c("out-under-proc", "run good.yaml --out /proc/x", "Error: --out /proc/x: is under /proc (not a folder on disk); give a folder such as runs", good__yaml=GOOD),
+    c("out-under-sys", "run good.yaml --out /sys/x", "Error: --out /sys/x: is under /sys (not a folder on disk); give a folder such as runs", good__yaml=GOOD),
+    c("out-dev-null", "run good.yaml --out /dev/null", "Error: --out /dev/null: is under /dev (not a folder on disk); give a folder such as runs", good__yaml=GOOD),
+    c("out-broken-link", "run good.yaml --out gone", "Error: --out gone: is a broken symbolic link", setup=_broken_link),
+    c("out-sys-folder", "run good.yaml --out /sys/kernel", "Error: --out /sys/kernel: is under /sys (not a folder on disk); give a folder such as runs", good__yaml=GOOD),
+    c("compare-out-proc", "compare good.yaml --out /proc/x", "Error: --out /proc/x: is under /proc (not a folder on disk); give a folder such as runs", good__yaml=GOOD),
+    c("compare-out-missing-parent", "compare good.yaml --out a/b", "Error: --out a/b: folder a does not exist; create it first (only the last folder of the path is created)", good__yaml=GOOD),
+    c("compare-interactive", "compare good.yaml", "Error: good.yaml: a stage has an interactive caregiver (a person at the terminal): run it with 'pschema run', not in a sweep", good__yaml=_INTERACTIVE),
+    c("replay-plot-proc", "replay log.mcap --plot excitation -o /proc/x.png", "Error: -o /proc/x.png: is under /proc (not a file on disk)", setup=_log_copy),
+    c("replay-plot-sys", "replay log.mcap --plot excitation -o /sys/x.png", "Error: -o /sys/x.png: is under /sys (not a file on disk)", setup=_log_copy),
+    c("replay-plot-exists", "replay log.mcap --plot excitation -o x.png", "Error: -o x.png: exists; give --force to overwrite it", setup=_log_and_file),
+    c("replay-plot-fifo", "replay log.mcap --plot excitation -o x.png --force", "Error: -o x.png: exists and is not a regular file", setup=_fifo("x.png")),
+    c("replay-plot-parent-is-file", "replay log.mcap --plot excitation -o log.mcap/x.png", "Error: -o log.mcap/x.png: folder log.mcap is not a folder", setup=_log_copy),
+    c("replay-force-without-o", "replay log.mcap --force", "Error: --force is only used with -o (it overwrites an existing plot file)", setup=_log_copy),
+    c("export-o-proc", "caregiver export log.mcap -o /proc/s.yaml", "Error: -o /proc/s.yaml: is under /proc (not a file on disk)", setup=_log_copy),
+    c("export-o-folder", "caregiver export log.mcap -o sub", "Error: -o sub: is a folder; give a file name such as sub/session.yaml", setup=_log_copy, sub__keep="x"),
+    c("export-o-folder-force", "caregiver export log.mcap -o sub --force", "Error: -o sub: is a folder; give a file name such as sub/session.yaml", setup=_log_copy, sub__keep="x"),
+    c("export-o-exists", "caregiver export log.mcap -o s.yaml", "Error: -o s.yaml: exists; give --force to overwrite it", setup=_log_and_file),
+    c("export-o-missing-parent", "caregiver export log.mcap -o nodir/s.yaml", "Error: -o nodir/s.yaml: folder nodir does not exist; create it first", setup=_log_copy),
+    c("export-o-fifo", "caregiver export log.mcap -o s.yaml --force", "Error: -o s.yaml: exists and is not a regular file", setup=_fifo("s.yaml")),
+    c("export-truncated", "caregiver export cut.mcap -o s.yaml", "Error: cut.mcap: truncated log (the run stopped before finishing it): cannot export a whole session from it", code=3, setup=_truncated_log),
+    c("scene-check-out-file", "scene check planar3 --out good.yaml", "Error: --out good.yaml: is a file, not a folder", good__yaml=GOOD),
+    c("scene-check-out-proc", "scene check planar3 --out /proc/x", "Error: --out /proc/x: is under /proc (not a folder on disk); give a folder such as runs"),
+    c("scene-check-out-missing-parent", "scene check planar3 --out a/b", "Error: --out a/b: folder a does not exist; create it first (only the last folder of the path is created)"),
+    c("init-dir-is-file", "init good.yaml", "Error: good.yaml: is a file, not a folder (init writes good.yaml/curriculum.yaml); give a new or existing folder", good__yaml=GOOD),
+    c("init-dir-is-file-force", "init good.yaml --force", "Error: good.yaml: is a file, not a folder (init writes good.yaml/curriculum.yaml); give a new or existing folder", good__yaml=GOOD),
+    c("init-under-a-file", "init good.yaml/exp", "Error: good.yaml/exp: good.yaml is a file, not a folder", good__yaml=GOOD),
+    c("init-under-proc", "init /proc/exp", "Error: DIR /proc/exp: is under /proc (not a folder on disk)"),
+    c("init-target-is-folder", "init exp --force", "Error: exp/curriculum.yaml: exists and is not a regular file", setup=_target_folder),
+    # ---- YAML that would hang or exhaust memory ---------------------------------------------
+    c("yaml-alias-bomb", "validate bomb.yaml", "Error: bomb.yaml:7:4: f: expands to 597,871 values, more than 100,000 (aliases repeating aliases?): refused", bomb__yaml=_BOMB),
+    c("yaml-recursive-alias", "validate rec.yaml", "Error: rec.yaml:2:9: stages.0....: an alias inside itself (endless nesting): refused", rec__yaml="id: rec\nstages: &s [*s]\n"),
+    c("yaml-too-deep", "validate deep.yaml", "Error: deep.yaml:2:68: x.0.0.0....: nested more than 64 levels deep: refused", deep__yaml=_DEEP),
+    c("yaml-oversized", "validate big.yaml", "Error: big.yaml:1:1: (top level): the document is 1,048,590 characters, more than the 1,048,576 a curriculum or robot spec may have", big__yaml=_BIG),
+    # ---- robot.yaml values (issue 27) -------------------------------------------------------
+    c("robot-reversed-limits", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow")),
+    c("robot-equal-limits", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:50: actions.grid.joints.0.limits_deg: limits [20, 20] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [20, 160]", "limits_deg: [20, 20]")),
+    c("robot-param-default-word", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:8:29: params.elbow_step_deg.default: 'tenth' is not a number (the parameter is used as actions.grid.joints.1.step_deg)", setup=_robot("elbow_step_deg: {default: 30.0", "elbow_step_deg: {default: tenth")),
+    c("robot-param-default-bool", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:10:30: params.field_radius_px.default: True is not a number (the parameter is used as perception.fields.radius_px)", setup=_robot("field_radius_px: {default: 10.0", "field_radius_px: {default: true")),
+    c("robot-negative-within", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:30:19: body.touch.within: -0.006 must be more than 0", setup=_robot("within: 0.006", "within: -0.006")),
+    c("robot-zero-within", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:30:19: body.touch.within: 0 must be more than 0", setup=_robot("within: 0.006", "within: 0")),
+    c("robot-image-size-zero", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:26:15: perception.image_size: 0 must be 16 or more", setup=_robot("image_size: {default: [320, 240]", "image_size: {default: [0, 0]")),
+    c("robot-image-size-huge", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:26:15: perception.image_size: 100000 must be at most 4096", setup=_robot("image_size: {default: [320, 240]", "image_size: {default: [320, 100000]")),
+    c("robot-image-size-fraction", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:26:15: perception.image_size: 320.5 must be a whole number", setup=_robot("image_size: {default: [320, 240]", "image_size: {default: [320.5, 240]")),
+    c("robot-image-size-one", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:13:25: params.image_size.default: [320] is not a pair of numbers [a, b]", setup=_robot("image_size: {default: [320, 240]", "image_size: {default: [320]")),
+    c("robot-step-zero", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:21:68: actions.grid.joints.2.step_deg: $wrist_step_deg = 0 must be more than 0", setup=_robot("wrist_step_deg: {default: 60.0", "wrist_step_deg: {default: 0")),
+    c("robot-step-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:21:68: actions.grid.joints.2.step_deg: $wrist_step_deg = -0.1 must be more than 0", setup=_robot("wrist_step_deg: {default: 60.0", "wrist_step_deg: {default: -0.1")),
+    c("robot-step-tiny", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:21:68: actions.grid.joints.2.step_deg: a step of 1e-05 makes 12000000 values between -60 and 60 (at most 1000); give a larger step", setup=_robot("wrist_step_deg: {default: 60.0", "wrist_step_deg: {default: 0.00001")),
+    c("robot-limits-beyond-joint-range", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:55: actions.grid.joints.0.limits_deg.1: 260 is outside the range of joint 'shoulder', [-180, 180] degrees in scene.xml", setup=_robot("limits_deg: [20, 160]", "limits_deg: [20, 260]")),
+    c("robot-low-limit-beyond-joint-range", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:21:48: actions.grid.joints.2.limits_deg.0: -200 is outside the range of joint 'wrist', [-120, 120] degrees in scene.xml", setup=_robot("limits_deg: [-60, 60], step_deg: $wrist", "limits_deg: [-200, 60], step_deg: $wrist")),
+    c("robot-radius-zero", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:27:23: perception.fields.radius_px: $field_radius_px = 0 must be more than 0", setup=_robot("field_radius_px: {default: 10.0", "field_radius_px: {default: 0")),
+    c("robot-id-max-zero", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:27:49: perception.fields.id_max: $field_id_max = 0 must be 1 or more", setup=_robot("field_id_max: {default: 999", "field_id_max: {default: 0")),
+    c("robot-table-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:36:9: table.size: -0.9 must be more than 0", setup=_robot("table_size: {default: [1.2, 0.9]", "table_size: {default: [1.2, -0.9]")),
+    c("robot-nudge-steps-fraction", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:37:38: table.survey.nudge_steps: 8.5 must be a whole number", setup=_robot("nudge_steps: 8", "nudge_steps: 8.5")),
+    c("robot-far-grid-zero", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:37:54: table.survey.far_grid_mm: 0 must be more than 0", setup=_robot("far_grid_mm: 40", "far_grid_mm: 0")),
+    c("robot-keep-out-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:33:34: body.keep_out.0.r: -0.08 must be more than 0", setup=_robot("r: 0.08", "r: -0.08")),
+    c("robot-nudge-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:37:22: table.survey.nudge_mm: -2 must be more than 0", setup=_robot("nudge_mm: 2", "nudge_mm: -2")),
+    c("robot-limit-infinite", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:55: actions.grid.joints.0.limits_deg.1: inf is not a finite number", setup=_robot("limits_deg: [20, 160]", "limits_deg: [20, .inf]")),
+    c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
+      arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
 
 
@@ -256,7 +347,7 @@ def valid_memory(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def _tree(folder: Path) -> dict[str, int]:
-    return {str(p.relative_to(folder)): p.stat().st_size for p in sorted(folder.rglob("*"))}
+    return {str(p.relative_to(folder)): p.lstat().st_size for p in sorted(folder.rglob("*"))}
 
 
 def _run(argv: tuple[str, ...], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
@@ -285,8 +376,8 @@ def _prepare(case: Case, folder: Path, valid_memory: Path) -> None:
         case.setup(folder, valid_memory)
 
 
-def test_the_table_has_at_least_60_bad_inputs() -> None:
-    assert len(CASES) >= 60
+def test_the_table_has_at_least_140_bad_inputs() -> None:
+    assert len(CASES) >= 140
     assert len({k.id for k in CASES}) == len(CASES)
 
 
