@@ -24,13 +24,18 @@ Watch it in Foxglove while it runs (open ws://127.0.0.1:8765), at real-time spee
 Be the caregiver yourself (a prompt between the robot's steps; docs/LIVE.md):
 
     pschema run curricula/stages/... --caregiver interactive --perception state
+
+Continue a run that crashed or was interrupted, in its own directory (its seed and options; the run is re-executed from its start, each message checked against the recorded log, and goes on):
+
+    pschema run --resume runs/icub_stacking/20260101T120000Z-1a2b3c4d
 """
 
 
 def register(app: typer.Typer) -> None:
     @app.command("run", help=HELP, no_args_is_help=True)
     def run_cmd(
-        file: Annotated[Path, typer.Argument(help="Curriculum YAML file.")],
+        file: Annotated[Path | None, typer.Argument(help="Curriculum YAML file.",
+                                                    show_default=False)] = None,
         seed: Annotated[int | None, typer.Option(help="Seed (default: the curriculum's).")] = None,
         set_: Annotated[list[str], typer.Option("--set", help="Override: dotted.key=value.")] = [],  # noqa: B006
         ablate: Annotated[list[str], typer.Option(help="Ablation name or file (repeatable).")] = [],  # noqa: B006
@@ -56,10 +61,45 @@ def register(app: typer.Typer) -> None:
         )] = None,
         scenes: Annotated[list[Path], typer.Option(
             "--scenes", metavar="DIR", help="Also look for scenes (<name>/scene.xml + robot.yaml) here.")] = [],  # noqa: B006
+        resume: Annotated[Path | None, typer.Option(
+            "--resume", metavar="RUN_DIR",
+            help="Continue a crashed or interrupted run in its directory (no FILE).")] = None,
     ) -> None:
         from pschema.body.spec import use_scene_dirs
 
         use_scene_dirs(scenes)
+        if resume is not None:
+            given = [n for n, on in (
+                ("FILE", file is not None), ("--seed", seed is not None), ("--set", set_),
+                ("--ablate", ablate), ("--perception", perception is not None),
+                ("--from-memory", from_memory is not None), ("--record-images", record_images),
+                ("--print-config", print_config), ("--live", live),
+                ("--realtime", realtime is not None), ("--caregiver", caregiver is not None),
+                ("--out", out != Path("runs"))) if on]
+            if given:
+                from pschema.errors import UsageError
+
+                raise UsageError(f"--resume continues a run with its own curriculum and "
+                                 f"options: drop {', '.join(given)}")
+            if fmt not in FORMATS:
+                from pschema.errors import UnknownNameError
+
+                raise UnknownNameError("format", fmt, FORMATS)
+            from pschema.run.api import execute as _execute
+            from pschema.run.api import prepare_resume
+
+            job, res = prepare_resume(resume)
+            show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+
+            def run_resumed(job, out, progress=None):  # type: ignore[no-untyped-def]
+                return _execute(job, out, progress=progress, resume=res)
+
+            _print_summary(_run_with_progress(job, resume.parent, show, run_resumed), fmt)
+            return
+        if file is None:
+            from pschema.errors import UsageError
+
+            raise UsageError("give a curriculum FILE (or --resume RUN_DIR); see pschema run --help")
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare

@@ -9,7 +9,9 @@ a readable log, the memory and summary so far, and a manifest saying what happen
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
+import sys
 import tempfile
 import threading
 import time
@@ -25,7 +27,7 @@ from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import SIGINT_SEEN, MemoryFileError, PschemaError, UsageError
 from pschema.messages import StageMsg, SummaryRow
-from pschema.run.rundir import Manifest, git_info, make_run_dir, versions, write_json
+from pschema.run.rundir import Manifest, git_info, make_run_dir, utc_now, versions, write_json
 
 
 class StepLimit(KeyboardInterrupt):
@@ -153,8 +155,13 @@ def execute(
     stop_after_step: int | None = None,
     person: Any = None,
     on_record: Callable[[Any], None] | None = None,
+    resume: Resume | None = None,
 ) -> RunResult:
     """Run ``job`` into a new run directory under ``out_root``.
+
+    ``resume``: continue a crashed or interrupted run in its own directory instead
+    (:func:`prepare_resume`): the run is re-executed from its start with the same seed, every
+    message it writes checked against the recorded ones, and goes on from where they end.
 
     ``person``: who acts on the curriculum's interactive stages (a terminal, or a
     :class:`~pschema.run.caregiver.RecordedSession`); ``on_record(recorder)`` is called once the
@@ -185,17 +192,20 @@ def execute(
         memory = SchemaMemory(body.ontology, memory_config(cur))
     interrupt = _Interrupt()
     try:
-        run_dir = make_run_dir(Path(out_root), cur.id, job.config_hash)
+        run_dir = resume.run_dir if resume is not None else make_run_dir(
+            Path(out_root), cur.id, job.config_hash)
     except BaseException:
         interrupt.restore()
         raise
     resolved = resolved_yaml(cur)
-    (run_dir / "config.resolved.yaml").write_text(resolved)
+    if resume is None:
+        (run_dir / "config.resolved.yaml").write_text(resolved)
     manifest = Manifest(
         run_dir, curriculum=cur.id, source=job.source, seed=job.seed, perception=job.perception,
         config_hash=job.config_hash, variant_hash=job.variant_hash,
         from_memory=str(job.from_memory) if job.from_memory else None,
         record_images=job.record_images,
+        **(resume.manifest_fields() if resume is not None else {}),
     )
     git = git_info()
     meta = {
@@ -210,8 +220,13 @@ def execute(
         "pschema": __version__,
         "versions": ",".join(f"{k}={v}" for k, v in sorted(versions().items())),
     }
+    if resume is not None:
+        meta["git_commit"] = resume.metadata.get("git_commit", meta["git_commit"])
+        meta["versions"] = resume.metadata.get("versions", meta["versions"])
     recorder = Recorder(run_dir / "log.mcap", metadata=meta,
                         attachments={"config.resolved.yaml": resolved.encode()})
+    if resume is not None:
+        recorder.taps.append(resume.check)
     stop = interrupt.requested
 
     def tick(stage: str, step: int, budget: int) -> None:
@@ -285,7 +300,148 @@ def execute(
                 if callable(close):
                     close()
                 interrupt.restore()
+                if resume is not None:
+                    resume.finished(status)
     return RunResult(run_dir, status, rows, seconds, stop_requested=interrupt.requested())
+
+
+#: where a resumed run's recorded log is kept until the resumed run has passed it
+RESUME_BASE = "log.resume-base.mcap"
+
+
+class ResumeDiverged(PschemaError):
+    """The re-executed run wrote a message other than the one recorded (exit 1)."""
+
+
+@dataclass
+class Resume:
+    """What :func:`execute` needs to continue a run: its directory, the recorded messages
+    (in write order) the re-execution must reproduce, and the manifest it had."""
+
+    run_dir: Path
+    expected: list[tuple[str, int, bytes]]
+    metadata: dict[str, str]
+    previous: dict[str, Any]
+    checked: int = 0
+
+    def check(self, topic: str, name: str, schema: bytes, log_time: int, data: bytes) -> None:
+        """A recorder tap: the message being written equals the recorded one at its place."""
+        i = self.checked
+        if i >= len(self.expected):
+            return
+        want = self.expected[i]
+        if want != (topic, log_time, data):
+            raise ResumeDiverged(
+                f"{self.run_dir}: cannot resume: the re-run differs from the recorded log at "
+                f"message {i} ({want[0]} recorded, {topic} now) — the code or its inputs "
+                "changed since the run started")
+        self.checked += 1
+        if self.checked == len(self.expected):
+            print(f"resume: {len(self.expected)} recorded messages reproduced; continuing",
+                  file=sys.stderr)
+
+    def manifest_fields(self) -> dict[str, Any]:
+        prev = self.previous
+        history = list(prev.get("resumed", []))
+        history.append({"at": utc_now(), "recorded_messages": len(self.expected),
+                        "previous_status": prev.get("status"), "previous_pid": prev.get("pid"),
+                        "previous_host": prev.get("host")})
+        return {"first_started": prev.get("first_started") or prev.get("started"),
+                "resumed": history, "argv": list(prev.get("argv", [])) + ["(resumed)"]}
+
+    def finished(self, status: str) -> None:
+        # the recorded log is kept until the new one holds at least as much of the run
+        if status == "COMPLETED" or self.checked >= len(self.expected):
+            with contextlib.suppress(OSError):
+                (self.run_dir / RESUME_BASE).unlink()
+
+
+def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
+    """Check that ``run_dir`` is a run that can be continued, and what it recorded.
+
+    A run is resumable when its manifest says CRASHED (its process is gone) or INTERRUPTED
+    or FAILED; its ``config.resolved.yaml`` and manifest give the job (seed, perception,
+    ``--record-images``, ``--from-memory``). The checkpoint is the run's start with its seed
+    (every RNG stream is seeded from it): the run is re-executed deterministically and every
+    message it writes is checked against what the log recorded, then it goes on.
+
+    Raises:
+        UsageError: (exit 2) not a run directory, still running, already completed, an
+            interactive run (a person's acts cannot be re-done), or a memory file gone.
+    """
+    from pschema.log.reader import read_log
+    from pschema.log.writer import partial_path
+    from pschema.run.rundir import read_manifest
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise UsageError(f"--resume {run_dir}: no such run directory")
+    man = read_manifest(run_dir)
+    config = run_dir / "config.resolved.yaml"
+    if man is None or not config.is_file():
+        raise UsageError(f"--resume {run_dir}: not a run directory (no manifest.json and "
+                         "config.resolved.yaml)")
+    status = man["status"]
+    if status == "RUNNING":
+        raise UsageError(f"--resume {run_dir}: the run is still going (process "
+                         f"{man.get('pid')} on {man.get('host')})")
+    if status == "COMPLETED":
+        raise UsageError(f"--resume {run_dir}: the run is already COMPLETED")
+    if status not in ("CRASHED", "INTERRUPTED", "FAILED"):
+        raise UsageError(f"--resume {run_dir}: cannot resume a run whose manifest says {status}")
+    # the longest record of the run: a previous resume's base, the partial or the closed log
+    logs = [p for p in (run_dir / RESUME_BASE, partial_path(run_dir / "log.mcap"),
+                        run_dir / "log.mcap") if p.is_file()]
+    expected: list[tuple[str, int, bytes]] = []
+    metadata: dict[str, str] = {}
+    best = run_dir / RESUME_BASE
+    for p in logs:
+        try:
+            log = read_log(p)
+        except PschemaError:
+            continue
+        entries = sorted(log.entries, key=lambda e: e.sequence)
+        # a run closed early ends with its stage under way's end row: not part of the run
+        while entries and entries[-1].topic == "/curriculum/stage" and \
+                entries[-1].json().get("summary", {}).get("end_reason") in (
+                    "interrupted", "failed"):
+            entries.pop()
+        if len(entries) > len(expected) or not metadata:
+            expected = [(e.topic, e.log_time, e.data) for e in entries]
+            metadata = dict(log.metadata)
+            best = p
+    if not metadata:
+        raise UsageError(f"--resume {run_dir}: no readable log.mcap or log.mcap.partial")
+    if metadata.get("seed") != str(man.get("seed")):
+        raise UsageError(f"--resume {run_dir}: the log's seed {metadata.get('seed')} is not the "
+                         f"manifest's {man.get('seed')}")
+    from_memory = man.get("from_memory")
+    if from_memory and not Path(from_memory).is_file():
+        raise UsageError(f"--resume {run_dir}: started --from-memory {from_memory}, which is "
+                         "not there any more")
+    job = prepare_yaml(config.read_text(), seed=int(man["seed"]),
+                       perception=str(man.get("perception") or "rendered"),
+                       record_images=bool(man.get("record_images")),
+                       from_memory=Path(from_memory) if from_memory else None)
+    job.source = str(man.get("source") or config)
+    if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
+        raise UsageError(f"--resume {run_dir}: a run with an interactive caregiver cannot be "
+                         "resumed (the person's acts after the crash were never recorded)")
+    # keep the record being reproduced until the resumed run has written at least as much
+    base = run_dir / RESUME_BASE
+    if best != base:
+        os.replace(best, base)
+    for p in (partial_path(run_dir / "log.mcap"), run_dir / "log.mcap"):
+        with contextlib.suppress(FileNotFoundError):
+            p.unlink()
+    return job, Resume(run_dir, expected, metadata, man)
+
+
+def resume_run(run_dir: Path, *, progress: Callable[[str, int, int], None] | None = None
+               ) -> RunResult:
+    """``pschema run --resume RUN_DIR``: continue a crashed or interrupted run."""
+    job, res = prepare_resume(run_dir)
+    return execute(job, run_dir.parent, progress=progress, resume=res)
 
 
 class _Interrupt:

@@ -170,7 +170,7 @@ def versions() -> dict[str, str]:
     return out
 
 
-#: seconds between heartbeats of a running run's manifest
+#: seconds between heartbeats of a running run's manifest ($PSCHEMA_HEARTBEAT_SECONDS)
 HEARTBEAT_SECONDS = 5.0
 #: a RUNNING manifest of another host whose heartbeat is older than this is CRASHED
 STALE_SECONDS = 120.0
@@ -259,7 +259,8 @@ class Manifest:
 
     def heartbeat(self, **progress: Any) -> None:
         """Say the run is alive (at most every :data:`HEARTBEAT_SECONDS`), with its progress."""
-        if time.monotonic() - self._beat < HEARTBEAT_SECONDS:
+        every = float(os.environ.get("PSCHEMA_HEARTBEAT_SECONDS", HEARTBEAT_SECONDS))
+        if time.monotonic() - self._beat < every:
             return
         self._beat = time.monotonic()
         self.data.update(heartbeat=utc_now(), heartbeat_unix=round(time.time(), 3), **progress)
