@@ -27,8 +27,9 @@ Examples:
 def register(app: typer.Typer) -> None:
     @app.command("compare", help=HELP, no_args_is_help=True)
     def compare_cmd(
-        inputs: Annotated[list[Path], typer.Argument(
-            help="A curriculum YAML, or run directories / sweep directories / .mcap logs.")],
+        inputs: Annotated[list[Path] | None, typer.Argument(
+            help="A curriculum YAML, or run directories / sweep directories / .mcap logs.",
+            show_default=False)] = None,
         ablate: Annotated[list[str], typer.Option(
             help="Ablation name or file; each is its own variant (repeatable).")] = [],  # noqa: B006
         seeds: Annotated[int, typer.Option(help="Seeds 0..N-1 per variant.")] = 1,
@@ -42,6 +43,9 @@ def register(app: typer.Typer) -> None:
         fmt: Annotated[str, typer.Option(
             "--format", help="table | markdown | csv | json")] = "table",
         out: Annotated[Path, typer.Option(help="Root of the sweep directories.")] = Path("runs"),
+        resume: Annotated[Path | None, typer.Option(
+            "--resume", metavar="SWEEP_DIR",
+            help="Run only the jobs of a sweep that did not complete (no curriculum).")] = None,
     ) -> None:
         from pschema.errors import EXIT_PARTIAL, UnknownNameError, UsageError
         from pschema.report.compare import FORMATS, aggregate, render
@@ -53,6 +57,23 @@ def register(app: typer.Typer) -> None:
             raise UnknownNameError("executor", executor, EXECUTORS)
         if jobs is not None and jobs < 1:
             raise UsageError(f"--jobs must be at least 1, not {jobs}")
+        if resume is not None:
+            given = [n for n, on in (("inputs", inputs), ("--ablate", ablate),
+                                     ("--seeds", seeds != 1), ("--set", set_),
+                                     ("--perception", perception is not None),
+                                     ("--out", out != Path("runs"))) if on]
+            if given:
+                raise UsageError("--resume runs a sweep's own jobs: drop " + ", ".join(given))
+            records, title, failed = _resume(resume, executor, jobs, ray_address)
+            sys.stdout.write(render(aggregate(records), fmt, title=title))
+            sys.stdout.flush()
+            if failed:
+                print(f"{failed} job(s) failed; see the table", file=sys.stderr)
+                raise typer.Exit(EXIT_PARTIAL)
+            return
+        if not inputs:
+            raise UsageError("give a curriculum file, run directories or logs (or --resume "
+                             "SWEEP_DIR); see pschema compare --help")
         from pschema.library import names_curriculum
 
         curricula = [p for p in inputs if (p.suffix in (".yaml", ".yml") and not p.is_dir())
@@ -82,6 +103,23 @@ def register(app: typer.Typer) -> None:
         if failed:
             print(f"{failed} job(s) failed; see the table", file=sys.stderr)
             raise typer.Exit(EXIT_PARTIAL)
+
+
+def _progress(o, done: int, total: int) -> None:  # type: ignore[no-untyped-def]
+    extra = f": {o.error}" if o.error else ""
+    print(f"[{done}/{total}] {o.key} {o.status} {o.seconds:.1f} s{extra}", file=sys.stderr)
+
+
+def _resume(sweep_dir: Path, executor: str, jobs: int | None,  # type: ignore[no-untyped-def]
+            ray_address: str | None):
+    from pschema.report.runs import records_from_outcomes
+    from pschema.run.sweep import resume_sweep
+
+    res = resume_sweep(sweep_dir, executor=executor, jobs=jobs, ray_address=ray_address,
+                       progress=_progress)
+    print(f"sweep directory: {res.sweep_dir}", file=sys.stderr)
+    records = records_from_outcomes(res.plan.curriculum_id, res.outcomes)
+    return records, f"{res.plan.curriculum_id} ({res.sweep_dir})", len(res.failed)
 
 
 def _sweep(  # type: ignore[no-untyped-def]

@@ -24,6 +24,7 @@ import contextlib
 import json
 import os
 import signal
+import sys
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -35,6 +36,9 @@ from typing import Any
 from pschema.errors import UsageError
 
 EXECUTORS: tuple[str, ...] = ("serial", "process", "ray")
+
+#: times a job is run again after its process-pool worker was killed (SIGKILL, OOM)
+MAX_WORKER_RETRIES = 2
 
 Progress = Callable[["JobOutcome", int, int], None]
 
@@ -100,10 +104,20 @@ def run_job(spec: JobSpec) -> JobOutcome:
     out = Path(spec.out_dir)
     try:
         # validated with its scene by plan_sweep before any job started
-        job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception,
-                           check_scene=False)
-        job.source = spec.source
-        res = execute(job, out)
+        done = _completed(spec, out, worker)
+        if done is not None:  # a resumed sweep: this job finished before
+            return done
+        resume = _resumable(out)
+        if resume is not None:  # its run crashed (a killed worker) or was interrupted
+            from pschema.run.api import prepare_resume
+
+            job, state = prepare_resume(resume)
+            res = execute(job, out, resume=state)
+        else:
+            job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception,
+                               check_scene=False)
+            job.source = spec.source
+            res = execute(job, out)
         if res.stop_requested:
             _STOP = True
         return JobOutcome(spec.key, spec.variant, spec.seed, res.status, str(res.run_dir),
@@ -118,6 +132,30 @@ def run_job(spec: JobSpec) -> JobOutcome:
             msg += "\n" + traceback.format_exc()
         return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out),
                           _partial_rows(out), round(time.perf_counter() - t0, 3), msg, worker)
+
+
+def _completed(spec: JobSpec, out: Path, worker: str) -> JobOutcome | None:
+    """The outcome of a job whose run in ``out`` already COMPLETED (None if none did)."""
+    from pschema.run.rundir import read_manifest
+
+    d = _latest_run_dir(out)
+    man = read_manifest(Path(d)) if d is not None else None
+    if man is None or man["status"] != "COMPLETED":
+        return None
+    return JobOutcome(spec.key, spec.variant, spec.seed, "COMPLETED", d, _partial_rows(out),
+                      float(man.get("seconds") or 0.0), worker=worker)
+
+
+def _resumable(out: Path) -> Path | None:
+    """The job's last run, if it CRASHED (its worker was killed) or was INTERRUPTED: it is
+    continued (``pschema run --resume``) rather than started again."""
+    from pschema.run.rundir import read_manifest
+
+    d = _latest_run_dir(out)
+    man = read_manifest(Path(d)) if d is not None else None
+    if man is not None and man["status"] in ("CRASHED", "INTERRUPTED"):
+        return Path(d)  # type: ignore[arg-type]
+    return None
 
 
 def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
@@ -250,12 +288,37 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
         if progress:
             progress(res, len(results), len(specs))
 
+    from concurrent.futures.process import BrokenProcessPool
+
+    tries: dict[str, int] = {}
+    retry: list[JobSpec] = []
+
+    def collect_or_retry(fut: Future[JobOutcome], spec: JobSpec) -> None:
+        # a worker killed outright (SIGKILL, the OOM killer) breaks the whole pool: each job
+        # it took down is run again on a new pool, continuing its crashed run (up to
+        # MAX_WORKER_RETRIES times); any other worker death is that job's failure
+        exc = None if fut.cancelled() else fut.exception()
+        if isinstance(exc, BrokenProcessPool) and tries.get(spec.key, 0) < MAX_WORKER_RETRIES:
+            tries[spec.key] = tries.get(spec.key, 0) + 1
+            retry.append(spec)
+            return
+        collect(fut, spec)
+
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
     futs: dict[Future[JobOutcome], JobSpec] = {}
+    todo = list(specs)
     try:
-        futs = {pool.submit(run_job, s): s for s in specs}
-        for fut in _as_completed(futs):
-            collect(fut, futs[fut])
+        while todo:
+            futs = {pool.submit(run_job, s): s for s in todo}
+            for fut in _as_completed(futs):
+                collect_or_retry(fut, futs[fut])
+            todo, retry = retry, []
+            if todo:
+                pool.shutdown(wait=True, cancel_futures=True)
+                print(f"a sweep worker died: {len(todo)} job(s) run again "
+                      f"({', '.join(s.key for s in todo)})", file=sys.stderr)
+                pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx,
+                                           initializer=_worker_init)
     except KeyboardInterrupt:
         for fut in futs:
             fut.cancel()  # queued: never started
@@ -313,7 +376,10 @@ def _ray(
             progress(res, len(results), len(specs))
 
     try:
-        remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
+        # Ray's own retry: a task whose worker process died is run again (run_job then
+        # continues the run it left CRASHED); exceptions are results, never retried
+        remote = ray.remote(num_cpus=1, max_retries=MAX_WORKER_RETRIES,
+                            retry_exceptions=False)(run_job)
         refs = {remote.remote(s): s for s in specs}
         pending = list(refs)
         try:

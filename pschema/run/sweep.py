@@ -11,6 +11,7 @@ job's real state (COMPLETED, FAILED, INTERRUPTED, or CANCELLED for one never sta
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -136,8 +137,23 @@ def run_sweep(
         for s in plan.specs
     ]
     plan.specs = specs
+    for spec in specs:  # each job's resolved curriculum, so --resume runs exactly the same jobs
+        Path(spec.out_dir).mkdir()
+        (Path(spec.out_dir) / JOB_FILE).write_text(spec.config_yaml)
     write_sweep_yaml(sweep_dir, plan, None, executor=executor)
-    finished: list[JobOutcome] = []
+    return _run_specs(sweep_dir, plan, specs, executor, jobs, ray_address, progress)
+
+
+#: a job's resolved curriculum in its folder of the sweep directory
+JOB_FILE = "job.resolved.yaml"
+
+
+def _run_specs(
+    sweep_dir: Path, plan: SweepPlan, specs: list[JobSpec], executor: str, jobs: int | None,
+    ray_address: str | None, progress: Progress | None,
+    done_before: Sequence[JobOutcome] = (),
+) -> SweepResult:
+    finished: list[JobOutcome] = list(done_before)
 
     def each(o: JobOutcome, done: int, total: int) -> None:
         # sweep.yaml follows the sweep: rewritten as each job ends
@@ -146,9 +162,15 @@ def run_sweep(
         if progress is not None:
             progress(o, done, total)
 
+    def in_order(outcomes: Sequence[JobOutcome]) -> list[JobOutcome]:
+        by_key = {o.key: o for o in (*done_before, *outcomes)}
+        return [by_key[s.key] for s in plan.specs if s.key in by_key]
+
     try:
-        outcomes = run_jobs(specs, executor, jobs=jobs, ray_address=ray_address, progress=each)
+        outcomes = in_order(run_jobs(specs, executor, jobs=jobs, ray_address=ray_address,
+                                     progress=each))
     except SweepInterrupted as stop:
+        stop.outcomes = in_order(stop.outcomes)
         write_sweep_yaml(sweep_dir, plan, stop.outcomes, executor=executor,
                          status="INTERRUPTED")
         stop.sweep_dir = sweep_dir  # type: ignore[attr-defined]
@@ -158,6 +180,54 @@ def run_sweep(
         raise
     write_sweep_yaml(sweep_dir, plan, outcomes, executor=executor)
     return SweepResult(sweep_dir, plan, outcomes)
+
+
+def resume_sweep(
+    sweep_dir: Path,
+    *,
+    executor: str = "serial",
+    jobs: int | None = None,
+    ray_address: str | None = None,
+    progress: Progress | None = None,
+) -> SweepResult:
+    """``pschema compare --resume SWEEP_DIR``: run the jobs of a sweep that did not complete
+    (a crashed or interrupted run is continued, ``pschema run --resume``; a job never started
+    runs now), with the resolved curricula the sweep started with.
+
+    Raises:
+        UsageError: (exit 2) not a sweep directory, or one made before jobs were saved.
+    """
+    from pschema.errors import UsageError
+    from pschema.run.launchers import _completed
+
+    sweep_dir = Path(sweep_dir).resolve()
+    try:
+        doc = yaml.safe_load((sweep_dir / "sweep.yaml").read_text())
+    except (OSError, yaml.YAMLError):
+        raise UsageError(f"--resume {sweep_dir}: not a sweep directory (no readable "
+                         "sweep.yaml)") from None
+    check_executor(executor, ray_address)
+    plan = SweepPlan(Path(doc["base"]), str(doc["curriculum"]),
+                     [Variant(v["name"], tuple(v["ablations"])) for v in doc["variants"]],
+                     list(doc["seeds"]), str(doc["perception"]), list(doc["overrides"]))
+    done: list[JobOutcome] = []
+    todo: list[JobSpec] = []
+    for j in doc["jobs"]:
+        out = sweep_dir / j["out_dir"]
+        job_file = out / JOB_FILE
+        if not job_file.is_file():
+            raise UsageError(f"--resume {sweep_dir}: {job_file} is missing (a sweep made by "
+                             "an older pschema cannot be resumed)")
+        spec = JobSpec(j["key"], j["variant"], job_file.read_text(), str(plan.base),
+                       int(j["seed"]), plan.perception, str(out))
+        plan.specs.append(spec)
+        finished = _completed(spec, out, "")
+        if finished is not None:
+            done.append(finished)
+        else:
+            todo.append(spec)
+    print(f"resume: {len(done)} job(s) completed before, {len(todo)} to run", file=sys.stderr)
+    return _run_specs(sweep_dir, plan, todo, executor, jobs, ray_address, progress, done)
 
 
 def write_sweep_yaml(
