@@ -99,9 +99,12 @@ def run_job(spec: JobSpec) -> JobOutcome:
     if _STOP:
         return _cancelled(spec)
     os.environ.setdefault("MUJOCO_GL", "egl")
+    from pschema.errors import SIGINT_SEEN
+
     worker = f"{os.uname().nodename}:{os.getpid()}"
     t0 = time.perf_counter()
     out = Path(spec.out_dir)
+    seen = len(SIGINT_SEEN)
     try:
         # validated with its scene by plan_sweep before any job started
         done = _completed(spec, out, worker)
@@ -126,6 +129,11 @@ def run_job(spec: JobSpec) -> JobOutcome:
         _STOP = True
         return _from_disk(spec, out, round(time.perf_counter() - t0, 3), worker)
     except Exception as exc:  # a failed job is a result, not the end of the sweep
+        if len(SIGINT_SEEN) > seen:
+            # a Ctrl-C during this job that a C extension turned into another error (pydantic
+            # validating the job's curriculum): an interrupt, not a failure
+            _STOP = True
+            return _from_disk(spec, out, round(time.perf_counter() - t0, 3), worker)
         cause = exc.__cause__ if isinstance(exc, RunFailed) and exc.__cause__ else exc
         msg = f"{type(cause).__name__}: {cause}".splitlines()[0]
         if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
