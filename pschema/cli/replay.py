@@ -248,6 +248,7 @@ def replay(
             "--verify", help="Re-run the attached curriculum with the recorded seed and compare."
         ),
     ] = False,
+    force: Annotated[bool, typer.Option("--force", help="-o: overwrite an existing file.")] = False,
 ) -> None:
     """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a reproduction check.
 
@@ -282,8 +283,10 @@ def replay(
         raise UsageError("--plot needs -o FILE.png")
     if output is not None and plot is None:
         raise UsageError("-o is only used with --plot")
+    if force and output is None:
+        raise UsageError("--force is only used with -o (it overwrites an existing plot file)")
     if output is not None:
-        check_plot_path(output)
+        check_plot_path(output, force)
     if at is not None and at < 0:
         raise UsageError(f"--at {at}: a step is 0 or more (0: before the first step)")
     rng = None
@@ -354,10 +357,39 @@ def replay(
         print(timeline_footer(log, rows, rng is not None), file=sys.stderr)
 
     if log.truncated:
-        raise TruncatedLogError(
-            f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
-            f"{log.recovered} messages; the rest is lost"
-        )
+        raise TruncatedLogError(truncated_line(log))
+
+
+def truncated_line(log: Any) -> str:
+    """What a truncated log is and what to do about it (one line)."""
+    from pschema.run.rundir import read_manifest
+
+    man = read_manifest(Path(log.path).parent) if Path(log.path).name.startswith("log.mcap") \
+        else None
+    if man is None:
+        return (f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
+                f"{log.recovered} messages; the rest is lost")
+    status = man["status"]
+    why = {"CRASHED": f"the run CRASHED: process {man.get('pid')} on {man.get('host')} is gone",
+           "RUNNING": "the run is still going"}.get(status, f"the run is {status}")
+    hint = ""
+    if status == "CRASHED":
+        hint = f"; continue it with: pschema run --resume {Path(log.path).parent}"
+    return (f"{log.path}: truncated log ({why}): recovered {log.recovered} messages up to "
+            f"step {_last_step(log)}{hint}")
+
+
+def _last_step(log: Any) -> int:
+    import json as _json
+
+    for e in reversed(log.entries):
+        try:
+            step = _json.loads(e.data).get("step")
+        except ValueError:
+            continue
+        if isinstance(step, int):
+            return step
+    return 0
 
 
 def _answer_lines(log: Any, rng: Any) -> list[str]:
@@ -378,18 +410,19 @@ def _answer_lines(log: Any, rng: Any) -> list[str]:
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def check_plot_path(output: Path) -> None:
-    """A plot file name matplotlib can write, in a folder that exists."""
+def check_plot_path(output: Path, force: bool = False) -> None:
+    """A plot file name matplotlib can write, in a writable folder that exists; an existing
+    file only with ``--force`` (the rule of every command that writes a named file)."""
+    from pschema.run.rundir import check_out_file
+
+    if output.is_dir():
+        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
     if output.suffix.lower() not in PLOT_SUFFIXES:
         raise UsageError(
             f"-o {output}: a plot is written as {', '.join(PLOT_SUFFIXES)}, not "
             f"{output.suffix or 'a name without suffix'!r}; e.g. -o {output.with_suffix('.png')}"
         )
-    if output.is_dir():
-        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
-    parent = output.parent
-    if not parent.is_dir():
-        raise UsageError(f"-o {output}: folder {parent} does not exist; create it first")
+    check_out_file(output, "-o", force=force, example="plot.png")
 
 
 def register(app: typer.Typer) -> None:
