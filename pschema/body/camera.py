@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 import cv2
 import mujoco
@@ -14,7 +14,25 @@ from pschema.errors import RenderingUnavailableError
 #: Geom groups the perception cameras render: 0 table/blocks, 1 finger/hand markers. Arm links
 #: (group 2) are not rendered so they never occlude a block (a documented simplification).
 PERCEPTION_GROUPS = (0, 1)
+#: the effector and hand markers (and the other agent's hand) are in geom group 1
+MARKER_GROUP = 1
+#: a free geom group, used to render one layer of blocks on its own (see :func:`layered_blobs`)
+LAYER_GROUP = 5
 MIN_BLOB_PX = 4
+#: How far (px) a block's colour blob centroid can be from the projection of its centre: the
+#: pixel grid samples a ~10 px block (measured over the Adept's 52 reachable spots: at most
+#: 0.45 px). A placement spot is surveyed so that a block seen anywhere this close to its
+#: projected centre is in the same visual field, so ``rendered`` and ``state`` agree there.
+BLOB_TOLERANCE_PX = 0.6
+_AROUND = [(0.0, 0.0)] + [(float(np.cos(a)), float(np.sin(a))) for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
+
+
+def robust_lookup(lookup: Callable[[tuple[float, float]], object], uv: Iterable[float],
+                  tol: float = BLOB_TOLERANCE_PX) -> object:
+    """``lookup(uv)`` if every point within ``tol`` px of ``uv`` gives the same answer, else None."""
+    u, v = (float(x) for x in uv)
+    got = {lookup((u + tol * du, v + tol * dv)) for du, dv in _AROUND}
+    return got.pop() if len(got) == 1 else None
 
 
 class Camera:
@@ -35,6 +53,12 @@ class Camera:
         v = self.height / 2 - self.f * rel[:, 1] / depth - 0.5
         return np.stack([u, v], axis=1)
 
+    def outline(self, data: mujoco.MjData, geom: int) -> np.ndarray:
+        """World points whose projections' convex hull is the image of geom ``geom``."""
+        return shape_outline(int(self.model.geom_type[geom]), self.model.geom_size[geom],
+                             data.geom_xpos[geom], data.geom_xmat[geom].reshape(3, 3),
+                             data.cam_xpos[self.id])
+
     def in_view(self, uv: np.ndarray) -> bool:
         return bool(0 <= uv[0] < self.width and 0 <= uv[1] < self.height)
 
@@ -46,6 +70,30 @@ class Camera:
         rot = data.cam_xmat[self.id].reshape(3, 3)
         d = rot @ np.array([x, y, -1.0])
         return data.cam_xpos[self.id].copy(), d / np.linalg.norm(d)
+
+
+_BOX_SIGNS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+_CIRCLE = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+
+
+def shape_outline(kind: int, size: np.ndarray, pos: np.ndarray, rot: np.ndarray, eye: np.ndarray) -> np.ndarray:
+    """Points on a box's corners or a sphere's silhouette (tangent) circle seen from ``eye``."""
+    if kind == int(mujoco.mjtGeom.mjGEOM_BOX):
+        return pos + (_BOX_SIGNS * size[:3]) @ rot.T
+    if kind == int(mujoco.mjtGeom.mjGEOM_SPHERE):
+        r = float(size[0])
+        to_eye = eye - pos
+        d = float(np.linalg.norm(to_eye))
+        if d <= r:
+            return np.atleast_2d(pos)
+        u = to_eye / d
+        a = np.cross(u, [0.0, 0.0, 1.0] if abs(u[2]) < 0.9 else [1.0, 0.0, 0.0])
+        a /= np.linalg.norm(a)
+        b = np.cross(u, a)
+        rho = r * np.sqrt(1.0 - (r / d) ** 2)
+        centre = pos + u * (r * r / d)
+        return centre + rho * (np.outer(np.cos(_CIRCLE), a) + np.outer(np.sin(_CIRCLE), b))
+    return np.atleast_2d(pos)
 
 
 class Renderer:
@@ -69,8 +117,64 @@ class Renderer:
         self._r.update_scene(data, camera=camera, scene_option=self._opt)
         return self._r.render()
 
+    def render_groups(self, data: mujoco.MjData, camera: int, groups: Iterable[int]) -> np.ndarray:
+        """The camera's image of the geoms in ``groups`` alone."""
+        opt = mujoco.MjvOption()
+        opt.geomgroup[:] = 0
+        for g in groups:
+            opt.geomgroup[g] = 1
+        self._r.update_scene(data, camera=camera, scene_option=opt)
+        return self._r.render()
+
+    def render_geoms(self, model: mujoco.MjModel, data: mujoco.MjData, camera: int, geoms: Iterable[int]) -> np.ndarray:
+        """The camera's image of ``geoms`` alone (moved to a free group for the render)."""
+        gs = list(geoms)
+        was = model.geom_group[gs].copy()
+        model.geom_group[gs] = LAYER_GROUP
+        try:
+            return self.render_groups(data, camera, (LAYER_GROUP,))
+        finally:
+            model.geom_group[gs] = was
+
     def close(self) -> None:
         self._r.close()
+
+
+def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: dict[str, int],
+                  markers: Iterable[str]) -> dict[str, tuple[float, float]]:
+    """Colour blobs of the blocks (colour -> geom id) and of the ``markers`` colours, each shape
+    seen whole, as ``state`` perception projects them.
+
+    One render finds them all only while nothing hides anything; but a finger touching a block
+    hides the top of the block from the camera (its blob moves ~0.6 px, enough to put it in the
+    neighbouring visual field, Adept), a held block hides the hand above it and the block it is
+    held over (iCub), the other agent's hand hides the block it touches (Exp. 13). So the markers
+    (geom group 1) are rendered on their own, and the blocks in layers of blocks whose images do
+    not overlap (usually one layer), on a background of nothing: a blob is then the image of its
+    own shape only, as the state path's projection is (issue 30; docs/BODY.md).
+    """
+    out: dict[str, tuple[float, float]] = {}
+    markers = list(markers)
+    if markers:
+        out.update(find_blobs(renderer.render_groups(data, cam.id, (MARKER_GROUP,)), markers))
+    layers: list[list[tuple[str, np.ndarray]]] = []
+    for name, g in blocks.items():
+        uv = cam.project(data, cam.outline(data, g))
+        box = np.array([uv[:, 0].min(), uv[:, 1].min(), uv[:, 0].max(), uv[:, 1].max()])
+        if box[2] < 0 or box[3] < 0 or box[0] >= cam.width or box[1] >= cam.height:
+            continue  # out of view (a block parked off the table)
+        for layer in layers:
+            if all(box[0] > b[2] + 1 or b[0] > box[2] + 1 or box[1] > b[3] + 1 or b[1] > box[3] + 1
+                   for _, b in layer):
+                layer.append((name, box))
+                break
+        else:
+            layers.append([(name, box)])
+    for layer in layers:
+        names = [n for n, _ in layer]
+        img = renderer.render_geoms(cam.model, data, cam.id, [blocks[n] for n in names])
+        out.update(find_blobs(img, names))
+    return out
 
 
 def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[float, float]]:

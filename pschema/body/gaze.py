@@ -22,7 +22,7 @@ import numpy as np
 
 from pschema.agent.observation import Action, Observation, Ontology, WorldState
 from pschema.body.base import MujocoEmbodiment
-from pschema.body.camera import Camera, find_blobs
+from pschema.body.camera import Camera, layered_blobs, robust_lookup
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
 from pschema.body.smc import quantise
@@ -191,7 +191,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         target = along
         for s in np.linspace(0.0, 1.0, 21):
             p = up + (along - up) * s
-            if self._gaze_of_point(p) == r.gaze:
+            # in the cell with a margin: the first point in it is on the cell's edge, where the
+            # hand's blob, a fraction of a pixel from its projected centre, may be seen in the
+            # next cell (rendered and state perception then disagree, issue 30)
+            if self._gaze_of_point(p, robust=True) == r.gaze:
                 target = p
                 break
         return np.asarray(self._ik(self, r.q, target))
@@ -293,9 +296,15 @@ class GazeEmbodiment(MujocoEmbodiment):
         g = self.smc.rest + self.smc.eye.lookup(np.asarray(uv))
         return quantise(g, self.step, self.az_limits, self.el_limits)
 
-    def _gaze_of_point(self, p: np.ndarray) -> tuple[float, float] | None:
+    def _gaze_of_point(self, p: np.ndarray, robust: bool = False) -> tuple[float, float] | None:
+        """The gaze cell a point is seen in; ``robust``: only if a blob seen up to
+        :data:`~pschema.body.camera.BLOB_TOLERANCE_PX` from its projection is in that cell too."""
         uv = self.eyes[0].project(self.data, p)[0]
-        return self._gaze((float(uv[0]), float(uv[1]))) if self.eyes[0].in_view(uv) else None
+        if not self.eyes[0].in_view(uv):
+            return None
+        if robust:
+            return robust_lookup(self._gaze, uv)  # type: ignore[return-value]
+        return self._gaze((float(uv[0]), float(uv[1])))
 
     def _pixels(self) -> list[dict[str, tuple[float, float]]]:
         eff = self.effector_id
@@ -304,8 +313,8 @@ class GazeEmbodiment(MujocoEmbodiment):
         for cam in self.eyes:
             if self.perception == "rendered":
                 w, h = self.image_size
-                img = self.renderer(w, h).render(self.data, cam.id)
-                blobs = find_blobs(img, [*self.present_objects(), self.blob])
+                blobs = layered_blobs(self.renderer(w, h), cam, self.data,
+                                      {n: self.physics.geom[n] for n in self.present_objects()}, [self.blob])
                 if self.blob in blobs:
                     blobs[eff] = blobs.pop(self.blob)
                 out.append(blobs)
@@ -387,8 +396,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         return WorldState(obs)
 
     def _other_blob(self) -> dict[str, tuple[float, float]]:
-        img = self.renderer(*self.image_size).render(self.data, self.eyes[0].id)
-        return find_blobs(img, [OTHER_COLOUR])
+        return layered_blobs(self.renderer(*self.image_size), self.eyes[0], self.data, {}, [OTHER_COLOUR])
 
     def _stacks(self) -> list[Observation]:
         """``stacked`` from resting contact between two blocks (§5.13)."""

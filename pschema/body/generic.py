@@ -21,7 +21,7 @@ import numpy as np
 
 from pschema.agent.observation import Action, Observation, Ontology, WorldState
 from pschema.body.base import MujocoEmbodiment
-from pschema.body.camera import Camera, find_blobs
+from pschema.body.camera import Camera, layered_blobs, robust_lookup
 from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
@@ -308,7 +308,9 @@ class SpecEmbodiment(MujocoEmbodiment):
             self.physics.set_object(probe, xyz)
             mujoco.mj_kinematics(self.model, self.data)
             uv = self.camera.project(self.data, np.asarray(xyz))[0]
-            if fields.lookup((float(uv[0]), float(uv[1]))) != field:
+            # seen in the field in both perception modes: its blob may be up to
+            # BLOB_TOLERANCE_PX from the projected centre (issue 30)
+            if robust_lookup(fields.lookup, uv) != field:
                 continue
             if self.physics.touching(self.effector_geom, [probe], self.within):
                 return xyz
@@ -472,8 +474,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         names = self.present_objects()
         eff = self.effector_id
         if self.perception == "rendered":
-            img = self.renderer(*self.image_size).render(self.data, self.camera.id)
-            blobs = find_blobs(img, [*names, self.blob, OTHER_COLOUR])
+            blobs = layered_blobs(self.renderer(*self.image_size), self.camera, self.data,
+                                  {n: self.physics.geom[n] for n in names}, [self.blob, OTHER_COLOUR])
             out = {n: blobs[n] for n in names if n in blobs}
             if self.blob in blobs:
                 out[eff] = blobs[self.blob]
