@@ -140,39 +140,58 @@ class Renderer:
         self._r.close()
 
 
+def _image_box(cam: Camera, data: mujoco.MjData, geom: int) -> np.ndarray | None:
+    """The pixel bounding box (u0, v0, u1, v1) of a geom's image, or None if out of view."""
+    uv = cam.project(data, cam.outline(data, geom))
+    box = np.array([uv[:, 0].min(), uv[:, 1].min(), uv[:, 0].max(), uv[:, 1].max()])
+    if box[2] < 0 or box[3] < 0 or box[0] >= cam.width or box[1] >= cam.height:
+        return None
+    return box
+
+
+def _apart(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(a[0] > b[2] + 1 or b[0] > a[2] + 1 or a[1] > b[3] + 1 or b[1] > a[3] + 1)
+
+
 def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: dict[str, int],
                   markers: Iterable[str]) -> dict[str, tuple[float, float]]:
     """Colour blobs of the blocks (colour -> geom id) and of the ``markers`` colours, each shape
     seen whole, as ``state`` perception projects them.
 
-    One render finds them all only while nothing hides anything; but a finger touching a block
-    hides the top of the block from the camera (its blob moves ~0.6 px, enough to put it in the
+    One render finds them all while nothing hides anything; but a finger touching a block hides
+    the top of the block from the camera (its blob moves ~0.6 px, enough to put it in the
     neighbouring visual field, Adept), a held block hides the hand above it and the block it is
-    held over (iCub), the other agent's hand hides the block it touches (Exp. 13). So the markers
-    (geom group 1) are rendered on their own, and the blocks in layers of blocks whose images do
-    not overlap (usually one layer), on a background of nothing: a blob is then the image of its
-    own shape only, as the state path's projection is (issue 30; docs/BODY.md).
+    held over (iCub), the other agent's hand hides the block it touches (Exp. 13). So when two
+    shapes' images overlap, the markers (geom group 1) are rendered on their own and the blocks
+    in layers of blocks whose images do not overlap, on a background of nothing: a blob is then
+    the image of its own shape only, as the state path's projection is (issue 30, docs/BODY.md).
     """
-    out: dict[str, tuple[float, float]] = {}
     markers = list(markers)
+    model = cam.model
+    boxes: list[tuple[str, np.ndarray]] = []
+    for name, g in blocks.items():
+        box = _image_box(cam, data, g)
+        if box is not None:
+            boxes.append((name, box))
+    marker_boxes = [b for g in np.flatnonzero(model.geom_group == MARKER_GROUP)
+                    if (b := _image_box(cam, data, int(g))) is not None] if markers else []
+    every = [b for _, b in boxes] + marker_boxes
+    if all(_apart(every[i], every[j]) for i in range(len(every)) for j in range(i + 1, len(every))):
+        return find_blobs(renderer.render(data, cam.id), [*blocks, *markers])
+    out: dict[str, tuple[float, float]] = {}
     if markers:
         out.update(find_blobs(renderer.render_groups(data, cam.id, (MARKER_GROUP,)), markers))
     layers: list[list[tuple[str, np.ndarray]]] = []
-    for name, g in blocks.items():
-        uv = cam.project(data, cam.outline(data, g))
-        box = np.array([uv[:, 0].min(), uv[:, 1].min(), uv[:, 0].max(), uv[:, 1].max()])
-        if box[2] < 0 or box[3] < 0 or box[0] >= cam.width or box[1] >= cam.height:
-            continue  # out of view (a block parked off the table)
+    for name, box in boxes:
         for layer in layers:
-            if all(box[0] > b[2] + 1 or b[0] > box[2] + 1 or box[1] > b[3] + 1 or b[1] > box[3] + 1
-                   for _, b in layer):
+            if all(_apart(box, b) for _, b in layer):
                 layer.append((name, box))
                 break
         else:
             layers.append([(name, box)])
     for layer in layers:
         names = [n for n, _ in layer]
-        img = renderer.render_geoms(cam.model, data, cam.id, [blocks[n] for n in names])
+        img = renderer.render_geoms(model, data, cam.id, [blocks[n] for n in names])
         out.update(find_blobs(img, names))
     return out
 
