@@ -177,7 +177,10 @@ def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: 
                     if (b := _image_box(cam, data, int(g))) is not None] if markers else []
     every = [b for _, b in boxes] + marker_boxes
     if all(_apart(every[i], every[j]) for i in range(len(every)) for j in range(i + 1, len(every))):
-        return find_blobs(renderer.render(data, cam.id), [*blocks, *markers])
+        # one render of the shapes alone: the table and floor are never a blob, and without
+        # them the (software) rasteriser shades a few hundred pixels, not the whole image
+        shapes = [blocks[n] for n, _ in boxes] + [int(g) for g in np.flatnonzero(model.geom_group == MARKER_GROUP)]
+        return find_blobs(renderer.render_geoms(model, data, cam.id, shapes), [*blocks, *markers])
     out: dict[str, tuple[float, float]] = {}
     if markers:
         out.update(find_blobs(renderer.render_groups(data, cam.id, (MARKER_GROUP,)), markers))

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from pschema.body.camera import Camera, Renderer, find_blobs
+from pschema.body.camera import MARKER_GROUP, Camera, Renderer, find_blobs
 
 HAND_COLOUR = "yellow"  # the iCub's hand marker (scenes/icub/robot.yaml body.effector.blob)
 
@@ -132,6 +132,7 @@ class Learner:
                     adr = int(model.jnt_qposadr[model.body_jntadr[b]])
                     self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
             self.stimulus_adr = int(model.jnt_qposadr[model.body_jntadr[model.body(stimulus).id]])
+            self.stimulus_geom = int(model.body_geomadr[model.body(stimulus).id])
         self.p, self.rng = params, np.random.default_rng(seed)
         self.hover, self.block_half = hover, block_half
         w, h = params["image_size"]
@@ -179,7 +180,8 @@ class Learner:
         self.d.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
         mujoco.mj_kinematics(self.m, self.d)
         colour = str(self.stimulus)
-        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [colour])
+        # the stimulus alone (no table, floor or hand): the blob is the same, the render cheaper
+        blobs = find_blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), [colour])
         self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
         mujoco.mj_kinematics(self.m, self.d)
         return np.array(blobs[colour]) if colour in blobs else None
@@ -189,7 +191,7 @@ class Learner:
         if self.renderer is None:
             p = self.cam.project(self.d, h)[0]
             return p if self.cam.in_view(p) else None
-        blobs = find_blobs(self.renderer.render(self.d, self.cam.id), [HAND_COLOUR])
+        blobs = find_blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), [HAND_COLOUR])
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
 
     def hand_at(self, q: np.ndarray) -> np.ndarray:

@@ -37,7 +37,9 @@ from pschema.run.launchers import JobOutcome, JobSpec, run_jobs
 MODES = ("state", "rendered")
 #: what CI runs rendered (``tests/reproduction/test_perception_agreement.py``): both
 #: progressions on seeds 0-3; ``make tables`` runs every curriculum on seeds 0-19
-CI_SUBSET = {"keys": ("table_5_3", "table_5_4"), "seeds": 4}
+CI_KEYS = ("table_5_3", "table_5_4")
+CI_SEEDS = 4
+CI_SUBSET = {"keys": CI_KEYS, "seeds": CI_SEEDS}
 LOG_TOPICS = ("/world/state", "/agent/action", "/caregiver/event")
 PROGRESSIONS = {"table_5_3": "table_5_3", "table_5_4": "table_5_4"}
 
@@ -201,7 +203,8 @@ def run_agreement(
         for k, (_, ss) in todo.items():
             for s in ss:
                 a, b = by.get((k, "state", s)), by.get((k, "rendered", s))
-                bad = [f"{m}: {o.error or o.status}" for m, o in (("state", a), ("rendered", b))
+                bad = [f"{m}: " + ("not run" if o is None else str(o.error or o.status))
+                       for m, o in (("state", a), ("rendered", b))
                        if o is None or o.status != "COMPLETED" or o.run_dir is None]
                 if bad:
                     result[k].failed[s] = "; ".join(bad)
@@ -299,6 +302,30 @@ def write(result: dict[str, Agreement], out: Path, ci: bool = False) -> dict[str
     return summary
 
 
+def ci_subset(result: dict[str, Agreement]) -> dict[str, Agreement]:
+    """The part of a full sweep that CI reruns (:data:`CI_SUBSET`)."""
+    keep = list(range(CI_SEEDS))
+    out = {}
+    for k in CI_KEYS:
+        if k in result:
+            ag = result[k]
+            out[k] = Agreement(k, [s for s in ag.seeds if s in keep],
+                               {s: p for s, p in ag.pairs.items() if s in keep},
+                               {s: f for s, f in ag.failed.items() if s in keep})
+    return out
+
+
+def write_agreement(out: Path, seeds: Sequence[int] = range(20), seeds_long: Sequence[int] = range(3),
+                    *, executor: str = "process", jobs: int | None = None) -> dict[str, Any]:
+    """``make tables``: every curriculum in both modes; the full file, the CI subset's file
+    (the same runs: they are deterministic) and the rendered tables."""
+    result = run_agreement(None, seeds, seeds_long=seeds_long, executor=executor, jobs=jobs,
+                           progress=lambda line: print(line, file=sys.stderr))
+    summary = write(result, out)
+    write(ci_subset(result), out, ci=True)
+    return summary
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.agreement", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -312,7 +339,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=None)
     a = ap.parse_args(argv)
     if a.ci:
-        keys, seeds = list(CI_SUBSET["keys"]), range(int(CI_SUBSET["seeds"]))  # type: ignore[call-overload]
+        keys, seeds = list(CI_KEYS), range(CI_SEEDS)
     else:
         keys, seeds = a.keys, range(a.first_seed, a.first_seed + a.seeds)
     result = run_agreement(keys, seeds, seeds_long=range(a.seeds_long), executor=a.executor,

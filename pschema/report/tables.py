@@ -515,6 +515,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.smc import write_smc
 
     write_smc(a.out, range(a.seeds))
+    # every curriculum again with rendered perception, compared with state's (issue 30)
+    from pschema.report.agreement import write_agreement
+
+    write_agreement(a.out, range(a.seeds), range(a.seeds_long), executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 
