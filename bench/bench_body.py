@@ -1,7 +1,12 @@
 """Actions per second for each robot in both perception modes (one action = physics until self-motion
 stops + perception, §4.3). Targets: >= 25 actions/s rendered, >= 80 actions/s state.
 
-Run: .venv/bin/python bench/bench_body.py [--repeats 5] [--baseline DIR]
+Run: .venv/bin/python bench/bench_body.py [--repeats 5] [--baseline DIR] [--runs [CURRICULUM ...]]
+
+``--runs``: whole runs instead, runs per minute of each progression (default
+``curricula/adept_progression.yaml curricula/icub_stacking.yaml``, seed 100) in both perception
+modes, each run a fresh ``pschema run`` process (with ``--baseline``: the baseline's too,
+alternating), as a sweep job runs it.
 
 ``--baseline DIR`` also measures a frozen copy of the code (e.g. ``git archive main pschema scenes
 | tar -x -C DIR``); this code and the baseline then each run in a fresh process, alternating
@@ -59,14 +64,50 @@ def _child(scene: str, mode: str, baseline: str) -> float:
     return float(json.loads(r.stdout.strip().splitlines()[-1]))
 
 
+def run_minutes(curriculum: str, mode: str, code: str, seed: int = 100) -> float:
+    """Runs per minute of one ``pschema run`` of ``curriculum`` with the code in ``code``."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as out:
+        env = dict(os.environ, PYTHONPATH=code)
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "pschema", "run", os.path.join(code, curriculum),
+                        "--seed", str(seed), "--perception", mode, "--out", out, "--quiet"],
+                       env=env, cwd=code, capture_output=True, text=True, check=True)
+        return 60.0 / (time.perf_counter() - t)
+
+
+def runs_table(curricula: list[str], repeats: int, baseline: str | None) -> None:
+    print(f"{'curriculum':<34}{'perception':<12}{'runs/min':>9}" + (f"{'baseline':>10}{'ratio':>7}" if baseline else ""))
+    for c in curricula:
+        for mode in ("rendered", "state"):
+            now, base = [], []
+            for _ in range(repeats):
+                now.append(run_minutes(c, mode, HERE))
+                if baseline:
+                    base.append(run_minutes(c, mode, baseline))
+            r = statistics.median(now)
+            line = f"{c:<34}{mode:<12}{r:>9.2f}"
+            if base:
+                b = statistics.median(base)
+                line += f"{b:>10.2f}{r / b:>7.2f}"
+            print(line, flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--baseline", metavar="DIR", help="a frozen copy of the code to compare with")
+    ap.add_argument("--runs", nargs="*", metavar="CURRICULUM", default=None,
+                    help="runs per minute of whole runs (default: both progressions)")
     ap.add_argument("--child", nargs=2, metavar=("SCENE", "MODE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
         print(json.dumps(rate_once(*args.child)))
+        return
+    if args.runs is not None:
+        runs_table(args.runs or ["curricula/adept_progression.yaml", "curricula/icub_stacking.yaml"],
+                   args.repeats if args.repeats != 5 else 1, args.baseline)
         return
     head = f"{'robot':<9}{'perception':<12}{'actions/s':>10}{'target':>8}  ok"
     print(head + (f"{'baseline':>10}{'ratio':>7}" if args.baseline else ""))
