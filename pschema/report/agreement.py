@@ -226,6 +226,8 @@ def run_agreement(
 
 def _span(seeds: Sequence[int]) -> str:
     s = sorted(seeds)
+    if len(s) == 1:
+        return str(s[0])
     return f"{s[0]}-{s[-1]}" if s == list(range(s[0], s[-1] + 1)) else ", ".join(map(str, s))
 
 
