@@ -519,6 +519,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.translation import write_translation
 
     write_translation(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
+    # the curricula again with rendered perception, compared with state's (issue 30): the
+    # progressions over every seed, the other experiments over a few (agreement.py)
+    from pschema.report.agreement import write_agreement
+
+    write_agreement(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 
