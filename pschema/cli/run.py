@@ -91,8 +91,8 @@ def register(app: typer.Typer) -> None:
             job, res = prepare_resume(resume)
             show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
 
-            def run_resumed(job, out, progress=None):  # type: ignore[no-untyped-def]
-                return _execute(job, out, progress=progress, resume=res)
+            def run_resumed(job, out, progress=None, on_record=None):  # type: ignore[no-untyped-def]
+                return _execute(job, out, progress=progress, on_record=on_record, resume=res)
 
             _print_summary(_run_with_progress(job, resume.parent, show, run_resumed), fmt)
             return
