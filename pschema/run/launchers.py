@@ -110,7 +110,7 @@ def run_job(spec: JobSpec) -> JobOutcome:
         done = _completed(spec, out, worker)
         if done is not None:  # a resumed sweep: this job finished before
             return done
-        resume = _resumable(out)
+        resume = _resumable(out, spec)
         if resume is not None:  # its run crashed (a killed worker) or was interrupted
             from pschema.run.api import prepare_resume
 
@@ -138,28 +138,29 @@ def run_job(spec: JobSpec) -> JobOutcome:
         msg = f"{type(cause).__name__}: {cause}".splitlines()[0]
         if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
             msg += "\n" + traceback.format_exc()
-        return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out),
-                          _partial_rows(out), round(time.perf_counter() - t0, 3), msg, worker)
+        return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out, spec),
+                          _partial_rows(out, spec), round(time.perf_counter() - t0, 3), msg,
+                          worker)
 
 
 def _completed(spec: JobSpec, out: Path, worker: str) -> JobOutcome | None:
     """The outcome of a job whose run in ``out`` already COMPLETED (None if none did)."""
     from pschema.run.rundir import read_manifest
 
-    d = _latest_run_dir(out)
+    d = _latest_run_dir(out, spec)
     man = read_manifest(Path(d)) if d is not None else None
     if man is None or man["status"] != "COMPLETED":
         return None
-    return JobOutcome(spec.key, spec.variant, spec.seed, "COMPLETED", d, _partial_rows(out),
+    return JobOutcome(spec.key, spec.variant, spec.seed, "COMPLETED", d, _partial_rows(out, spec),
                       float(man.get("seconds") or 0.0), worker=worker)
 
 
-def _resumable(out: Path) -> Path | None:
+def _resumable(out: Path, spec: JobSpec) -> Path | None:
     """The job's last run, if it CRASHED (its worker was killed) or was INTERRUPTED: it is
     continued (``pschema run --resume``) rather than started again."""
     from pschema.run.rundir import read_manifest
 
-    d = _latest_run_dir(out)
+    d = _latest_run_dir(out, spec)
     man = read_manifest(Path(d)) if d is not None else None
     if man is not None and man["status"] in ("CRASHED", "INTERRUPTED"):
         return Path(d)  # type: ignore[arg-type]
@@ -172,7 +173,7 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
     has none: it never started). ``wait``: seconds to wait for a RUNNING manifest to close."""
     deadline = time.monotonic() + wait
     while True:
-        d = _latest_run_dir(out)
+        d = _latest_run_dir(out, spec)
         status = "CANCELLED"
         if d is not None:
             from pschema.run.rundir import read_manifest
@@ -189,18 +190,31 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
     error = None if status == "COMPLETED" else (
         "crashed (its process was killed)" if status == "CRASHED"
         else "interrupted (Ctrl-C / SIGINT)")
-    return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out),
+    return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out, spec),
                       seconds, error, worker)
 
 
-def _latest_run_dir(out: Path) -> str | None:
+def _latest_run_dir(out: Path, spec: JobSpec | None = None) -> str | None:
+    """The newest run directory under ``out`` — of ``spec``'s job when given: the same seed and
+    perception (the jobs of a sweep may share ``out``: ``make tables`` runs every seed of a
+    curriculum into one folder, so a run of another seed is never this job's)."""
     dirs = sorted(p.parent for p in out.glob("*/*/manifest.json"))
+    if spec is not None:
+        dirs = [d for d in dirs if _run_of(d, spec)]
     return str(dirs[-1]) if dirs else None
 
 
-def _partial_rows(out: Path) -> list[dict[str, Any]]:
+def _run_of(run_dir: Path, spec: JobSpec) -> bool:
+    try:
+        man = json.loads((run_dir / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return man.get("seed") == spec.seed and man.get("perception") in (None, spec.perception)
 
-    d = _latest_run_dir(out)
+
+def _partial_rows(out: Path, spec: JobSpec | None = None) -> list[dict[str, Any]]:
+
+    d = _latest_run_dir(out, spec)
     if d is None or not (Path(d) / "summary.json").exists():
         return []
     try:

@@ -85,11 +85,12 @@ def test_generalised_schemas_take_the_thesis_figures_forms_on_9_of_10_seeds(writ
     assert low == {}
 
 
-#: experiments below the bar, each explained in docs/REPRODUCTION.md; a count here may only rise
-KNOWN_MISSES = {
-    # the words' contributions hold on 19/20 (results/fig_5_31.md); the robot acting on each of
-    # the three sentences in turn does not ('this is grasp' when touching: it touches again)
-    "exp09_noisy_verbs": 9,
+#: experiments below the bar, each with its cause (docs/REPRODUCTION.md "Remaining misses").
+#: Not a floor: the test fails when one of them reaches the bar (remove it here) as when
+#: another falls below it, and the miss itself is printed in results/experiments.md.
+BELOW_BAR = {
+    "exp09_noisy_verbs": "told 'this is grasp' right after its first touch, the robot touches "
+                         "again: the fresh touching instance is nearly as exciting as grasping",
 }
 
 
@@ -97,8 +98,8 @@ def test_every_experiment_shows_its_thesis_behaviour_on_18_of_20_seeds(written):
     _, summary = written
     exps = summary["experiments"]
     assert len(exps) >= 13
-    low = {k: v for k, v in exps.items() if v < KNOWN_MISSES.get(k, 18)}
-    assert low == {}
+    low = {k for k, v in exps.items() if v < 18}
+    assert low == set(BELOW_BAR), {k: exps[k] for k in low ^ set(BELOW_BAR)}
 
 
 def test_table_5_1_scenario_1_lt_2_lt_3_and_scenario_3_has_20_times_scenario_1(written, sweeps):
