@@ -27,7 +27,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from pschema.agent.associate import _var_name
-from pschema.agent.matching import bind_all
+from pschema.agent.matching import bind_all, first_binding
 from pschema.agent.observation import (
     Action,
     AnyAction,
@@ -172,8 +172,19 @@ def _signature(pre, action: AnyAction, post) -> tuple:
     return (frozenset(pre), action, frozenset(post))
 
 
-def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
-    """Alg. 3: try to generalise ``new`` over the similar schemas; return those added."""
+def similar_schemas(memory: SchemaMemory, new: Schema) -> list[Schema]:
+    """Alg. 4's similar set of ``new`` (itself included), in creation order: the specific
+    schemas of its shape, from the memory's index by what never changes of a shape."""
+    shape = new.shape()
+    return [
+        s for s in memory.same_context_shape(new) if s.shape() == shape and not s.generalised
+    ]
+
+
+def generalise_direct(memory: SchemaMemory, new: Schema) -> list[Schema]:
+    """Alg. 3 transcribed loop by loop: every similar schema is tried, every trial is tested
+    against every similar schema (Alg. 7). :func:`generalise` gives the same schemas, in the
+    same order, with its search memoised; this is its reference (tests/agent/)."""
     if not memory.config.generalisation or new.generalised:
         return []
     # Both checks below end Alg. 3 with nothing made and neither has side effects, so the
@@ -184,10 +195,7 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         target = simplest_target(memory, new)
         if target is None:
             return []  # no simplest context to turn the action into a target (Fig. 3.10)
-    shape = new.shape()
-    similar_set = [
-        s for s in memory.same_context_shape(new) if s.shape() == shape and not s.generalised
-    ]
+    similar_set = similar_schemas(memory, new)
     if len(similar_set) < memory.evidence_threshold():
         return []  # not enough evidence yet (eq. 3.1)
     existing = {
@@ -218,6 +226,238 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         trial = _Schema(-1, pre, action, post, ontology=memory.ontology, kind="generalised")
         satisfied = sum(1 for t in similar_set if satisfies(trial, t))
         if satisfied / len(similar_set) < memory.satisfaction_threshold():
+            continue  # eq. 3.2
+        g = memory.new_schema(pre, action, post, kind="generalised", parent=new.id)
+        existing.add(sig)
+        made.append(g)
+    return made
+
+
+# -- Alg. 3 with its search memoised (issue 28) --------------------------------------------------
+# What :func:`generalise_direct` computes, reorganised so that nothing is computed twice and
+# nothing is computed whose result is already known; every shortcut below is exact:
+#
+# * Alg. 6 depends on the other similar schema only through which (type, property) names its
+#   pre-conditions have: the variables, the generalised pre-conditions, target and
+#   post-conditions are made once per such set of names (:meth:`_Search.lifted`).
+# * ``keep_relations`` binds only when a generalised post-condition could be put back, with the
+#   first binding only (what it uses of ``bind_all``'s list).
+# * A trial's signature fixes the trial (pre-conditions, action and post-conditions are sets,
+#   sorted when the schema is made), so a signature rejected by eq. 3.2 in this search is
+#   rejected again: it is tested once.
+# * Alg. 7 (:func:`satisfies_fast`) exits before binding when the result cannot depend on the
+#   binding (another primitive action; a concrete target not among the test's outcomes), and
+#   its answers are kept per trial signature and test schema, with the test schema's predicted
+#   outcome they were computed from (pre-conditions and action never change): a later creation
+#   that makes the same trial re-tests only the schemas that are new or predict otherwise.
+#
+# Restructured for this: generalise (the loop), similar_schemas (Alg. 4), _Search.lifted
+# (Alg. 6 + 5), keep_relations_fast, satisfies_fast (Alg. 7), SatisfiesCache (eq. 3.2's count).
+# A switch that changes one of Alg. 4-7 changes the function named for it, in both paths.
+
+
+class SatisfiesCache:
+    """Alg. 7 answers kept across creations: per trial signature, per test schema id, the test
+    schema's predicted outcome and whether the trial satisfied it. Least recently used trial
+    signatures are dropped beyond ``max_trials``."""
+
+    def __init__(self, max_trials: int = 64) -> None:
+        self.max_trials = max_trials
+        self._by_sig: dict[tuple, dict[int, tuple[tuple[Observation, ...], bool]]] = {}
+        #: per schema id, the (type, property name) pairs of its pre-conditions (never change)
+        self.pre_names: dict[int, frozenset[tuple[str, str]]] = {}
+
+    def clear(self) -> None:
+        self._by_sig.clear()
+        self.pre_names.clear()
+
+    def count(self, sig: tuple, trial: Schema, similar_set: list[Schema]) -> int:
+        """How many of ``similar_set`` ``trial`` (whose signature is ``sig``) satisfies."""
+        known = self._by_sig.pop(sig, None)
+        if known is None:
+            known = {}
+            while len(self._by_sig) >= self.max_trials:
+                del self._by_sig[next(iter(self._by_sig))]
+        self._by_sig[sig] = known  # most recently used last
+        # Alg. 7's checks that do not depend on the binding, for the whole set at once
+        action = trial.action
+        target: tuple[Observation, ...] | None = None
+        if isinstance(action, TargetAction) and not any(o.generalised for o in action.target):
+            target = action.target  # a concrete target: the same under every binding
+        n = 0
+        for t in similar_set:
+            if isinstance(action, TargetAction):
+                if not isinstance(t.action, Action):
+                    continue
+                if target is not None:
+                    pred = t.predicted()
+                    if not all(o in pred for o in target):
+                        continue
+            elif action != t.action:
+                continue  # a primitive action is not bound by instantiation
+            pred = t.predicted()
+            k = known.get(t.id)
+            if k is None or k[0] is not pred and k[0] != pred:
+                k = known[t.id] = (pred, satisfies(trial, t))
+            n += k[1]
+        return n
+
+
+def satisfies_fast(general: Schema, test: Schema,
+                   predicted: tuple[Observation, ...] | None = None) -> bool:
+    """:func:`satisfies` with the checks that do not depend on the binding made first."""
+    action = general.action
+    if isinstance(action, TargetAction):
+        if not isinstance(test.action, Action):
+            return False
+        if not any(o.generalised for o in action.target):
+            # a concrete target is the same under every binding
+            test_post = frozenset(test.predicted() if predicted is None else predicted)
+            if not frozenset(action.target) <= test_post:
+                return False
+    elif action != test.action:
+        return False  # a primitive action is not bound by instantiation
+    return satisfies(general, test)
+
+
+def _post_plan(post: list[Observation], concrete: tuple[Observation, ...]) -> tuple:
+    """What :func:`keep_relations_fast` needs of the generalised post-conditions, once per
+    trial: per post-condition, the positions of its variables and their concrete values."""
+    plan = []
+    for og, oc in zip(post, concrete, strict=True):
+        vars_at = [(i, k, oc.properties[k]) for i, (k, v) in enumerate(og.props)
+                   if is_variable(v)]
+        plan.append((og, vars_at))
+    return tuple(plan)
+
+
+def keep_relations_fast(
+    post: list[Observation], concrete: tuple[Observation, ...], pre: list[Observation],
+    other: Schema, plan: tuple | None = None, bindings: dict | None = None,
+) -> list[Observation]:
+    """:func:`keep_relations`, binding only when a post-condition is generalised (with the
+    first binding only, all it uses), comparing bound property tuples instead of building
+    bound observations."""
+    if plan is None:
+        plan = _post_plan(post, concrete)
+    if not any(vars_at for _, vars_at in plan):
+        return post  # nothing to put back, whatever the binding
+    if bindings is None:
+        b = first_binding(pre, other.pre_set)
+    else:  # the first binding of these pre-conditions, by the other schema's context
+        b = bindings.get(other.pre_set, False)
+        if b is False:
+            b = bindings[other.pre_set] = first_binding(pre, other.pre_set)
+    if b is None:
+        return post
+    seen = {(o.type, o.props) for o in other.predicted()}
+
+    def bound(t: str, props: tuple) -> bool:
+        return (t, tuple((k, b.get(v, v) if is_variable(v) else v) for k, v in props)) in seen
+
+    out: list[Observation] = []
+    for og, vars_at in plan:
+        if not vars_at or bound(og.type, og.props):
+            out.append(og)
+            continue
+        fixed = og
+        for i, k, c in vars_at:
+            if bound(og.type, og.props[:i] + ((k, c),) + og.props[i + 1:]):
+                fixed = og.replace(**{k: c})
+                break
+        out.append(fixed)
+    return out
+
+
+class _Search:
+    """One run of Alg. 3 for ``new``: Alg. 6 and 5 memoised by the other schema's
+    pre-condition property names."""
+
+    def __init__(self, new: Schema, target: tuple[Observation, ...] | None,
+                 pre_names: dict[int, frozenset[tuple[str, str]]]) -> None:
+        self.new = new
+        self.pre_names = pre_names
+        self.target = target
+        self.concrete = new.predicted()
+        post_values: set[VarKey] = set()
+        for o in list(self.concrete) + list(target or ()):
+            for k, v in o.props:
+                post_values.add(_vkey(k, v))
+        self.post_values = post_values
+        self._lifted: dict[frozenset[tuple[str, str]], tuple | None] = {}
+
+    def names(self, other: Schema) -> frozenset[tuple[str, str]]:
+        n = self.pre_names.get(other.id)
+        if n is None:
+            n = self.pre_names[other.id] = frozenset(
+                (o.type, k) for o in other.pre for k, _ in o.props)
+        return n
+
+    def lifted(self, other: Schema) -> tuple | None:
+        """(pre, action, post before keep_relations) of the trial made with ``other``, or None
+        when Alg. 6 finds no variable or Alg. 5 lifts no pre-condition."""
+        key = self.names(other)
+        if key in self._lifted:
+            return self._lifted[key]
+        out = None
+        variables = find_variables(self.new, other, self.target)
+        if variables:
+            pre = generalise_state(self.new.pre, variables)
+            if any(o.generalised for o in pre):
+                action: AnyAction
+                if self.target is not None:
+                    action = TargetAction(tuple(generalise_state(self.target, variables)))
+                else:
+                    action = self.new.action
+                post = generalise_state(self.concrete, variables)
+                out = (pre, frozenset(pre), action, post, _post_plan(post, self.concrete), {})
+        self._lifted[key] = out
+        return out
+
+
+def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
+    """Alg. 3: try to generalise ``new`` over the similar schemas; return those added.
+
+    The same schemas, in the same order, as :func:`generalise_direct` (Alg. 3 transcribed),
+    with the search memoised (see the notes above ``SatisfiesCache``)."""
+    if not memory.config.generalisation or new.generalised:
+        return []
+    # Both checks below end Alg. 3 with nothing made and neither has side effects, so the
+    # cheaper one (the schemas of one action) runs first: with the block always present
+    # (Exp. 3 scenario 3) there is never a simplest context, and the similar set is the memory.
+    target: tuple[Observation, ...] | None = None
+    if isinstance(new.action, Action) and new.action.has_params:
+        target = simplest_target(memory, new)
+        if target is None:
+            return []  # no simplest context to turn the action into a target (Fig. 3.10)
+    similar_set = similar_schemas(memory, new)
+    if len(similar_set) < memory.evidence_threshold():
+        return []  # not enough evidence yet (eq. 3.1)
+    existing = {
+        _signature(g.pre, g.action, g.predicted()) for g in memory.generalised()
+    }
+    rejected: set[tuple] = set()
+    threshold = memory.satisfaction_threshold()
+    cache = memory.satisfies_cache
+    search = _Search(new, target, cache.pre_names)
+    made: list[Schema] = []
+    for other in similar_set:
+        if other is new:
+            continue
+        lifted = search.lifted(other)
+        if lifted is None:
+            continue
+        pre, pre_set, action, post_g, plan, bindings = lifted
+        post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
+        sig = (pre_set, action, frozenset(post))
+        if sig in existing or sig in rejected:
+            continue
+        from pschema.agent.schema import Schema as _Schema
+
+        trial = _Schema(-1, pre, action, post, ontology=memory.ontology, kind="generalised")
+        satisfied = cache.count(sig, trial, similar_set)
+        if satisfied / len(similar_set) < threshold:
+            rejected.add(sig)
             continue  # eq. 3.2
         g = memory.new_schema(pre, action, post, kind="generalised", parent=new.id)
         existing.add(sig)

@@ -69,3 +69,36 @@ def bind_all(
             seen.add(key)
             unique.append(b)
     return unique
+
+
+def first_binding(
+    patterns: Sequence[Observation], state: Iterable[Observation]
+) -> dict[str, Scalar] | None:
+    """``bind_all(patterns, state)[0]`` (None when there is none), without finding the rest:
+    the same depth-first search in the same order, stopped at the first complete binding."""
+    by_type: dict[str, list[Observation]] = {}
+    items = list(state)
+    if len(items) > 1:
+        items.sort(key=Observation.sort_key)
+    for o in items:
+        by_type.setdefault(o.type, []).append(o)
+    order = (list(patterns) if len(patterns) < 2 else
+             sorted(patterns, key=lambda p: (len(by_type.get(p.type, ())), p.sort_key())))
+    n = len(order)
+
+    def extend(i: int, binding: dict[str, Scalar], used: frozenset[Observation]
+               ) -> dict[str, Scalar] | None:
+        if i == n:
+            return binding
+        pat = order[i]
+        for obs in by_type.get(pat.type, ()):
+            if obs in used:
+                continue
+            b = match_one(pat, obs, binding)
+            if b is not None:
+                r = extend(i + 1, b, used | {obs})
+                if r is not None:
+                    return r
+        return None
+
+    return extend(0, {}, frozenset())

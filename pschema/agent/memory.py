@@ -24,6 +24,7 @@ from pschema.agent.excitation import (
     excite_value,
     no_chains,
 )
+from pschema.agent.generalise import SatisfiesCache
 from pschema.agent.observation import (
     Action,
     AnyAction,
@@ -148,6 +149,9 @@ class SchemaMemory:
         # types, action kind), in creation order: the generaliser's candidates for "similar"
         self._by_context: dict[tuple[Any, ...], list[Schema]] = {}
         self._index = SpecificIndex()
+        #: Alg. 7 answers kept across creations by the generaliser (exact: each is kept with the
+        #: test schema's predicted outcome it was computed from)
+        self.satisfies_cache = SatisfiesCache()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
         # The change log derived indexes follow to update incrementally (:meth:`changes`):
@@ -302,6 +306,7 @@ class SchemaMemory:
         (use :meth:`changed` when it is known which schemas changed)."""
         self._epoch += 1
         self._changes = []
+        self.satisfies_cache.clear()
         self.version += 1
 
     # -- excitation (§3.4) -----------------------------------------------------------------

@@ -97,6 +97,7 @@ class Schema:
         "_plain",
         "_insts",
         "_shape",
+        "_pred",
         "pre_set",
         "_variables",
         "_ontology",
@@ -141,6 +142,8 @@ class Schema:
         # bindings step after step; only :meth:`record` changes what an instance predicts
         self._insts: dict[tuple[tuple[str, Scalar], ...], Instance] = {}
         self._shape: tuple[Any, ...] | None = None
+        # the predicted post-conditions, cached; only :meth:`record` changes the slots
+        self._pred: tuple[Observation, ...] | None = None
         post = list(post)
         if post:
             self.record(post)
@@ -208,8 +211,12 @@ class Schema:
         return self.action.name if isinstance(self.action, Action) else "target"
 
     def predicted(self) -> tuple[Observation, ...]:
-        """The predicted post-conditions: the most frequent alternative of each slot."""
-        return tuple(s.predicted() for s in self.slots.values())
+        """The predicted post-conditions: the most frequent alternative of each slot (cached
+        until :meth:`record` changes the slots)."""
+        p = self._pred
+        if p is None:
+            p = self._pred = tuple(s.predicted() for s in self.slots.values())
+        return p
 
     def slot_key(self, obs: Observation) -> tuple[Any, ...]:
         return self._ontology.identity_key(obs)
@@ -222,6 +229,7 @@ class Schema:
         before = self.predicted() if self.slots else ()
         self._plain = None
         self._insts = {}
+        self._pred = None
         self.trials += 1
         for o in sorted(outcome, key=Observation.sort_key):
             key = self.slot_key(o)
@@ -350,6 +358,8 @@ class Schema:
             for entry in slot:
                 o = Observation.from_json(entry["obs"])
                 s.slots.setdefault(s.slot_key(o), OutcomeSlot()).add(o, int(entry["count"]))
+        s._pred = None
+        s._shape = None
         s.trials = int(data.get("trials", 0))
         s.executions = int(data.get("executions", 0))
         s.successes = int(data.get("successes", 0))
