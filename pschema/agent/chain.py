@@ -153,6 +153,7 @@ class _Index:
             self.epoch = memory.change_epoch
         self.cursor = len(memory.changes)
         onto = memory.ontology
+        is_self: dict[Observation, bool] = {}  # per observation, asked once per sync
         for sid in changed:
             s = memory.schemas[sid]
             if sid >= self.n_ids:
@@ -171,7 +172,10 @@ class _Index:
                 self.known_types.add(p.type)
                 if p in pre:
                     continue  # unchanged context is not an effect of the schema
-                key = p.type if not onto.is_self(p) else "__self__"
+                me = is_self.get(p)
+                if me is None:
+                    me = is_self[p] = onto.is_self(p)
+                key = p.type if not me else "__self__"
                 effects.append((key, p))
                 self._post(key, p, sid)
             self._effects[sid] = effects

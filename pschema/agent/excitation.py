@@ -390,6 +390,52 @@ class SpecificIndex:
         self._pre_cols.extend([self._oid(o) for o in s.pre])
         self._write_assoc(row, tuple(s.associations.items()))
 
+    def _add_rows(self, new: Sequence[Schema]) -> None:
+        """:meth:`_add_row` for each of ``new`` in order, with one array append per column:
+        the same entries in the same order (a full rebuild)."""
+        if not new:
+            return
+        row0 = len(self.action_names)
+        oid = self._oid
+        ids, execs, pre_len = [], [], []
+        post_rows, post_cols, pre_rows, pre_cols = [], [], [], []
+        a_rows, a_cols, a_n = [], [], []
+        row_post, row_assoc = [], []
+        p_first, a_first = self._post_rows.n, self._assoc_rows.n
+        for k, s in enumerate(new):
+            row = row0 + k
+            self.row_of[s.id] = row
+            ids.append(s.id)
+            execs.append(max(1, s.repeats))
+            pre_len.append(len(s.pre))
+            self.action_names.append(s.action_name)
+            predicted = s.predicted()
+            row_post.append((predicted, p_first + len(post_rows)))
+            post_rows.extend([row + 1] * len(predicted))
+            post_cols.extend([oid(o) for o in predicted])
+            pre_rows.extend([row + 1] * len(s.pre))
+            pre_cols.extend([oid(o) for o in s.pre])
+            items = tuple(s.associations.items())
+            row_assoc.append((items, a_first + len(a_rows)))
+            if items:
+                a_rows.extend([row + 1] * len(items))
+                a_cols.extend([oid(a) for a, _ in items])
+                a_n.extend([float(n) for _, n in items])
+        self._ids.extend(ids)
+        self._exec.extend(execs)
+        self._pre_len.extend(pre_len)
+        self._post_rows.extend(post_rows)
+        self._post_cols.extend(post_cols)
+        self._pre_rows.extend(pre_rows)
+        self._pre_cols.extend(pre_cols)
+        if a_rows:
+            self._assoc_rows.extend(a_rows)
+            self._assoc_cols.extend(a_cols)
+            self._assoc_n.extend(a_n)
+        assert len(self._row_post) == row0 and len(self._row_assoc) == row0
+        self._row_post.extend(row_post)
+        self._row_assoc.extend(row_assoc)
+
     def _update_row(self, s: Schema) -> None:
         row = self.row_of[s.id]
         self._exec.a[row] = max(1, s.repeats)
@@ -415,6 +461,13 @@ class SpecificIndex:
             self.epoch = memory.change_epoch
         self.cursor = len(memory.changes)
         schemas = memory.schemas
+        if rebuild:  # every schema is new, in id order: their rows in one append per column
+            self.n_ids = len(schemas)
+            self.counter_examples = [(s.parent, s.pre_set) for s in schemas
+                                     if s.kind == "counter_example" and s.parent is not None]
+            self._add_rows([s for s in schemas if not s.generalised])
+            self._index_new_obs(memory.ontology.associative_types)
+            return
         for sid in changed:
             s = schemas[sid]
             if sid >= self.n_ids:

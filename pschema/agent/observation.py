@@ -50,7 +50,7 @@ class Observation:
     their properties are kept sorted by name so equal observations have one representation.
     """
 
-    __slots__ = ("type", "props", "_hash", "_dict")
+    __slots__ = ("type", "props", "_hash", "_dict", "_sk")
 
     type: str
     props: tuple[tuple[str, Scalar], ...]
@@ -73,6 +73,7 @@ class Observation:
         object.__setattr__(self, "props", tuple(items))
         object.__setattr__(self, "_hash", hash((type, self.props)))
         object.__setattr__(self, "_dict", None)
+        object.__setattr__(self, "_sk", None)
 
     # -- value semantics -------------------------------------------------------------------
     def __setattr__(self, name: str, value: object) -> None:
@@ -92,8 +93,12 @@ class Observation:
         return self.sort_key() < other.sort_key()
 
     def sort_key(self) -> tuple[str, str]:
-        """A total order that does not depend on Python's hash seed."""
-        return (self.type, repr(self.props))
+        """A total order that does not depend on Python's hash seed (cached: immutable)."""
+        k = self._sk
+        if k is None:
+            k = (self.type, repr(self.props))
+            object.__setattr__(self, "_sk", k)
+        return k
 
     def __repr__(self) -> str:
         inner = ", ".join(f"{k}={v!r}" for k, v in self.props)
