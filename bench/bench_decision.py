@@ -315,9 +315,104 @@ def thesis(out: Path, baseline: Path | None, max_steps: int | None) -> None:
     print("(wall time depends on the machine's load; CPU time is what the run itself used)")
 
 
+# -- whole step: learn + decide, both kinds of learning step, and the rebuild (issue 28) -------
+def step_memory(n: int) -> tuple[SchemaMemory, list[Action]]:
+    """:func:`synthetic_memory` plus each action's result in the empty context (what babbling
+    leaves, Fig. 3.10): an action tried in a new context then has a simplest context, so the
+    generaliser runs Alg. 3 over the whole similar set, as in Exp. 3."""
+    m, actions = synthetic_memory(n)
+    for k, a in enumerate(actions):
+        m.new_schema([], a, [finger(1 + k % 100)])
+    return m, actions
+
+
+def _learn_create_known(agent: Agent, actions: list[Action], i: int) -> None:
+    """A creation in a new context (block 9 somewhere never seen) with a known action, which
+    lands the finger where it does in the empty context."""
+    k = (7 * i) % len(actions)
+    before = WorldState([finger(0), block(9, 300 + i)])
+    after = WorldState([finger(1 + k % 100), block(9, 300 + i)])
+    agent.memory.learn(before, after, None, actions[k])
+
+
+def step_times(sizes: list[int], repeats: int, create_sizes: list[int] | None) -> list[dict]:
+    """Per size: medians (wall and CPU ms) of a warm decision, a whole step with an update, a
+    whole step with a creation in a new context, and a full rebuild (``touched()`` then the
+    decision that rebuilds every index)."""
+    world = synthetic_world()
+    rows = []
+    for n in sizes:
+        m, actions = step_memory(n)
+        agent = Agent(m)
+        agent.decide(world, actions)
+        reps = repeats if n <= 20000 else max(3, repeats // 2)
+        row: dict = {"n": n}
+
+        def timed(name: str, fn: Callable[[int], None], k: int) -> None:
+            wall, cpu = [], []
+            for i in range(k):
+                t, c = time.perf_counter(), time.process_time()
+                fn(i)
+                wall.append(time.perf_counter() - t)
+                cpu.append(time.process_time() - c)
+            row[name] = (median_ms(wall), median_ms(cpu))
+
+        timed("warm", lambda i: agent.decide(world, actions), reps)
+
+        def update(i: int) -> None:
+            _learn_update(agent, world, i)
+            agent.decide(world, actions)
+
+        timed("update", update, reps)
+        if create_sizes is None or n in create_sizes:
+            def create(i: int) -> None:
+                _learn_create_known(agent, actions, i)
+                agent.decide(world, actions)
+
+            timed("create", create, reps)
+
+        def rebuild(i: int) -> None:
+            m.touched()
+            agent.decide(world, actions)
+
+        timed("rebuild", rebuild, max(3, reps // 3))
+        rows.append(row)
+    return rows
+
+
+def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create: list[int]) -> None:
+    import json
+    import subprocess
+
+    runs = [("this code", step_times(sizes, repeats, None))]
+    if baseline is not None:
+        r = subprocess.run(
+            [sys.executable, __file__, "step-json", "--code", str(baseline), "--sizes",
+             ",".join(map(str, sizes)), "--repeats", str(repeats), "--create-sizes",
+             ",".join(map(str, baseline_create))],
+            check=True, capture_output=True, text=True, cwd=baseline,
+        )
+        runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
+    print("Whole step (learn + decide), every schema applicable: median ms, wall / CPU")
+    cols = [("warm", "warm decision"), ("update", "step: update"),
+            ("create", "step: creation, known action"), ("rebuild", "full rebuild + decision")]
+    print(f"{'code':>24} | {'schemas':>7} | " + " | ".join(f"{c:>29}" for _, c in cols))
+    print("-" * (38 + 32 * len(cols)))
+    for name, rows in runs:
+        for row in rows:
+            cells = []
+            for key, _ in cols:
+                v = row.get(key)
+                cells.append(f"{'not run':>29}" if v is None else f"{v[0]:>15.1f} / {v[1]:>11.1f}")
+            print(f"{name[-24:]:>24} | {row['n']:>7} | " + " | ".join(cells))
+    print("(baseline creation steps only at the sizes given by --baseline-create-sizes: "
+          "its Alg. 3 search is quadratic in the similar set)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "all", "replay-json"])
+    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "step", "all",
+                                     "replay-json", "step-json"])
     ap.add_argument("--sizes", default="1000,20000,100000")
     ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--run", type=Path, default=None, help="run directory to replay")
@@ -328,7 +423,20 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("/tmp/pschema_bench_thesis"))
     ap.add_argument("--max-steps", type=int, default=None,
                     help="thesis: stop both runs after this many steps (the baseline is slow)")
+    ap.add_argument("--create-sizes", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--baseline-create-sizes", default="1000",
+                    help="step: sizes at which the baseline times a creation step")
     args = ap.parse_args()
+    if args.part == "step-json":
+        import json
+
+        cs = [int(x) for x in args.create_sizes.split(",")] if args.create_sizes else None
+        print(json.dumps(step_times([int(x) for x in args.sizes.split(",")], args.repeats, cs)))
+        return
+    if args.part == "step":
+        step([int(x) for x in args.sizes.split(",")], args.repeats, args.baseline_code,
+             [int(x) for x in args.baseline_create_sizes.split(",")])
+        return
     if args.part == "replay-json":
         import json
 
