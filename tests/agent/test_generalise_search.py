@@ -40,7 +40,17 @@ def _learn_both(agent: Agent, before, after, inst, action, monkeypatch) -> list:
     ref.satisfies_cache.clear()
     ref_inst = None if inst is None else ref.schemas[inst.schema.id].instantiate(
         dict(inst.binding))
-    got = agent.memory.learn(before, after, inst, action)
+    fast_keep = gen.keep_relations_fast
+
+    def checked_keep(post, concrete, pre, other, plan=None, bindings=None):
+        # each shortcut of the search against the function it stands for, on every call
+        out = fast_keep(post, concrete, pre, other, plan, bindings)
+        assert out == gen.keep_relations(post, concrete, pre, other)
+        return out
+
+    with monkeypatch.context() as mp:
+        mp.setattr(gen, "keep_relations_fast", checked_keep)
+        got = agent.memory.learn(before, after, inst, action)
     with monkeypatch.context() as mp:
         mp.setattr(gen, "generalise", gen.generalise_direct)
         want = ref.learn(before, after, ref_inst, action)
@@ -167,3 +177,31 @@ def test_first_binding_is_bind_alls_first() -> None:
         for ps in (pats, pats[:1], pats[::-1]):
             allb = bind_all(ps, state)
             assert first_binding(ps, state) == (allb[0] if allb else None)
+
+
+def test_keep_relations_fast_equals_keep_relations() -> None:
+    """Fig. 5.10's case, randomised: a post-condition lifted only because its value equals a
+    pre-condition's is put back when the other example does not show the relation. The fast
+    form (first binding only, memoised per context over many other schemas) gives what
+    ``keep_relations`` gives for every other schema."""
+    rng = np.random.default_rng(5)
+    pat = Observation("visual", id="$a", colour="$c", field="$f")
+    onto = SchemaMemory().ontology
+    put_back = 0
+    for _ in range(30):
+        f = int(rng.integers(1, 6))
+        concrete = (obj(1, f, "red"), finger(f + 10))
+        post = [pat, finger(f + 10)]
+        plan = gen._post_plan(post, concrete)
+        bindings: dict = {}
+        for j in range(20):
+            oid, g = int(rng.integers(1, 4)), int(rng.integers(1, 6))
+            lands = [g, f, int(rng.integers(1, 6))][int(rng.integers(3))]
+            other = Schema(j, [obj(oid, g, "red")], move(1), [obj(oid, lands, "red"),
+                                                                  finger(g + 10)],
+                           ontology=onto)
+            want = gen.keep_relations(post, concrete, [pat], other)
+            assert gen.keep_relations_fast(post, concrete, [pat], other, plan, bindings) == want
+            assert gen.keep_relations_fast(post, concrete, [pat], other) == want
+            put_back += want != post
+    assert put_back > 0, "the case where a value is put back must occur"
