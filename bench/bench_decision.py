@@ -339,45 +339,47 @@ def step_times(sizes: list[int], repeats: int, create_sizes: list[int] | None) -
     """Per size: medians (wall and CPU ms) of a warm decision, a whole step with an update, a
     whole step with a creation in a new context, and a full rebuild (``touched()`` then the
     decision that rebuilds every index)."""
+    return [_step_row(n, repeats, create_sizes is None or n in create_sizes) for n in sizes]
+
+
+def _step_row(n: int, repeats: int, with_create: bool) -> dict:
     world = synthetic_world()
-    rows = []
-    for n in sizes:
-        m, actions = step_memory(n)
-        agent = Agent(m)
+    m, actions = step_memory(n)
+    agent = Agent(m)
+    agent.decide(world, actions)
+    reps = repeats if n <= 20000 else max(3, repeats // 2)
+    row: dict = {"n": n}
+
+    def timed(name: str, fn: Callable[[int], None], k: int) -> None:
+        wall, cpu = [], []
+        for i in range(k):
+            t, c = time.perf_counter(), time.process_time()
+            fn(i)
+            wall.append(time.perf_counter() - t)
+            cpu.append(time.process_time() - c)
+        row[name] = (median_ms(wall), median_ms(cpu))
+
+    def warm(i: int) -> None:
         agent.decide(world, actions)
-        reps = repeats if n <= 20000 else max(3, repeats // 2)
-        row: dict = {"n": n}
 
-        def timed(name: str, fn: Callable[[int], None], k: int) -> None:
-            wall, cpu = [], []
-            for i in range(k):
-                t, c = time.perf_counter(), time.process_time()
-                fn(i)
-                wall.append(time.perf_counter() - t)
-                cpu.append(time.process_time() - c)
-            row[name] = (median_ms(wall), median_ms(cpu))
+    def update(i: int) -> None:
+        _learn_update(agent, world, i)
+        agent.decide(world, actions)
 
-        timed("warm", lambda i: agent.decide(world, actions), reps)
+    def create(i: int) -> None:
+        _learn_create_known(agent, actions, i)
+        agent.decide(world, actions)
 
-        def update(i: int) -> None:
-            _learn_update(agent, world, i)
-            agent.decide(world, actions)
+    def rebuild(i: int) -> None:
+        m.touched()
+        agent.decide(world, actions)
 
-        timed("update", update, reps)
-        if create_sizes is None or n in create_sizes:
-            def create(i: int) -> None:
-                _learn_create_known(agent, actions, i)
-                agent.decide(world, actions)
-
-            timed("create", create, reps)
-
-        def rebuild(i: int) -> None:
-            m.touched()
-            agent.decide(world, actions)
-
-        timed("rebuild", rebuild, max(3, reps // 3))
-        rows.append(row)
-    return rows
+    timed("warm", warm, reps)
+    timed("update", update, reps)
+    if with_create:
+        timed("create", create, reps)
+    timed("rebuild", rebuild, max(3, reps // 3))
+    return row
 
 
 def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create: list[int]) -> None:
