@@ -397,10 +397,18 @@ class SpecificIndex:
             return
         row0 = len(self.action_names)
         oid = self._oid
-        ids, execs, pre_len = [], [], []
-        post_rows, post_cols, pre_rows, pre_cols = [], [], [], []
-        a_rows, a_cols, a_n = [], [], []
-        row_post, row_assoc = [], []
+        ids: list[int] = []
+        execs: list[int] = []
+        pre_len: list[int] = []
+        post_rows: list[int] = []
+        post_cols: list[int] = []
+        pre_rows: list[int] = []
+        pre_cols: list[int] = []
+        a_rows: list[int] = []
+        a_cols: list[int] = []
+        a_n: list[float] = []
+        row_post: list[tuple[tuple[Observation, ...], int]] = []
+        row_assoc: list[tuple[tuple[tuple[Observation, int], ...], int]] = []
         p_first, a_first = self._post_rows.n, self._assoc_rows.n
         for k, s in enumerate(new):
             row = row0 + k

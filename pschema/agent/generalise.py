@@ -399,7 +399,7 @@ class _Search:
         key = self.names(other)
         if key in self._lifted:
             return self._lifted[key]
-        out = None
+        out: tuple | None = None
         variables = find_variables(self.new, other, self.target)
         if variables:
             pre = generalise_state(self.new.pre, variables)

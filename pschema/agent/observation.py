@@ -56,6 +56,7 @@ class Observation:
     props: tuple[tuple[str, Scalar], ...]
     _hash: int
     _dict: Mapping[str, Scalar] | None
+    _sk: tuple[str, str] | None
 
     def __init__(
         self, type: str, properties: Mapping[str, Scalar] | None = None, /, **kw: Scalar
