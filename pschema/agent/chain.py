@@ -23,8 +23,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pschema.agent.matching import bind_all
-from pschema.agent.observation import Observation, WorldState, is_variable
+from pschema.agent.matching import bind_all, match_one
+from pschema.agent.observation import GONE, Observation, WorldState, is_variable
 
 if TYPE_CHECKING:
     from pschema.agent.memory import SchemaMemory
@@ -249,6 +249,9 @@ class Planner:
         self._idx = _Index()
         self.regression_truncated = False
         self._dist_cache: _Sweep | None = None
+        #: what the chain-distance sweep asks per observation (tests swap in
+        #: :class:`_DirectSweepMemo`, the plain calls, as the reference)
+        self.sweep_memo: type[_SweepMemo] = _SweepMemo
 
     def index(self) -> _Index:
         self._idx.sync(self.memory)
@@ -492,6 +495,7 @@ class Planner:
         looked_up: set[Observation] = set()
         sweep = _Sweep(key, idx.structure, cond, looked_up, out)
         budget = self.max_expansions
+        memo = self.sweep_memo(onto, general)
         for depth in range(2, self.max_depth + 1):
             nxt_frontier: list[tuple[State, Instance]] = []
             seen_states: set[State] = set()
@@ -499,7 +503,7 @@ class Planner:
                 adds = [p for p in inst.post if p not in st and not onto.is_self(p)]
                 if not adds:
                     continue
-                nxt = apply_prediction(memory, st, inst.post)
+                nxt = memo.successor(st, inst.post)
                 if nxt in seen_states:
                     continue
                 seen_states.add(nxt)
@@ -511,10 +515,11 @@ class Planner:
                     looked_up.add(p)
                     cand_ids.update(idx.by_pre.get(p, ()))
                 cands = [mem[i] for i in sorted(cand_ids) if i not in exclude]
-                cands += [g for g in general if any(unify(p, q) for p in adds for q in g.pre)]
+                cands += memo.general_unifying(adds)
                 if not cands:
                     continue
-                cond2 = WorldState(nxt).conditions(onto)
+                cond2 = memo.conditions(nxt)
+                cond2_by_type: dict[str, list[Observation]] | None = None
                 for s in cands:
                     if not s.generalised:
                         if s.pre_set <= cond2 and not (
@@ -524,7 +529,15 @@ class Planner:
                             nxt_frontier.append((nxt, s.instantiate()))
                         continue
                     sup = suppressed.get(s.id, ())
-                    for b in s.bindings(cond2):
+                    if memo.single.get(s.id) is not None:  # one pattern: memoised
+                        if cond2_by_type is None:
+                            cond2_by_type = {}
+                            for o in sorted(cond2, key=Observation.sort_key):
+                                cond2_by_type.setdefault(o.type, []).append(o)
+                        bindings = memo.bindings(s, cond2_by_type)
+                    else:
+                        bindings = s.bindings(cond2)
+                    for b in bindings:
                         k = (s.id, tuple(sorted(b.items())))
                         if k in out or k in applicable_general:
                             continue  # known already: no instance needed
@@ -540,6 +553,102 @@ class Planner:
 
 
 
+
+
+class _SweepMemo:
+    """What one chain-distance sweep asks again and again, answered once per observation.
+
+    Each answer is the one the direct call gives (the functions are pure), in the same order:
+    the successor state (:func:`apply_prediction`), the condition state
+    (:meth:`WorldState.conditions`), which generalised schemas an added observation may
+    enable (:func:`unify` against their pre-conditions) and, for a generalised schema with one
+    pre-condition and no §6.2.2 conditions, its bindings in a state (:func:`bind_all` with a
+    single pattern binds each observation of the state on its own, in sorted order).
+    """
+
+    def __init__(self, onto: Any, general: Sequence[Schema]) -> None:
+        self.onto = onto
+        self.general = list(general)
+        self._unifying: dict[Observation, frozenset[int]] = {}
+        self._base: dict[Observation, bool] = {}
+        self._match: dict[int, dict[Observation, Any]] = {}
+        #: generalised schema id -> its one pre-condition pattern (None: use Schema.bindings)
+        self.single: dict[int, Observation | None] = {
+            g.id: (g.pre[0] if len(g.pre) == 1 and not g.conditions and g.variables
+                   else None)
+            for g in self.general
+        }
+
+    def successor(self, state: State, post: Iterable[Observation]) -> State:
+        key = self.onto.identity_key
+        post = list(post)
+        keys = {key(p) for p in post}
+        return frozenset([o for o in state if key(o) not in keys] + post)
+
+    def conditions(self, state: State) -> State:
+        onto = self.onto
+        base = self._base
+        attached = onto.attached(state)
+        out = []
+        for o in state:
+            b = base.get(o)
+            if b is None:
+                b = base[o] = (not onto.is_self(o) and onto.is_condition(o) and o.type != GONE)
+            if b and not onto.is_attached(o, attached):
+                out.append(o)
+        return frozenset(out)
+
+    def general_unifying(self, adds: Sequence[Observation]) -> list[Schema]:
+        hit: set[int] = set()
+        for p in adds:
+            ids = self._unifying.get(p)
+            if ids is None:
+                ids = self._unifying[p] = frozenset(
+                    g.id for g in self.general if any(unify(p, q) for q in g.pre))
+            hit |= ids
+        return [g for g in self.general if g.id in hit] if hit else []
+
+    def bindings(
+        self, s: Schema, by_type: Mapping[str, Sequence[Observation]]
+    ) -> list[dict[str, Any]]:
+        """``s.bindings(state)`` for a one-pattern schema; ``by_type``: the state's
+        observations by type, each list in sorted order (as :func:`bind_all` groups them)."""
+        pat = self.single[s.id]
+        assert pat is not None
+        memo = self._match.get(s.id)
+        if memo is None:
+            memo = self._match[s.id] = {}
+        out: list[dict[str, Any]] = []
+        seen: set[tuple[tuple[str, Any], ...]] = set()
+        for o in by_type.get(pat.type, ()):
+            hit = memo.get(o, False)
+            if hit is False:
+                b = match_one(pat, o, {})
+                hit = memo[o] = None if b is None else (b, tuple(sorted(b.items())))
+            if hit is not None and hit[1] not in seen:
+                seen.add(hit[1])
+                out.append(dict(hit[0]))
+        return out
+
+
+class _DirectSweepMemo(_SweepMemo):
+    """:class:`_SweepMemo`'s interface with the plain calls (the reference in tests)."""
+
+    def __init__(self, onto: Any, general: Sequence[Schema]) -> None:
+        super().__init__(onto, general)
+        self.single = {}
+
+    def successor(self, state: State, post: Iterable[Observation]) -> State:
+        onto = self.onto
+        post = list(post)
+        keys = {onto.identity_key(p) for p in post}
+        return frozenset([o for o in state if onto.identity_key(o) not in keys] + post)
+
+    def conditions(self, state: State) -> State:
+        return WorldState(state).conditions(self.onto)
+
+    def general_unifying(self, adds: Sequence[Observation]) -> list[Schema]:
+        return [g for g in self.general if any(unify(p, q) for p in adds for q in g.pre)]
 
 
 @dataclass

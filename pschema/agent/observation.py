@@ -50,13 +50,14 @@ class Observation:
     their properties are kept sorted by name so equal observations have one representation.
     """
 
-    __slots__ = ("type", "props", "_hash", "_dict", "_sk")
+    __slots__ = ("type", "props", "_hash", "_dict", "_sk", "_gen")
 
     type: str
     props: tuple[tuple[str, Scalar], ...]
     _hash: int
     _dict: Mapping[str, Scalar] | None
     _sk: tuple[str, str] | None
+    _gen: bool | None
 
     def __init__(
         self, type: str, properties: Mapping[str, Scalar] | None = None, /, **kw: Scalar
@@ -75,6 +76,7 @@ class Observation:
         object.__setattr__(self, "_hash", hash((type, self.props)))
         object.__setattr__(self, "_dict", None)
         object.__setattr__(self, "_sk", None)
+        object.__setattr__(self, "_gen", None)
 
     # -- value semantics -------------------------------------------------------------------
     def __setattr__(self, name: str, value: object) -> None:
@@ -131,7 +133,11 @@ class Observation:
 
     @property
     def generalised(self) -> bool:
-        return any(is_variable(v) for _, v in self.props)
+        g = self._gen  # cached: observations are immutable
+        if g is None:
+            g = any(is_variable(v) for _, v in self.props)
+            object.__setattr__(self, "_gen", g)
+        return g
 
     def replace(self, **kw: Scalar) -> Observation:
         """A copy with some properties replaced or added."""
@@ -190,6 +196,15 @@ class Ontology:
     #: means an observation ``holding(id=k)`` attaches whatever has ``id == k`` to the hand,
     #: so a held block moving with the hand is self-motion, not news (§5.13)
     attached_by: Mapping[str, str] = field(default_factory=lambda: {"holding": "id"})
+    # answers of is_self / identity_key per observation (both depend only on the observation
+    # and the fields above): the planner and the indexes ask them of the same observations
+    # step after step
+    _self_memo: dict[Observation, bool] = field(
+        default_factory=dict, init=False, repr=False, compare=False, hash=False
+    )
+    _key_memo: dict[Observation, tuple[Any, ...]] = field(
+        default_factory=dict, init=False, repr=False, compare=False, hash=False
+    )
 
     def attached(self, observations: Iterable[Observation]) -> set[Scalar]:
         """Identities attached to the body in a state (e.g. the ids of held objects)."""
@@ -213,12 +228,20 @@ class Ontology:
 
     def identity_key(self, obs: Observation) -> tuple[Any, ...]:
         """``(type, values of the identity properties)``: which thing ``obs`` is about."""
-        p = obs.properties
-        return (obs.type, *(p.get(n) for n in self.identity_props(obs)))
+        k = self._key_memo.get(obs)
+        if k is None:
+            p = obs.properties
+            k = self._key_memo[obs] = (obs.type, *(p.get(n) for n in self.identity_props(obs)))
+        return k
 
     def is_self(self, obs: Observation) -> bool:
-        p = obs.properties
-        return any(obs.type == t and p.get(k) == v for t, k, v in self.self_ids)
+        m = self._self_memo.get(obs)
+        if m is None:
+            p = obs.properties
+            m = self._self_memo[obs] = any(
+                obs.type == t and p.get(k) == v for t, k, v in self.self_ids
+            )
+        return m
 
     def is_associative(self, obs: Observation) -> bool:
         return obs.type in self.associative_types
