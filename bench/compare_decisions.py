@@ -6,7 +6,7 @@ stricter check, ``/agent/excitation``) byte for byte.
 
     python bench/compare_decisions.py record OUT_DIR [--seeds 0-4] [--python PY] [--pythonpath DIR]
         [--skip GLOB] [--jobs N]
-    python bench/compare_decisions.py compare BEFORE_DIR AFTER_DIR
+    python bench/compare_decisions.py compare BEFORE_DIR AFTER_DIR [--all-topics]
 
 ``record`` runs ``pschema run FILE --seed S --perception state`` for each ``curricula/*.yaml`` and
 ``curricula/experiments/*.yaml`` of the current directory (of ``--pythonpath`` when given) into ``OUT_DIR/<stem>/s<S>/``.
@@ -87,9 +87,12 @@ def _log_of(run_root: Path) -> Path | None:
     return logs[-1] if logs else None
 
 
-def compare(before: Path, after: Path) -> int:
+def compare(before: Path, after: Path, all_topics: bool = False) -> int:
+    """Compare the runs both recorded; ``all_topics``: every topic of the logs (world states,
+    sensorimotor maps, caregiver events, stages too), not only the agent's."""
     diffs = 0
     rows = 0
+    topics: tuple[str, ...] = TOPICS
     for d in sorted(p for p in before.glob("*/s*") if p.is_dir()):
         rel = d.relative_to(before)
         a, b = _log_of(d), _log_of(after / rel)
@@ -97,9 +100,14 @@ def compare(before: Path, after: Path) -> int:
             print(f"{rel}: missing log ({'before' if a is None else 'after'})")
             diffs += 1
             continue
-        la, lb = read_log(a, topics=TOPICS), read_log(b, topics=TOPICS)
+        if all_topics:
+            la, lb = read_log(a), read_log(b)
+            names = sorted({e.topic for e in la.entries} | {e.topic for e in lb.entries})
+            topics = tuple(TOPICS) + tuple(t for t in names if t not in TOPICS)
+        else:
+            la, lb = read_log(a, topics=TOPICS), read_log(b, topics=TOPICS)
         counts = []
-        for topic in TOPICS:
+        for topic in topics:
             ea = [e.data for e in la.entries if e.topic == topic]
             eb = [e.data for e in lb.entries if e.topic == topic]
             counts.append(len(ea))
@@ -112,7 +120,8 @@ def compare(before: Path, after: Path) -> int:
                 print(f"{rel}: {topic} differs at message {first} ({len(ea)} vs {len(eb)})")
         rows += 1
         print(f"{str(rel):40s} actions {counts[0]:6d}  schema events {counts[1]:6d}  "
-              f"excitation {counts[2]:6d}")
+              f"excitation {counts[2]:6d}" + (f"  messages {sum(counts):7d} on {len(topics)} "
+                                               "topics" if all_topics else ""))
     print(f"{rows} runs compared, {diffs} differences")
     return 1 if diffs else 0
 
@@ -131,11 +140,13 @@ def main() -> int:
     c = sub.add_parser("compare")
     c.add_argument("before", type=Path)
     c.add_argument("after", type=Path)
+    c.add_argument("--all-topics", action="store_true",
+                   help="compare every topic of the logs, not only /agent/*")
     args = ap.parse_args()
     if args.cmd == "record":
         return record(args.out, parse_seeds(args.seeds), args.python, args.pythonpath,
                       args.skip, args.jobs)
-    return compare(args.before, args.after)
+    return compare(args.before, args.after, args.all_topics)
 
 
 if __name__ == "__main__":

@@ -93,9 +93,9 @@ def apply_prediction(memory: SchemaMemory, state: State, post: Iterable[Observat
     """The predicted successor: post-conditions replace observations of the same identity."""
     onto = memory.ontology
     post = list(post)
-    keys = {onto.identity_key(p) for p in post}
-    kept = [o for o in state if onto.identity_key(o) not in keys]
-    return frozenset(kept + post)
+    key = onto.identity_key
+    keys = {key(p) for p in post}
+    return frozenset([o for o in state if key(o) not in keys] + post)
 
 
 class _Index:
@@ -377,6 +377,11 @@ class Planner:
             (0.0, next(counter), 0, start, [])
         ]
         best: dict[State, float] = {start: 0.0}
+        # per search (nothing is learnt during one): does a predicted observation unify with
+        # the goal; per instance, the identities its prediction replaces and its risk
+        relevant: dict[Observation, bool] = {}
+        post_keys: dict[tuple[int, BindingKey], tuple[frozenset[Any], list[Observation], float]] = {}
+        idkey = onto.identity_key
         expansions = 0
         bound_hit: str | None = None
         while heap:
@@ -392,6 +397,8 @@ class Planner:
                 bound_hit = f"max_expansions={self.max_expansions}"
                 break
             expansions += 1
+            # apply_prediction for every edge of this state: the state's identities once
+            keyed = [(idkey(o), o) for o in st]
             # a schema whose effects are k steps from the goal is useful only with k steps left
             for inst in self._edges(st, None, suppressed):
                 if inst.schema.id in exclude:
@@ -400,10 +407,15 @@ class Planner:
                     onto.is_self(p) or p in st for p in inst.post
                 ):
                     continue
-                nxt = apply_prediction(memory, st, inst.post)
+                ik = (inst.schema.id, inst.binding)
+                pk = post_keys.get(ik)
+                if pk is None:
+                    pk = post_keys[ik] = (frozenset(idkey(p) for p in inst.post), list(inst.post),
+                                          self._risk(inst, goal, relevant))
+                nxt = frozenset([o for k, o in keyed if k not in pk[0]] + pk[1])
                 if nxt == st:
                     continue
-                c = cost + self.step_cost + self._risk(inst, goal)
+                c = cost + self.step_cost + pk[2]
                 if c < best.get(nxt, math.inf):
                     best[nxt] = c
                     step = PlanStep(inst.schema.id, inst.binding, nxt)
@@ -422,11 +434,19 @@ class Planner:
         return goal in state
 
     @staticmethod
-    def _risk(inst: Instance, goal: Sequence[Observation]) -> float:
+    def _risk(
+        inst: Instance, goal: Sequence[Observation], relevant: dict[Observation, bool] | None = None
+    ) -> float:
         # §3.2.2: only the predicted observations the goal needs weigh on the edge.
+        # ``relevant`` memoises the unify test per observation within one search (pure).
+        if relevant is None:
+            relevant = {}
         risk = 0.0
         for p in inst.post:
-            if any(unify(p, g) for g in goal):
+            r = relevant.get(p)
+            if r is None:
+                r = relevant[p] = any(unify(p, g) for g in goal)
+            if r:
                 prob = inst.probability(p)
                 risk += -math.log(prob) if prob > 0 else 50.0
         return risk

@@ -30,22 +30,44 @@ class FieldMap:
         self.radius, self.k = radius, k
         self.inputs: list[np.ndarray] = []
         self.outputs: list[np.ndarray] = []
+        # the lists stacked (what np.asarray of each gives), kept with the lists they stack:
+        # a babble looks the map up thousands of times between changes
+        self._stacked: tuple[list[np.ndarray], list[np.ndarray], int, np.ndarray,
+                             np.ndarray] | None = None
 
     def __len__(self) -> int:
         return len(self.inputs)
 
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``np.asarray(self.inputs), np.asarray(self.outputs)``, restacked only on a change."""
+        c = self._stacked
+        if c is None or c[0] is not self.inputs or c[1] is not self.outputs or c[2] != len(
+            self.inputs
+        ) or c[2] != len(self.outputs):
+            c = self._stacked = (self.inputs, self.outputs, len(self.inputs),
+                                 np.asarray(self.inputs), np.asarray(self.outputs))
+        return c[3], c[4]
+
     def add(self, x: np.ndarray, y: np.ndarray) -> bool:
         """Create a field at ``x`` if it lies outside every existing field."""
         if self.inputs:
-            d = np.linalg.norm(np.asarray(self.inputs) - x, axis=1)
+            d = np.linalg.norm(self._arrays()[0] - x, axis=1)
             if d.min() <= self.radius:
                 return False
+        c = self._stacked
+        valid = c is not None and c[0] is self.inputs and c[1] is self.outputs and c[2] == len(
+            self.inputs) == len(self.outputs)
         self.inputs.append(np.asarray(x, float))
         self.outputs.append(np.asarray(y, float))
+        if valid and c is not None and c[3].ndim == 2 and c[4].ndim == 2:
+            # the stacked copies grow by the new row (np.asarray of the longer lists)
+            self._stacked = (self.inputs, self.outputs, len(self.inputs),
+                             np.vstack([c[3], self.inputs[-1][None, :]]),
+                             np.vstack([c[4], self.outputs[-1][None, :]]))
         return True
 
     def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        xs, ys = np.asarray(self.inputs), np.asarray(self.outputs)
+        xs, ys = self._arrays()
         idx = np.argsort(np.linalg.norm(xs - x, axis=1))[: self.k]
         a = np.hstack([xs[idx], np.ones((len(idx), 1))])
         coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
@@ -60,7 +82,11 @@ class FieldMap:
         """Correction on error: shift the nearest field's output by the mapped residual."""
         coef, idx, _ = self._local(np.asarray(x, float))
         jac = coef[:-1]  # d output / d input
-        self.outputs[int(idx[0])] = self.outputs[int(idx[0])] + gain * (residual_in @ jac)
+        i = int(idx[0])
+        self.outputs[i] = self.outputs[i] + gain * (residual_in @ jac)
+        c = self._stacked
+        if c is not None and c[1] is self.outputs and c[2] == len(self.outputs):
+            c[4][i] = self.outputs[i]  # the stacked copy follows the changed output
 
 
 @dataclass
