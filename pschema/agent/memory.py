@@ -101,9 +101,11 @@ class Excitation:
     @property
     def candidates(self) -> list[Candidate]:
         if self._all is None:
+            # tolist(): the same Python ints and floats as int()/float() of each element
             out = [
-                Candidate(int(i), (), float(e), float(r), int(d))
-                for i, e, r, d in zip(self._ids, self._exc, self._raw, self._dist, strict=True)
+                Candidate(i, (), e, r, d)
+                for i, e, r, d in zip(self._ids.tolist(), self._exc.tolist(),
+                                      self._raw.tolist(), self._dist.tolist(), strict=True)
             ]
             out += self._extra
             out.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))

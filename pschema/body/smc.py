@@ -386,7 +386,7 @@ class SaccadeStage:
             if landed is None:
                 landed = ln.cam.project(ln.d, x)[0]
             fm.correct(p, ln.centre - landed, gain=-0.8)
-            i = int(np.argmin(np.linalg.norm(np.asarray(fm.inputs) - p, axis=1)))  # the field corrected
+            i = int(np.argmin(np.linalg.norm(fm._arrays()[0] - p, axis=1)))  # the field corrected
             out.append(MapEvent(self.joints, "corrected", _t(fm.inputs[i]), _t(fm.outputs[i]), len(fm)))
         ln.pose()
         return out
