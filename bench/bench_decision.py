@@ -379,7 +379,119 @@ def _step_row(n: int, repeats: int, with_create: bool) -> dict:
     if with_create:
         timed("create", create, reps)
     timed("rebuild", rebuild, max(3, reps // 3))
+    row["load"] = _load_times(m, lambda a: a.decide(world, actions), max(3, reps // 3))
     return row
+
+
+def _load_times(m: SchemaMemory, decide: Callable[[Agent], object], k: int,
+                agent_kw: dict | None = None) -> tuple[float, float]:
+    """Median CPU ms of loading ``m`` from its saved JSON (parsed already) into a memory, and
+    of the first decision on it: every object new, nothing cached."""
+    import json
+    import tempfile
+
+    from pschema.agent import persist
+
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "memory.json"
+        persist.save_memory(m, path)
+        data = json.loads(path.read_text())
+    objs, first = [], []
+    for _ in range(k):
+        c = time.process_time()
+        agent = Agent(persist.memory_from_json(data), **(agent_kw or {}))
+        c1 = time.process_time()
+        decide(agent)
+        objs.append(c1 - c)
+        first.append(time.process_time() - c1)
+    # CPU: the schemas made from JSON / the first decision (every index built from scratch)
+    return median_ms(objs), median_ms(first)
+
+
+# -- a real run's memory: load, rebuild and decide (issue 28) -----------------------------------
+def rebuild_times(run_dir: Path, repeats: int) -> dict:
+    """On the memory a real run saved (``memory.json``) and the world of its last logged play
+    step: the decision warm and right after a learning step (the last logged step learnt again
+    from a copy), a full rebuild (``touched()`` + decision) and a load (JSON to memory +
+    decision). Median (wall, CPU) ms."""
+    import copy
+    import json
+
+    from pschema.agent import persist
+    from pschema.agent.observation import action_from_json
+    from pschema.body.registry import make_embodiment
+    from pschema.log.reader import read_log
+    from pschema.run.api import prepare
+    from pschema.run.events import ActionMsg, WorldStateMsg
+
+    job = prepare(run_dir / "config.resolved.yaml")
+    cur = job.curriculum
+    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), "state", job.seed)
+    repertoire = body.actions()
+    planner = cur.agent.planner
+    kw = {"max_depth": planner.max_depth, "max_expansions": planner.max_expansions}
+    data = json.loads((run_dir / "memory.json").read_text())
+    log = read_log(run_dir / "log.mcap", topics=["/world/state", "/agent/action"])
+    worlds = {(w.step, w.phase): w for w in log.messages("/world/state", WorldStateMsg)}
+    last = [a for a in log.messages("/agent/action", ActionMsg) if a.reason != "goal"][-1]
+    before = _world(worlds[(last.step, "before")])
+    after = _world(worlds[(last.step, "after")])
+    base = persist.memory_from_json(data)
+    agent = Agent(base, **kw)
+    agent.excite(before)
+    row: dict = {"n": len(base), "run": str(run_dir)}
+
+    def timed(name: str, prep: Callable[[], Agent], k: int) -> None:
+        wall, cpu = [], []
+        for _ in range(k):
+            a = prep()
+            t, c = time.perf_counter(), time.process_time()
+            a.excite(before)
+            wall.append(time.perf_counter() - t)
+            cpu.append(time.process_time() - c)
+        row[name] = (median_ms(wall), median_ms(cpu))
+
+    def warm() -> Agent:
+        return agent
+
+    def learnt() -> Agent:
+        a = copy.deepcopy(agent)  # caches as after a learning step: learn the last step again
+        inst = None if last.schema_id is None else a.memory.schemas[last.schema_id].instantiate(
+            last.binding)
+        a.memory.learn(before, after, inst, action_from_json(last.action.model_dump()))  # type: ignore[arg-type]
+        return a
+
+    def rebuilt() -> Agent:
+        agent.memory.touched()
+        return agent
+
+    timed("warm", warm, repeats)
+    timed("learnt", learnt, repeats)
+    timed("rebuild", rebuilt, repeats)
+    row["load"] = _load_times(base, lambda a: a.excite(before), repeats, kw)
+    return row
+
+
+def rebuild(run_dir: Path, repeats: int, baseline: Path | None) -> None:
+    import json
+    import subprocess
+
+    runs = [("this code", rebuild_times(run_dir, repeats))]
+    if baseline is not None:
+        r = subprocess.run(
+            [sys.executable, __file__, "rebuild-json", "--code", str(baseline), "--run",
+             str(run_dir.resolve()), "--repeats", str(repeats)],
+            check=True, capture_output=True, text=True, cwd=baseline,
+        )
+        runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
+    print(f"A real run's memory ({runs[0][1]['n']} schemas, {run_dir}): median ms, wall / CPU")
+    cols = [("warm", "warm decision"), ("learnt", "decision after learning"),
+            ("rebuild", "touched() + decision"), ("load", "load: JSON->memory / 1st (CPU)")]
+    print(f"{'code':>24} | " + " | ".join(f"{c:>25}" for _, c in cols))
+    print("-" * (27 + 28 * len(cols)))
+    for name, row in runs:
+        cells = [f"{row[k][0]:>11.1f} / {row[k][1]:>11.1f}" for k, _ in cols]
+        print(f"{name[-24:]:>24} | " + " | ".join(cells))
 
 
 def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create: list[int]) -> None:
@@ -397,7 +509,8 @@ def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create:
         runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
     print("Whole step (learn + decide), every schema applicable: median ms, wall / CPU")
     cols = [("warm", "warm decision"), ("update", "step: update"),
-            ("create", "step: creation, known action"), ("rebuild", "full rebuild + decision")]
+            ("create", "step: creation, known action"), ("rebuild", "full rebuild + decision"),
+            ("load", "load: JSON->memory / 1st decision (CPU)")]
     print(f"{'code':>24} | {'schemas':>7} | " + " | ".join(f"{c:>29}" for _, c in cols))
     print("-" * (38 + 32 * len(cols)))
     for name, rows in runs:
@@ -413,8 +526,8 @@ def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "step", "all",
-                                     "replay-json", "step-json"])
+    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "step", "rebuild", "all",
+                                     "replay-json", "step-json", "rebuild-json"])
     ap.add_argument("--sizes", default="1000,20000,100000")
     ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--run", type=Path, default=None, help="run directory to replay")
@@ -438,6 +551,16 @@ def main() -> None:
     if args.part == "step":
         step([int(x) for x in args.sizes.split(",")], args.repeats, args.baseline_code,
              [int(x) for x in args.baseline_create_sizes.split(",")])
+        return
+    if args.part in ("rebuild", "rebuild-json"):
+        import json
+
+        if args.run is None:
+            raise SystemExit("rebuild needs --run RUN_DIR (a run directory with memory.json)")
+        if args.part == "rebuild-json":
+            print(json.dumps(rebuild_times(args.run, args.repeats)))
+        else:
+            rebuild(args.run, args.repeats, args.baseline_code)
         return
     if args.part == "replay-json":
         import json

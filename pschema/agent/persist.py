@@ -220,8 +220,9 @@ def memory_from_json(data: Any, source: str = "<memory>") -> SchemaMemory:
         m.step = int(data["step"])
         m.upsilon = int(data["upsilon"])
         m.omega = int(data["omega"])
+        intern: dict[Any, Observation] = {}
         for i, sd in enumerate(data["schemas"]):
-            s = Schema.from_json(sd, onto)
+            s = Schema.from_json(sd, onto, intern)
             if s.id != i:
                 raise MemoryFileError(f"{source}: schemas[{i}] has id {s.id}, expected {i}")
             m.add(s)

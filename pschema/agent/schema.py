@@ -343,10 +343,18 @@ class Schema:
         }
 
     @classmethod
-    def from_json(cls, data: Mapping[str, Any], ontology: Ontology) -> Schema:
+    def from_json(
+        cls, data: Mapping[str, Any], ontology: Ontology,
+        intern: dict[Any, Observation] | None = None,
+    ) -> Schema:
+        """``intern``: observations already read, shared by equal ones (a memory file repeats
+        the same observations in thousands of schemas; one object each is faster to read and
+        to index)."""
+        obs = Observation.from_json if intern is None else (
+            lambda d: _interned(d, intern))  # type: ignore[misc]
         s = cls(
             int(data["id"]),
-            (Observation.from_json(o) for o in data["pre"]),
+            (obs(o) for o in data["pre"]),
             action_from_json(data["action"]),
             ontology=ontology,
             kind=data.get("kind", "specific"),
@@ -356,7 +364,7 @@ class Schema:
         )
         for slot in data.get("post", []):
             for entry in slot:
-                o = Observation.from_json(entry["obs"])
+                o = obs(entry["obs"])
                 s.slots.setdefault(s.slot_key(o), OutcomeSlot()).add(o, int(entry["count"]))
         s._pred = None
         s._shape = None
@@ -364,13 +372,27 @@ class Schema:
         s.executions = int(data.get("executions", 0))
         s.successes = int(data.get("successes", 0))
         for entry in data.get("associations", []):
-            s.associations[Observation.from_json(entry["obs"])] = int(entry["count"])
+            s.associations[obs(entry["obs"])] = int(entry["count"])
         s.repeats = int(data.get("repeats", 0))
         for entry in data.get("instance_repeats", []):
             s.instance_repeats[tuple(sorted(entry["binding"].items()))] = int(entry["count"])
         s._variables = s._collect_variables()
         s._check_variables()
         return s
+
+
+def _interned(data: Any, intern: dict[Any, Observation]) -> Observation:
+    """``Observation.from_json(data)``, the same object for the same type and properties
+    (values with their Python types: ``1``, ``1.0`` and ``True`` stay apart)."""
+    try:
+        props = data.get("props") or {}
+        key = (data["type"], tuple((k, type(v), v) for k, v in props.items()))
+        hit = intern.get(key)
+    except (KeyError, TypeError, AttributeError):  # malformed: from_json says how
+        return Observation.from_json(data)
+    if hit is None:
+        hit = intern[key] = Observation.from_json(data)
+    return hit
 
 
 def _compare(a: Scalar, op: str, b: Scalar) -> bool:

@@ -150,3 +150,20 @@ def test_two_objects_give_two_instantiations_of_one_generalised_schema():
                        Observation("visual", colour="green", id=3, x=4.0, y=5.0)})
     insts = s.instances(state)
     assert sorted(str(i.post[0]) for i in insts) == ["holding(id=1)", "holding(id=3)"]
+
+
+def test_loading_shares_equal_observations_and_keeps_their_value_types():
+    """A memory file repeats observations in many schemas: loading makes one object per
+    distinct observation (issue 28), but ``id=1``, ``id=1.0`` and ``id=True`` stay apart, and
+    the loaded memory is the one saved."""
+    m = SchemaMemory()
+    for v in (1, 1.0, True, 1):
+        m.new_schema([Observation("visual", id=v, field=3)], Action.of("move", j=len(m)),
+                     [Observation("visual", id=v, field=4)])
+    data = memory_to_json(m)
+    loaded = memory_from_json(json.loads(json.dumps(data)))
+    assert memory_to_json(loaded) == data
+    pre = [s.pre[0] for s in loaded.schemas]
+    assert [type(o.get("id")) for o in pre] == [int, float, bool, int]
+    assert pre[0] is pre[3] and pre[0] is not pre[1] and pre[0] is not pre[2]
+    assert loaded.schemas[0].predicted()[0] is loaded.schemas[3].predicted()[0]
