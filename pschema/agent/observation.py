@@ -129,6 +129,8 @@ class Observation:
 
     def variables(self) -> set[str]:
         """The variable names used in this observation's properties."""
+        if not self.generalised:  # cached: most observations are concrete
+            return set()
         return {v for _, v in self.props if is_variable(v)}  # type: ignore[misc]
 
     @property
