@@ -1,0 +1,87 @@
+"""Benchmark: sweep throughput — runs per minute of ``make tables``' jobs (issue 28).
+
+The jobs of the chosen table keys (``pschema.report.tables.plan_jobs``: state perception,
+seeds 0..n-1) run on the process pool, once with this code and once with a baseline copy
+(``--baseline-code DIR``, e.g. a ``git archive`` of main), alternating A B A B so that a
+change in the machine's load falls on both. Each measurement is a fresh interpreter (as
+``make tables`` is), run from the code's folder. Reported: medians of wall seconds, runs per
+minute (wall), and CPU seconds per run (the interpreter and its pool workers: what the load
+of other processes does not inflate as much).
+
+Run: ``python bench/bench_throughput.py --baseline-code /tmp/base [--keys table_5_3,table_5_4]
+[--seeds 4] [--repeats 3] [--jobs 2]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+_CHILD = """
+import json, sys, tempfile
+from pathlib import Path
+from pschema.report import tables
+from pschema.run.launchers import run_jobs
+keys, seeds, jobs = sys.argv[1].split(","), int(sys.argv[2]), int(sys.argv[3])
+with tempfile.TemporaryDirectory() as d:
+    specs = tables.plan_jobs(Path(d), {k: (tables.CURRICULA[k], seeds) for k in keys})
+    outs = run_jobs(specs, "process", jobs=jobs)
+    print(json.dumps({"runs": len(outs), "ok": sum(o.status == "COMPLETED" for o in outs)}))
+"""
+
+
+def one(code: Path, keys: str, seeds: int, jobs: int) -> dict[str, float]:
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    r = subprocess.run([sys.executable, "-c", _CHILD, keys, str(seeds), str(jobs)], cwd=code,
+                       env={**os.environ, "PYTHONPATH": str(code), "MUJOCO_GL": "egl"},
+                       check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    got = json.loads(r.stdout.strip().splitlines()[-1])
+    assert got["ok"] == got["runs"], f"{code}: {got['runs'] - got['ok']} runs failed"
+    return {"runs": got["runs"], "wall": wall, "cpu": cpu}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline-code", type=Path, default=None)
+    ap.add_argument("--keys", default="table_5_3,table_5_4")
+    ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    codes = [("this code", ROOT)] + ([("baseline", a.baseline_code)] if a.baseline_code else [])
+    got: dict[str, list[dict[str, float]]] = {name: [] for name, _ in codes}
+    for _ in range(a.repeats):
+        for name, code in codes:
+            got[name].append(one(code, a.keys, a.seeds, a.jobs))
+    print(f"Sweep throughput: {a.keys} x {a.seeds} seeds on the process pool ({a.jobs} workers); "
+          f"medians of {a.repeats}")
+    print(f"{'code':>10} | {'runs':>4} | {'wall s':>7} | {'runs/min':>8} | {'CPU s/run':>9}")
+    print("-" * 52)
+    for name, _ in codes:
+        rows = got[name]
+        wall = statistics.median(r["wall"] for r in rows)
+        cpu = statistics.median(r["cpu"] / r["runs"] for r in rows)
+        n = int(rows[0]["runs"])
+        print(f"{name:>10} | {n:>4} | {wall:>7.1f} | {60 * n / wall:>8.1f} | {cpu:>9.2f}")
+    if a.baseline_code:
+        w = [statistics.median(r["wall"] for r in got[n]) for n, _ in codes]
+        c = [statistics.median(r["cpu"] / r["runs"] for r in got[n]) for n, _ in codes]
+        print(f"\nthis code vs baseline: {w[1] / w[0]:.2f}x runs/min (wall), "
+              f"{c[1] / c[0]:.2f}x less CPU per run")
+
+
+if __name__ == "__main__":
+    main()
