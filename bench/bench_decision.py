@@ -419,15 +419,12 @@ def rebuild_times(run_dir: Path, repeats: int) -> dict:
 
     from pschema.agent import persist
     from pschema.agent.observation import action_from_json
-    from pschema.body.registry import make_embodiment
     from pschema.log.reader import read_log
     from pschema.run.api import prepare
     from pschema.run.events import ActionMsg, WorldStateMsg
 
     job = prepare(run_dir / "config.resolved.yaml")
     cur = job.curriculum
-    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), "state", job.seed)
-    repertoire = body.actions()
     planner = cur.agent.planner
     kw = {"max_depth": planner.max_depth, "max_expansions": planner.max_expansions}
     data = json.loads((run_dir / "memory.json").read_text())
