@@ -21,7 +21,7 @@ from pschema.agent.chain import Planner, _DirectSweepMemo, _SweepMemo
 from pschema.agent.controller import Agent
 from pschema.agent.memory import MemoryConfig, SchemaMemory
 from pschema.agent.observation import WorldState
-from tests.agent.toyworld import ToyAdept, ToyICub, obj, play_step
+from tests.agent.toyworld import ToyAdept, ToyICub, iobj, obj, play_step
 
 
 def _same_sweeps(agent: Agent, states: list[frozenset[Observation]], max_expansions: int) -> int:
@@ -69,13 +69,19 @@ def test_memoised_sweep_equals_the_plain_sweep_on_the_icub(seed: int) -> None:
     world = ToyICub(spots, unreachable={spots[-1]}, fetch_to=[spots[0]])
     world.objects[1] = spots[int(rng.integers(len(spots)))]
     agent = Agent(SchemaMemory(config=MemoryConfig()), max_expansions=200)
+    # the block out of reach (pointing fetches it, then a generalised schema applies) and
+    # within reach
+    probes = [frozenset([iobj(1, *spots[-1], reachable=False)]),
+              frozenset([iobj(1, *spots[0], reachable=True)])]
+    found = 0
     for step in range(50):
         if rng.random() < 0.15 and world.holding is None:
             world.objects[1] = spots[int(rng.integers(len(spots)))]
         if step % 5 == 0 or step > 40:
-            _same_sweeps(agent, [_conditions(agent, world.perceive())], 200)
+            found += _same_sweeps(agent, [_conditions(agent, world.perceive()), *probes], 200)
         play_step(agent, world)
     assert agent.memory.generalised(), "the play generalised nothing: not the case under test"
+    assert found, "no sweep found a chain: not the case under test"
 
 
 def test_one_pattern_bindings_equal_bind_all() -> None:
