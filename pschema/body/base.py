@@ -8,7 +8,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from pschema.agent.observation import Action, Ontology
+from pschema.agent.observation import Action, Observation, Ontology
 from pschema.body.camera import Renderer
 from pschema.body.protocol import Location
 from pschema.body.scene import (
@@ -226,9 +226,48 @@ class MujocoEmbodiment:
         self._other = name
         mujoco.mj_forward(self.model, self.data)
 
+    def other_agent_act(self, act: str, name: str,
+                        to: tuple[float, float, float] | None = None) -> None:
+        """The caregiver's visible arm acts on ``name`` (``pschema.body.other``, issue 26):
+        ``approach`` / ``touch`` (the hand rests on it), ``grasp`` (the fingers close round it),
+        ``push`` (slid towards the robot by contact), ``move`` (carried to ``to``), ``withdraw``."""
+        from pschema.body.other import ACTS, arm_of
+
+        arm = arm_of(self)
+        if act in ("approach", "touch"):
+            arm.approach(name)
+        elif act == "grasp":
+            arm.close(name)
+        elif act == "push":
+            arm.push(name)
+        elif act == "move":
+            if to is None:
+                raise UsageError("the other agent's move needs a place to move the block to")
+            arm.move(name, to)
+        elif act == "withdraw":
+            arm.park()
+        else:
+            raise UnknownNameError("other agent's act", act, [*ACTS, "approach", "withdraw"])
+
+    def _other_felt(self, name: str) -> list[Observation]:
+        """What the other agent's hand on ``name`` is perceived doing (Exp. 13: touching it;
+        with the visible arm's fingers round it, holding it)."""
+        out = [Observation("touch", id=self.ids[name], by="other")]
+        arm = getattr(self, "_other_arm", None)
+        if arm is not None and arm.holding == name:
+            out.append(Observation("holding", id=self.ids[name], by="other"))
+        return out
+
     def _clear_other(self) -> None:
         self.data.mocap_pos[self.other_mocap] = [3.0, 3.5, -0.6]
         self._other = None
+        arm = getattr(self, "_other_arm", None)
+        if arm is not None:  # the visible arm withdraws with its hand (pschema.body.other)
+            from pschema.body.other import PARK
+
+            for n, p in PARK.items():
+                self.data.mocap_pos[arm.mocap[n]] = p
+            arm.holding = None
 
     def _other_touching(self) -> str | None:
         if self._other is None:

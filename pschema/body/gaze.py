@@ -392,7 +392,7 @@ class GazeEmbodiment(MujocoEmbodiment):
                 g = self._gaze(b[OTHER_COLOUR])
             if g is not None:
                 obs.append(Observation("visual", id="other_hand", x=g[0], y=g[1]))
-            obs.append(Observation("touch", id=self.ids[other], by="other"))
+            obs.extend(self._other_felt(other))  # touch (+ holding), by="other"
         return WorldState(obs)
 
     def _other_blob(self) -> dict[str, tuple[float, float]]:

@@ -539,7 +539,7 @@ class SpecEmbodiment(MujocoEmbodiment):
             f = self.fields.lookup(px["other_hand"]) if self.vision else None
             if f is not None:
                 obs.append(Observation("visual", id="other_hand", field=f))
-            obs.append(Observation("touch", id=self.ids[other], by="other"))
+            obs.extend(self._other_felt(other))  # touch (+ holding), by="other"
         return WorldState(obs)
 
     def _stacks(self) -> list[Observation]:
