@@ -169,6 +169,26 @@ class AnswerMsg(_Msg):
     referents: list[str] = Field(default_factory=list)  # what a translation went through
 
 
+class FrameMsg(_Msg):
+    """``/observe/frame``: a camera frame of another agent's act, tagged with the egocentric
+    schema that interpreted it (§3.8, §6.2.5; docs/OBSERVING.md). ``pschema dataset`` writes
+    these as PNG files and a labels table."""
+
+    step: int
+    stage: str
+    camera: str
+    phase: Literal["before", "after"]  # just before the act, or its outcome
+    png: str  # base64 PNG (RGB)
+    act: str  # what the caregiver's arm did (touch, grasp, push, move)
+    object: str  # the block it was done to
+    place: str | None = None  # the placement it was done at
+    felt: bool = True  # did the robot sense its end conditions (touch/holding by the other)?
+    schema_id: int | None = None  # the interpreting schema (None: the memory found none)
+    action_kind: str | None = None  # its action: a primitive's name, a target's parent's
+    bound_objects: list[str] = Field(default_factory=list)  # block names its variables bound
+    source: Literal["memory", "classifier", "none"] = "none"  # who interpreted the act
+
+
 TOPICS: dict[str, type[_Msg]] = {
     "/world/state": WorldStateMsg,
     "/agent/action": ActionMsg,
@@ -184,4 +204,5 @@ TOPICS: dict[str, type[_Msg]] = {
 #: runs that never use them are byte-identical to logs made before they existed.
 ON_DEMAND_TOPICS: dict[str, type[_Msg]] = {
     "/agent/answer": AnswerMsg,
+    "/observe/frame": FrameMsg,
 }

@@ -168,3 +168,15 @@ def arm_of(body: MujocoEmbodiment) -> OtherArm:
         arm = OtherArm(body)
         body._other_arm = arm  # type: ignore[attr-defined]
     return arm
+
+
+def frame_png(body: MujocoEmbodiment) -> tuple[str, bytes]:
+    """(camera name, PNG bytes) of what the robot's first perception camera sees now: the
+    table, the blocks, the hands and the caregiver's arm (geom groups 0-1)."""
+    import cv2
+
+    name, img = next(iter(body.camera_images().items()))
+    ok, buf = cv2.imencode(".png", img[:, :, ::-1])
+    if not ok:  # pragma: no cover - OpenCV encodes any RGB frame
+        raise EmbodimentError("could not encode a camera frame as PNG")
+    return name, buf.tobytes()

@@ -505,7 +505,10 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             if spec is not None:
                 obj_ok((*rp, "do", key, "object"), spec.object)
         if d.other_agent is not None:
-            obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            if d.other_agent.touch is not None:
+                obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            for k, name in enumerate(d.other_agent.object or []):
+                obj_ok((*rp, "do", "other_agent", "object", k), name)
         if d.ask is not None and d.ask.object is not None:  # §6.2.4: what is pointed at
             obj_ok((*rp, "do", "ask", "object"), d.ask.object)
         if d.say is not None and c.words is not None:
@@ -520,9 +523,11 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             _check_goal(d.request_goal, (*rp, "do", "request_goal"), at)
     for gi, goal in enumerate(stage.goals):
         _check_goal(goal, (*sp, "goals", gi), at)
-    requested = any(r.do.request_goal for r in stage.caregiver)
+    requested = any(r.do.request_goal or (r.do.other_agent is not None
+                                          and r.do.other_agent.imitate) for r in stage.caregiver)
     if stage.mode is Mode.goal and not stage.goals and not requested:
-        raise at((*sp, "mode"), "a goal stage needs goals or a request_goal caregiver rule")
+        raise at((*sp, "mode"), "a goal stage needs goals, a request_goal caregiver rule or an "
+                 "other_agent act to imitate")
     cond = stage.end.condition
     if cond is not None and cond.holding is not None:
         obj_ok((*sp, "end", "condition", "holding"), cond.holding)

@@ -493,10 +493,58 @@ class Ask(StrictModel):
         return self
 
 
-class OtherAgent(StrictModel):
-    """Act as another agent the robot observes (Exp. 13)."""
+class OtherAct(StrEnum):
+    """What the caregiver's visible arm does to a block (issue 26, docs/OBSERVING.md)."""
 
-    touch: Name
+    touch = "touch"
+    grasp = "grasp"
+    push = "push"
+    move = "move"
+
+
+class OtherAgent(StrictModel):
+    """Act as another agent the robot observes (Exp. 13, §3.8).
+
+    ``touch: OBJECT`` is Exp. 13's act (a cyan hand appears on the object). ``act`` asks for the
+    caregiver's *visible arm* (docs/OBSERVING.md): its k-th firing does ``act[k % len(act)]`` to
+    ``object[(k // len(act)) % len(object)]``, first put ``at`` a place of ``region`` when given.
+    """
+
+    touch: Name | None = None
+    act: list[OtherAct] | None = None
+    object: list[Name] | None = None
+    at: Location | None = None  # put the object here first (e.g. random_unused)
+    region: RegionField = Region.reachable
+    #: does the robot sense what the hand does to the block (touch / holding by the other)?
+    #: false: its end conditions are unknown (§6.2.5), only the cameras see the act
+    felt: bool = True
+    #: store the robot's camera frames of the act, tagged by the interpreting schema
+    frames: bool = True
+    #: also interpret the act through the classifier trained on the frames so far (§6.2.5)
+    classify: bool = False
+    #: the robot then sets itself the interpreted act's outcome as its goal (do what it saw)
+    imitate: bool = False
+
+    @model_validator(mode="before")
+    @classmethod
+    def _lists(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            data = dict(data)
+            for k in ("act", "object"):
+                if isinstance(data.get(k), str):
+                    data[k] = [data[k]]
+        return data
+
+    @model_validator(mode="after")
+    def _touch_or_act(self) -> OtherAgent:
+        if (self.touch is None) == (self.act is None):
+            raise _error("other_agent", "give either 'touch: OBJECT' (Exp. 13) or 'act' and "
+                         "'object' (the visible arm)")
+        if self.act is not None and not self.object:
+            raise _error("other_agent", "'act' needs 'object' (the block(s) it is done to)")
+        if self.act is not None and not self.act:
+            raise _error("other_agent", "'act' lists at least one act")
+        return self
 
 
 class Response(OneOf):

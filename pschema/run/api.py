@@ -243,6 +243,11 @@ def execute(
 
     runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
                     record_images=job.record_images, person=person)
+    beside = Path(job.from_memory).parent / "classifier.json" if job.from_memory else None
+    if beside is not None and beside.is_file():  # the act classifier saved with the memory
+        from pschema.vision.classifier import load as load_classifier
+
+        runner.classifier = load_classifier(beside)  # type: ignore[attr-defined]
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
@@ -284,6 +289,10 @@ def execute(
         try:
             save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene,
                         body=runner.developed_body())
+            if getattr(runner, "classifier", None) is not None:  # beside the memory (§6.2.5)
+                from pschema.vision.classifier import save as save_classifier
+
+                save_classifier(runner.classifier, run_dir / "classifier.json")  # type: ignore[attr-defined]
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
                 "actions": st.actions, "steps": st.step,

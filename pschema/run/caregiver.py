@@ -306,6 +306,10 @@ class Caregiver:
         if kind == "request_goal":
             self.goal = [Observation(o.type, dict(o.props)) for o in spec]
             return Act(i, trig, kind, {"goal": [o.to_json() for o in self.goal]})
+        if kind == "other_agent" and spec.act is not None:  # the visible arm (issue 26)
+            from pschema.run.observing import other_act
+
+            return other_act(self, i, trig, spec)
         if kind == "other_agent":
             before = self.body.perceive()
             self.body.other_agent_touch(spec.touch)

@@ -467,7 +467,13 @@ class Runner:
     def _observe(self, care: Caregiver) -> None:
         """§3.8: explain what the other agent did with one's own schemas; predict its goal."""
         while care.observed:
-            before, after, obj = care.observed.pop(0)
+            item = care.observed.pop(0)
+            if not isinstance(item, tuple):  # the visible arm's act (pschema.run.observing)
+                from pschema.run.observing import interpret_seen
+
+                interpret_seen(self, care, item)
+                continue
+            before, after, obj = item
             exps = explain(self.memory, before, after)
             detail: dict[str, Any] = {"object": obj, "explanations": [
                 {"schema": e.schema_id, "binding": dict(e.instance.binding)} for e in exps[:5]
