@@ -61,6 +61,6 @@ stages:
       # the caregiver grasps the orange block, unfelt; the robot recognises the grasp through
       # the classifier and sets itself its outcome (holding orange) as its goal
       - when: {stage_start: true}
-        do: {other_agent: {act: grasp, object: orange, at: random_unused, region: reachable,
+        do: {other_agent: {act: grasp, object: orange, at: random, region: reachable,
                            felt: false, classify: true, imitate: true}}
     end: {max_steps: 10}

@@ -519,6 +519,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.translation import write_translation
 
     write_translation(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
+    # Exp. 15 (§6.2.5, issue 26): others' acts recognised through a classifier, rendered
+    from pschema.report.classifier import write_classifier
+
+    write_classifier(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
     # the curricula again with rendered perception, compared with state's (issue 30): the
     # progressions over every seed, the other experiments over a few (agreement.py)
     from pschema.report.agreement import write_agreement

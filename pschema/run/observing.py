@@ -215,6 +215,9 @@ def interpret_seen(runner: Runner, care: Caregiver, seen: SeenAct) -> None:
                          for e in final[:5]],
         "interpreted_as": kind, "source": source, "bound_objects": bound,
         "memory_only": mem_kind, "classifier": cls_kind, "reference": ref_kind,
+        "memory_only_objects": bound_objects(runner.body, exps[0]) if exps else [],
+        "reference_objects": bound_objects(runner.body, ref[0]) if ref else [],
+        "stage": runner.state.stage,
     }
     if top is not None:
         detail["predicted_chains"] = [list(c) for c in predict_goal(mem, top.schema_id)]
