@@ -327,6 +327,21 @@ def check_exp14_translation(run: Run) -> None:
     assert not wrong, f"wrong answers: {wrong[:3]}"
 
 
+def check_exp15_classifier(run: Run) -> None:
+    """§3.8/§6.2.5: each watched act explained by the robot's own schema, bound to the block
+    acted on; an unfelt grasp recognised through the classifier and imitated"""
+    obs = run.summary["observations"]
+    watched = [o for o in obs if o["stage"] == "watching the caregiver"]
+    assert len(watched) == 8
+    for o in watched:
+        assert o["interpreted_as"] == {"touch": "reach", "grasp": "grasp"}[o["act"]], o
+        assert o["bound_objects"] == [o["object"]] and o["source"] == "memory", o
+    (seen,) = [o for o in obs if o["stage"] == "doing what it saw"]
+    assert seen["source"] == "classifier" and seen["interpreted_as"] == "grasp", seen
+    assert any(p["stage"] == "doing what it saw" and p["event"] == "achieved"
+               for p in run.messages("/agent/plan"))
+
+
 CHECKS: dict[str, Callable[[Run], None]] = {
     name.removeprefix("check_"): f for name, f in globals().items() if name.startswith("check_")
 }

@@ -103,10 +103,10 @@ def markdown(by_seed: dict[int, list[dict[str, Any]]], fig: dict[str, Any],
     for v in by_seed.values():
         for o in v:
             k = kinds.setdefault((o["act"], str(o.get("reference"))), [0, 0, 0])
-            w, m = score(o)
+            with_clf, mem = score(o)
             k[0] += 1
-            k[1] += w
-            k[2] += m
+            k[1] += int(with_clf)
+            k[2] += int(mem)
     every = [o for v in by_seed.values() for o in v]
     kind_only = sum(o.get("memory_only") == o.get("reference") for o in every) / max(1, len(every))
     lines = [
@@ -141,8 +141,8 @@ def markdown(by_seed: dict[int, list[dict[str, Any]]], fig: dict[str, Any],
         "| act | reference | acts | recognised (memory + classifier) | recognised (memory only) |",
         "|---|---|---|---|---|",
     ]
-    for (act, ref), (n, w, m) in sorted(kinds.items()):
-        lines.append(f"| {act} | {ref} | {n} | {w} | {m} |")
+    for (act, ref), (n, hits, alone) in sorted(kinds.items()):
+        lines.append(f"| {act} | {ref} | {n} | {hits} | {alone} |")
     lines += [
         "",
         "Why the memory alone fails: without the touch it cannot tell a touch from the hand "

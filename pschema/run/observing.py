@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 from pschema.agent import Observation, WorldState
 from pschema.agent.interpret import Explanation, egocentric, explain, predict_goal
-from pschema.agent.observation import is_variable
 from pschema.agent.memory import SchemaMemory
+from pschema.agent.observation import is_variable
 from pschema.curriculum.models import RANDOM_UNUSED, OtherAgent
 from pschema.messages import CaregiverMsg, FrameMsg
 from pschema.run.caregiver import Act, Caregiver
@@ -133,7 +133,7 @@ def observations_for(memory: SchemaMemory, kind: str, before: WorldState,
     target = [o.get("id") for o in before.observations if o.type == "visual"
               and not onto.is_self(o) and o.get("id") != "other_hand"
               and where and all(o.get(k) == v for k, v in where.items())]
-    if not target:
+    if not target or target[0] is None:
         return [], []
     tid = target[0]
     cond = egocentric(before, memory).conditions(onto)
