@@ -11,8 +11,9 @@ sense the hand's touch / grasp (its start and end conditions known, as in traini
 - ``memory_only``: the memory interpreting what it sensed alone (§3.8);
 - ``chance``: one in the number of classes (guessing the kind, the object given for free).
 
-Writes ``classifier.md`` and ``classifier.json`` (``--ci``: ``classifier_ci.*`` over
-:data:`CI_SEEDS` seeds, which CI byte-checks). Byte-deterministic: no timings or paths.
+Writes ``classifier.md`` and ``classifier.json``, and from the same runs' first
+:data:`CI_SEEDS` seeds ``classifier_ci.*``, which CI byte-checks (``--ci``: only those, running
+only those seeds). Byte-deterministic: no timings or paths.
 
 Usage: ``python -m pschema.report.classifier [--out results] [--seeds 20] [--ci] [--jobs N]``
 """
@@ -161,12 +162,19 @@ def write_classifier(out: Path, seeds: Sequence[int], *, ci: bool = False,
     with tempfile.TemporaryDirectory(prefix="pschema-exp15-") as tmp:
         dirs = run(list(seeds), Path(tmp), executor, jobs)
         got = {s: acts(d) for s, d in sorted(dirs.items())}
+    out.mkdir(parents=True, exist_ok=True)
+    fig = _write(got, out, "classifier_ci" if ci else "classifier")
+    if not ci and set(range(CI_SEEDS)) <= set(got):  # the CI subset, from the same runs
+        _write({s: got[s] for s in range(CI_SEEDS)}, out, "classifier_ci")
+    return fig
+
+
+def _write(got: dict[int, tuple[list[dict[str, Any]], list[str], bool]], out: Path,
+           name: str) -> dict[str, Any]:
     by_seed = {s: [o for o in g[0] if o.get("stage") != IMITATION] for s, g in got.items()}
     classes = sorted({c for g in got.values() for c in g[1]})
     imitated = {s: g[2] for s, g in got.items()}
     fig = figures(by_seed, classes)
-    out.mkdir(parents=True, exist_ok=True)
-    name = "classifier_ci" if ci else "classifier"
     (out / f"{name}.json").write_text(json.dumps(fig, indent=2) + "\n")
     (out / f"{name}.md").write_text(markdown(by_seed, fig, imitated))
     return fig

@@ -106,3 +106,23 @@ def test_the_classifier_makes_the_robot_do_what_it_saw(exp15: Path, tmp_path: Pa
     plans = read_log(exp15 / "log.mcap", topics=["/agent/plan"]).messages("/agent/plan")
     achieved = [p for p in plans if p.stage == stage and p.event == "achieved"]
     assert achieved and achieved[0].goal[0].props == {"id": 4}  # holding orange
+
+
+def test_a_later_run_from_the_memory_uses_the_classifier_saved_beside_it(exp15: Path,
+                                                                        tmp_path: Path):
+    """A run started --from-memory loads classifier.json from beside memory.json: the unfelt
+    grasp is recognised (and imitated) though this run has tagged no frame of its own."""
+    import yaml
+
+    cfg = yaml.safe_load(EXP15.read_text())
+    cfg["stages"] = [s for s in cfg["stages"] if s.get("name") == "doing what it saw"]
+    cur = tmp_path / "later.yaml"
+    cur.write_text(yaml.safe_dump(cfg))
+    r = subprocess.run([sys.executable, "-m", "pschema", "run", str(cur), "--quiet",
+                        "--from-memory", str(exp15 / "memory.json"), "--out", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    (run,) = list((tmp_path / "exp15_classifier").iterdir())
+    (seen,) = json.loads((run / "summary.json").read_text())["observations"]
+    assert seen["source"] == "classifier" and seen["interpreted_as"] == "grasp"
+    assert _stage_actions(run, "doing what it saw") == ["reach", "grasp"]
