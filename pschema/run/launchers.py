@@ -583,9 +583,10 @@ def _use_token_if_any() -> None:
     if os.environ.get("RAY_AUTH_MODE") is not None:
         return
     try:
-        from ray._private.authentication.authentication_token_setup import (
-            maybe_enable_token_auth_if_token_available,
-        )
+        from ray._private.authentication import authentication_token_setup as setup
     except ImportError:  # a Ray without token authentication
         return
-    maybe_enable_token_auth_if_token_available(warn_if_disabled=False)
+    # a private helper of some Ray releases; the locked one (2.61) presents the token itself
+    enable = getattr(setup, "maybe_enable_token_auth_if_token_available", None)
+    if enable is not None:
+        enable(warn_if_disabled=False)
