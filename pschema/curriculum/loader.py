@@ -123,6 +123,7 @@ def load_curriculum(
         _apply_override(root, text)
     cur = _validate(root)
     _check_references(cur, root, known_scenes)
+    cur = _resolve_teachers(cur, root, path)
     if checks is not None:
         for where, message in checks(cur):
             _, src, found = locate(root, where)
@@ -466,6 +467,30 @@ def _check_references(cur: Curriculum, root: Node, known_scenes: Collection[str]
             raise at((*sp, "name"), f"duplicate stage name {stage.name!r}")
         names.append(stage.name)
         _check_stage(stage, sp, objects, at)
+
+
+def _resolve_teachers(cur: Curriculum, root: Node, path: Path) -> Curriculum:
+    """A robot caregiver's memory (docs/POPULATIONS.md): relative to the curriculum file,
+    made absolute (the resolved curriculum runs anywhere), and there."""
+
+    def resolved(teacher: Any, where: Path_) -> Any:
+        if teacher is None:
+            return None
+        p = Path(teacher.robot).expanduser()
+        if not p.is_absolute():
+            p = (path.parent / p).resolve()
+        if not p.is_file():
+            _, src, found = locate(root, where)
+            raise fail(src, found if len(found) >= len(where) else where,
+                       f"no robot memory at {p} (a run's memory.json)")
+        return teacher.model_copy(update={"robot": str(p)})
+
+    if cur.caregiver is None and all(s.teacher is None for s in cur.stages):
+        return cur
+    stages = [s if s.teacher is None else s.model_copy(update={"teacher": resolved(
+        s.teacher, ("stages", i, "caregiver", "robot"))}) for i, s in enumerate(cur.stages)]
+    return cur.model_copy(update={"stages": stages, "caregiver": resolved(
+        cur.caregiver, ("caregiver", "robot"))})
 
 
 def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:

@@ -606,10 +606,28 @@ class End(StrictModel):
 INTERACTIVE = "interactive"
 
 
+class RobotTeacher(StrictModel):
+    """A developed robot as the caregiver (appendix A.1's further work, docs/POPULATIONS.md).
+
+    ``robot``: the memory it developed (a run's ``memory.json``; a relative path is relative to
+    the curriculum file). It carries out the stage's rules, but what it says is its own word
+    for what it perceives: the learner's act, interpreted with its own schemas (§3.8), or what
+    it shows. ``noise``: the chance it mis-names (says another word it knows) each time.
+    """
+
+    robot: Annotated[str, Field(min_length=1)]
+    noise: Probability = 0.0
+    #: below this strength it has no word for what it sees, and says nothing (naming, §6.2.4)
+    threshold: Probability = 0.2
+
+
 def _caregiver_word(value: Any) -> Any:
     if isinstance(value, str):
         raise _error("caregiver", f"a stage's caregiver is a list of rules or "
                      f"{INTERACTIVE!r}, not {value!r}{suggest(value, [INTERACTIVE])}")
+    if isinstance(value, dict):
+        raise _error("caregiver", "a stage's caregiver is a list of rules, "
+                     f"{INTERACTIVE!r} or a robot: {{robot: memory.json, rules: [...]}}")
     return value
 
 
@@ -629,6 +647,9 @@ class Stage(StrictModel):
     thesis_row: ThesisRow | None = None
     #: the language of the words said in this stage unless a ``say`` gives one (§6.2.4)
     lang: Name | None = None
+    #: a developed robot carries out this stage's rules (``caregiver: {robot: memory.json,
+    #: rules: [...]}``, docs/POPULATIONS.md)
+    teacher: RobotTeacher | None = None
 
     @model_serializer(mode="wrap")
     def _scripted_as_before(self, handler: Any) -> Any:
@@ -638,14 +659,21 @@ class Stage(StrictModel):
             out.pop("interactive", None)
         if isinstance(out, dict) and self.lang is None:
             out.pop("lang", None)
+        if isinstance(out, dict) and self.teacher is None:
+            out.pop("teacher", None)
         return out
 
     @model_validator(mode="before")
     @classmethod
     def _interactive_caregiver(cls, data: Any) -> Any:
-        """``caregiver: interactive`` is short for ``caregiver: []`` + ``interactive: true``."""
+        """``caregiver: interactive`` is short for ``caregiver: []`` + ``interactive: true``;
+        ``caregiver: {robot: M, rules: [...]}`` for ``caregiver: [...]`` + ``teacher: {robot: M}``."""
         if isinstance(data, dict) and data.get("caregiver") == INTERACTIVE:
             data = {**data, "caregiver": [], "interactive": True}
+        care = data.get("caregiver") if isinstance(data, dict) else None
+        if isinstance(care, dict) and "robot" in care:
+            spec = {k: v for k, v in care.items() if k != "rules"}
+            data = {**data, "caregiver": care.get("rules", []), "teacher": spec}
         return data
 
     @model_validator(mode="after")
@@ -664,7 +692,22 @@ class Curriculum(StrictModel):
     robot: Robot
     agent: Agent = Field(default_factory=Agent)
     thesis: ThesisRef | None = None
+    #: a developed robot as every stage's caregiver, carrying out the stages' rules
+    #: (``caregiver: {robot: memory.json, noise: p}``, docs/POPULATIONS.md)
+    caregiver: RobotTeacher | None = None
     stages: list[Stage] = Field(min_length=1)
+
+    @model_serializer(mode="wrap")
+    def _scripted_as_before(self, handler: Any) -> Any:
+        # a script-taught curriculum serialises (and hashes) exactly as before the field existed
+        out = handler(self)
+        if isinstance(out, dict) and self.caregiver is None:
+            out.pop("caregiver", None)
+        return out
+
+    def teacher_of(self, stage: Stage) -> RobotTeacher | None:
+        """The robot that is ``stage``'s caregiver, if one is (the stage's own first)."""
+        return stage.teacher if stage.teacher is not None else self.caregiver
 
     def stage(self, name: str) -> Stage:
         """The stage called ``name``."""

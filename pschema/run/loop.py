@@ -498,8 +498,7 @@ class Runner:
         # Each stage starts from a clear table; its caregiver rules introduce the objects.
         for name in self.body.present_objects():
             self.body.remove(name)
-        care = make_caregiver(self.body, stage, self.rng, self.used_locations, self.person,
-                              self.cur.robot.objects)
+        care = self._caregiver(stage)
         care.answerer = self._answerer(stage)
         self._emit_acts(care.stage_start())
         self._observe(care)
@@ -564,6 +563,20 @@ class Runner:
         if mode == "babble":
             self.babbler.finish(stage)
         return self._end_stage(index, stage, reason)
+
+    def _caregiver(self, stage: Stage) -> Caregiver:
+        """The stage's caregiver: scripted (or a person), or a developed robot carrying out
+        the same rules (``caregiver: {robot: memory.json}``, pschema.run.robot_caregiver)."""
+        teacher = self.cur.teacher_of(stage)
+        if teacher is None:
+            return make_caregiver(self.body, stage, self.rng, self.used_locations, self.person,
+                                  self.cur.robot.objects)
+        from pschema.run.robot_caregiver import RobotCaregiver
+
+        if not hasattr(self, "_teacher_rng"):  # its mis-namings: a stream of their own
+            self._teacher_rng = np.random.default_rng([self.seed, 25])
+        return RobotCaregiver(self.body, stage, self.rng, self.used_locations, teacher,
+                              self._teacher_rng)
 
     def _end_stage(self, index: int, stage: Stage, reason: str) -> ev.SummaryRow:
         st = self.state
