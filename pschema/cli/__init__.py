@@ -72,7 +72,7 @@ def _register() -> None:
         return
     _REGISTERED = True
     for mod in ("validate", "run", "replay", "compare", "inspect", "init", "listing",
-                "caregiver", "scene"):
+                "caregiver", "scene", "generations"):
         try:
             m = import_module(f"pschema.cli.{mod}")
         except ModuleNotFoundError as exc:  # a command module not written yet

@@ -524,6 +524,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.agreement import write_agreement
 
     write_agreement(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
+    # populations: robots teaching robots over generations (issue 25, docs/POPULATIONS.md)
+    from pschema.report.population import write_population
+
+    write_population(a.out, executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 
