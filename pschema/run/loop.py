@@ -489,6 +489,7 @@ class Runner:
         return self.state.rows
 
     def run_stage(self, index: int, stage: Stage) -> ev.SummaryRow:
+        stage = self._as_taught(stage)
         st = self.state
         st.stage = stage.name
         self._stage_step = 0
@@ -563,6 +564,14 @@ class Runner:
         if mode == "babble":
             self.babbler.finish(stage)
         return self._end_stage(index, stage, reason)
+
+    def _as_taught(self, stage: Stage) -> Stage:
+        """A stage's ``words`` are the script's; a robot caregiver says its own words, and
+        each is audible where the scripted word it stands for would have been."""
+        if self.cur.teacher_of(stage) is None or stage.constraints.words is None:
+            return stage
+        return stage.model_copy(update={
+            "constraints": stage.constraints.model_copy(update={"words": None})})
 
     def _caregiver(self, stage: Stage) -> Caregiver:
         """The stage's caregiver: scripted (or a person), or a developed robot carrying out
