@@ -89,6 +89,7 @@ def run_generations(
         raise UsageError("--generations must be 0 or more and --population 1 or more")
     if not 0.0 <= noise <= 1.0:
         raise UsageError(f"--noise is a probability in [0, 1], not {noise}")
+    out = Path(out).resolve()  # a worker's working directory is not the driver's (Ray)
     n = (generations + 1) * population
     plan = plan_sweep(Path(curriculum), seeds=n, first_seed=first_seed, perception="state")
     by_seed = {s.seed: s for s in plan.specs}
