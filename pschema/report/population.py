@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pschema.run.population import Learner, Population, learners, run_generations
+from pschema.run.population import Learner, Population, run_generations
 
 ROOT = Path(__file__).resolve().parents[2]
 CURRICULUM = ROOT / "curricula" / "population_touch.yaml"
@@ -310,6 +310,58 @@ def closing_note(fig: Mapping[str, Any]) -> str:
     return "; ".join(parts)
 
 
+def interpretation(fig: Mapping[str, Any]) -> str:
+    """The closing note's reading of the curves, each claim checked on the figures."""
+    ref = fig["reference"]
+    out = []
+    zero = fig["noise"].get("0")
+    if zero is not None and len(zero["generations"]) > 1:
+        rows = zero["generations"]
+        lost = sorted(set(ref) - set(rows[1]["words"]))
+        steady = all(r["agreement_with_g0"] == rows[1]["agreement_with_g0"] for r in rows[1:])
+        whole = all(r["agreement_within"]["mean"] == 1.0 for r in rows)
+        out.append(
+            "Without noise the lexicon is passed on "
+            + ("unchanged from generation 1 on" if steady else "with changes")
+            + (", every learner of a generation mapping its words alike" if whole else "")
+            + (", except the words for what a watching robot cannot see: "
+               + ", ".join(f"'{w}'" for w in lost)
+               + " (said on an act whose only effect is on the learner's own body, a release "
+                 "with nothing held: §3.8's interpretation needs a visible effect, so no robot "
+                 "names it)" if lost else "")
+            + ".")
+    noisy = {k: lv["generations"] for k, lv in fig["noise"].items() if k != "0"}
+    if noisy and all(len(r) > 1 for r in noisy.values()):
+        falls = all(r[-1]["agreement_with_g0"]["mean"] < r[1]["agreement_with_g0"]["mean"]
+                    for r in noisy.values())
+        converged = any(r[-1]["agreement_within"]["mean"] == 1.0 for r in noisy.values())
+        ordered = [r[-1]["agreement_with_g0"]["mean"]
+                   for _, r in sorted(noisy.items(), key=lambda kv: float(kv[0]))]
+        more = all(a > b for a, b in itertools.pairwise(ordered))
+        out.append(
+            "With noise, agreement with generation 0 "
+            + ("falls over the generations at every noise level" if falls
+               else "does not fall at every noise level")
+            + (", lower in the last generation the higher the noise" if more else "")
+            + ", and "
+            + ("no noisy population converges on a shared lexicon of its own (agreement within "
+               "the last generation below 1)" if not converged
+               else "a noisy population converges on a shared lexicon of its own")
+            + ".")
+        if not converged:
+            out.append(
+                "This is not the Steels-style outcome, nor should it be: in Steels' language "
+                "games speaker and hearer learn from each game's success or failure and align, "
+                "horizontally, so a population converges on a shared lexicon despite the "
+                "randomness of communication (§2.3.5, [106]). Here transmission is vertical and "
+                "one-way — the teacher speaks, the learner never answers — so every "
+                "generation's mis-namings are inherited and add up, as in iterated learning "
+                "without feedback. One mis-naming can cost a word: Alg. 8 keeps only what the "
+                "observations heard with a word share, so a name once heard with the other "
+                "block names neither (docs/POPULATIONS.md).")
+    return " ".join(out)
+
+
 def markdown(fig: Mapping[str, Any]) -> str:
     p = fig["paired"]
     st, rt = p["script_taught"], p["robot_taught"]
@@ -347,7 +399,7 @@ def markdown(fig: Mapping[str, Any]) -> str:
         lines += ["", f"## Noise {key}", "", table(lv["generations"]).rstrip()]
     lines += ["", "Plot: `population.png` (agreement with generation 0 and within each "
               "generation, per noise level).", "", "## What the curves show", "",
-              closing_note(fig) + "."]
+              closing_note(fig) + ".", "", interpretation(fig)]
     return "\n".join(lines) + "\n"
 
 
