@@ -22,7 +22,7 @@ Per generation (``results/population.md`` + ``.json``, ``make tables``):
   the verb alone). A learner without a word for the verb or the block fails that command.
 
 Noise levels 0, 0.1 and 0.3 share one script-taught generation 0. Besides, the done-when of
-issue 25: 20 learners taught by the script and 20 taught by those robots (noise 0), each
+issue 25: 20 learners taught by the script and 20 taught by robots drawn from them (noise 0), each
 checked for the touching schema, a word for it, and the commands.
 """
 
@@ -381,7 +381,8 @@ def markdown(fig: Mapping[str, Any]) -> str:
         "## Robot-taught vs script-taught",
         "",
         f"{p['learners']} learners taught by the script (seeds 1000-{1000 + p['learners'] - 1}) "
-        f"and {p['learners']} taught by those robots (noise 0):",
+        f"and {p['learners']} taught by robots drawn from them (noise 0, seeds "
+        f"{1000 + p['learners']}-{1000 + 2 * p['learners'] - 1}):",
         "",
         "| taught by | touching schema | touching and a word for it | commands obeyed "
         "(mean ± sd) | all three commands obeyed |",
