@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from typing import Any
 
 import cv2
 import mujoco
@@ -100,6 +101,7 @@ class Renderer:
     """Offscreen renderer for perception cameras (shadows and multisampling off in the MJCF)."""
 
     def __init__(self, model: mujoco.MjModel, width: int, height: int) -> None:
+        self._args = (model, width, height)
         try:
             self._r = mujoco.Renderer(model, height=height, width=width)
         except Exception as exc:  # noqa: BLE001 - GL failures surface as many types
@@ -112,6 +114,11 @@ class Renderer:
         self._opt.geomgroup[:] = 0
         for g in PERCEPTION_GROUPS:
             self._opt.geomgroup[g] = 1
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        # a GL context cannot be pickled: a checkpointed body (pschema.run.checkpoint) gets a
+        # new renderer of the same model (shared in the pickle) and size when it is loaded
+        return (Renderer, self._args)
 
     def render(self, data: mujoco.MjData, camera: int) -> np.ndarray:
         self._r.update_scene(data, camera=camera, scene_option=self._opt)

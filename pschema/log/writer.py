@@ -232,6 +232,21 @@ class Recorder:
         body = scene_update(list(entities), t)
         self._add(cid, t, json.dumps(body, separators=(",", ":")).encode())
 
+    def write_recorded(self, topic: str, log_time: int, data: bytes) -> None:
+        """Copy one message of an earlier log of this run as it was recorded (a run resumed
+        from a checkpoint begins its new log with the messages written before it)."""
+        cid = self._channels.get(topic)
+        if cid is None:
+            if topic.startswith(CAMERA_PREFIX):
+                name, schema = IMAGE_SCHEMA_NAME, foxglove_schema_bytes(COMPRESSED_IMAGE_SCHEMA)
+            elif topic == SCENE_TOPIC:
+                name, schema = SCENE_SCHEMA_NAME, foxglove_schema_bytes(SCENE_UPDATE_SCHEMA)
+            else:
+                raise LogError(f"{self.path}: no schema for the recorded topic {topic}")
+            cid = self._channel(topic, name, schema)
+        self._last_time[cid] = max(self._last_time.get(cid, log_time), log_time)
+        self._add(cid, log_time, bytes(data))
+
     # -- bounding what a crash loses ---------------------------------------------------------
     def flush(self) -> None:
         """Close the chunk under way and hand everything written so far to the OS.

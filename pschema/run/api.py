@@ -27,6 +27,7 @@ from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import SIGINT_SEEN, MemoryFileError, PschemaError, UsageError
 from pschema.messages import StageMsg, SummaryRow
+from pschema.run.checkpoint import Checkpoint
 from pschema.run.rundir import Manifest, git_info, make_run_dir, utc_now, versions, write_json
 
 
@@ -160,8 +161,10 @@ def execute(
     """Run ``job`` into a new run directory under ``out_root``.
 
     ``resume``: continue a crashed or interrupted run in its own directory instead
-    (:func:`prepare_resume`): the run is re-executed from its start with the same seed, every
-    message it writes checked against the recorded ones, and goes on from where they end.
+    (:func:`prepare_resume`): from its last checkpoint (:mod:`pschema.run.checkpoint`: the
+    log's messages up to it are copied, the runner is loaded) or, without a usable one, from
+    its start with the same seed; every message written after that is checked against the
+    recorded ones until they end, and the run goes on.
 
     ``person``: who acts on the curriculum's interactive stages (a terminal, or a
     :class:`~pschema.run.caregiver.RecordedSession`); ``on_record(recorder)`` is called once the
@@ -171,6 +174,7 @@ def execute(
     are done — ``replay --verify`` of a run that was interrupted re-runs only as far."""
     from pschema.body.registry import make_embodiment
     from pschema.log.writer import Recorder
+    from pschema.run.checkpoint import Checkpointer, policy_from_env
     from pschema.run.loop import Runner, memory_config
 
     cur = job.curriculum
@@ -178,12 +182,19 @@ def execute(
         raise UsageError(f"{job.source}: a stage has an interactive caregiver (a person at the "
                          "terminal): run it with 'pschema run', not in a sweep")
     memory: SchemaMemory | None = None
-    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception, job.seed)
+    ckpt = resume.checkpoint if resume is not None else None
+    if ckpt is not None:
+        body = ckpt.runner.body  # the checkpointed body (its renderer rebuilt when loaded)
+    else:
+        body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception,
+                               job.seed)
     if job.perception == "rendered":
         probe = getattr(body, "camera_images", None)
-        if callable(probe):
+        if callable(probe) and ckpt is None:
             probe()  # no headless GL: RenderingUnavailableError now, before any run directory
-    if job.from_memory is not None:
+    if ckpt is not None:
+        memory = ckpt.runner.memory
+    elif job.from_memory is not None:
         memory = load_memory(job.from_memory)
         developed = load_body(job.from_memory)  # learnt maps: no babbling again
         if developed is not None and callable(getattr(body, "develop_from_json", None)):
@@ -241,8 +252,20 @@ def execute(
         if progress is not None:
             progress(stage, step, budget)
 
-    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
-                    record_images=job.record_images, person=person)
+    if ckpt is None:
+        runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
+                        record_images=job.record_images, person=person)
+    else:  # the checkpointed runner, with this process's sink and hooks
+        runner = ckpt.runner
+        runner.sink, runner.progress, runner.person = recorder, tick, person
+    checkpointer: Checkpointer | None = None
+    every_steps, every_seconds = policy_from_env()
+    if person is None and (every_steps or every_seconds is not None):
+        # a person's acts are not re-done on resume: runs with one are not checkpointed
+        checkpointer = Checkpointer(run_dir, recorder, job.config_hash, every_steps=every_steps,
+                                    every_seconds=every_seconds)
+        checkpointer.runner = runner
+        runner.checkpoint = checkpointer
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
@@ -251,7 +274,12 @@ def execute(
             on_record(recorder)
         if stop():
             raise KeyboardInterrupt
-        runner.run()
+        if ckpt is not None:
+            assert resume is not None
+            resume.copy_to(recorder, ckpt.messages)
+            runner.run(resumed=(ckpt.stage_index, ckpt.loop))
+        else:
+            runner.run()
     except KeyboardInterrupt:
         status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
         raise
@@ -293,8 +321,13 @@ def execute(
         finally:
             try:
                 recorder.close(log_status)  # type: ignore[arg-type]
+                extra: dict[str, Any] = {}
+                if checkpointer is not None:
+                    extra["checkpoints"] = checkpointer.stats()
+                    if status == "COMPLETED":
+                        checkpointer.remove()
                 manifest.finish(status, failure, seconds=round(seconds, 3),
-                                actions=st.actions, steps=st.step)
+                                actions=st.actions, steps=st.step, **extra)
             finally:
                 close = getattr(body, "close", None)
                 if callable(close):
@@ -323,6 +356,16 @@ class Resume:
     metadata: dict[str, str]
     previous: dict[str, Any]
     checked: int = 0
+    #: the last checkpoint, when usable (else the run is re-executed from its start)
+    checkpoint: Checkpoint | None = None
+    #: why a checkpoint there is was not used
+    unusable: str | None = None
+
+    def copy_to(self, recorder: Any, n: int) -> None:
+        """Begin the new log with the first ``n`` recorded messages (those before the
+        checkpoint); the check tap counts them as reproduced."""
+        for topic, log_time, data in self.expected[:n]:
+            recorder.write_recorded(topic, log_time, data)
 
     def check(self, topic: str, name: str, schema: bytes, log_time: int, data: bytes) -> None:
         """A recorder tap: the message being written equals the recorded one at its place."""
@@ -343,9 +386,14 @@ class Resume:
     def manifest_fields(self) -> dict[str, Any]:
         prev = self.previous
         history = list(prev.get("resumed", []))
+        ck = self.checkpoint
         history.append({"at": utc_now(), "recorded_messages": len(self.expected),
                         "previous_status": prev.get("status"), "previous_pid": prev.get("pid"),
-                        "previous_host": prev.get("host")})
+                        "previous_host": prev.get("host"),
+                        # where it went on from: a checkpoint's step, or 0 (re-executed)
+                        "from_step": ck.step if ck is not None else 0,
+                        "from_message": ck.messages if ck is not None else 0,
+                        **({"checkpoint_unusable": self.unusable} if self.unusable else {})})
         return {"first_started": prev.get("first_started") or prev.get("started"),
                 "resumed": history, "argv": list(prev.get("argv", [])) + ["(resumed)"]}
 
@@ -361,9 +409,11 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
 
     A run is resumable when its manifest says CRASHED (its process is gone) or INTERRUPTED
     or FAILED; its ``config.resolved.yaml`` and manifest give the job (seed, perception,
-    ``--record-images``, ``--from-memory``). The checkpoint is the run's start with its seed
-    (every RNG stream is seeded from it): the run is re-executed deterministically and every
-    message it writes is checked against what the log recorded, then it goes on.
+    ``--record-images``, ``--from-memory``). It goes on from its last checkpoint
+    (``checkpoint.pkl``, :mod:`pschema.run.checkpoint`) when there is a usable one; else from
+    the run's start with its seed (every RNG stream is seeded from it), re-executed
+    deterministically. Every message written past the checkpoint is checked against what the
+    log recorded, then the run goes on.
 
     Raises:
         UsageError: (exit 2) not a run directory, still running, already completed, an
@@ -427,6 +477,10 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
     if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
         raise UsageError(f"--resume {run_dir}: a run with an interactive caregiver cannot be "
                          "resumed (the person's acts after the crash were never recorded)")
+    checkpoint, unusable = _usable_checkpoint(run_dir, job, len(expected))
+    if unusable:
+        print(f"resume: not from the checkpoint ({unusable}): re-executing from the start",
+              file=sys.stderr)
     # keep the record being reproduced until the resumed run has written at least as much
     base = run_dir / RESUME_BASE
     if best != base:
@@ -434,7 +488,26 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
     for p in (partial_path(run_dir / "log.mcap"), run_dir / "log.mcap"):
         with contextlib.suppress(FileNotFoundError):
             p.unlink()
-    return job, Resume(run_dir, expected, metadata, man)
+    return job, Resume(run_dir, expected, metadata, man, checkpoint=checkpoint,
+                       unusable=unusable)
+
+
+def _usable_checkpoint(run_dir: Path, job: Job, recorded: int
+                       ) -> tuple[Checkpoint | None, str | None]:
+    """The run's checkpoint if it can be continued from, else (None, why not)."""
+    from pschema.run.checkpoint import CheckpointUnusable, load
+
+    try:
+        ck = load(run_dir)
+    except CheckpointUnusable as exc:
+        return None, str(exc)
+    if ck is None:
+        return None, None
+    if ck.config_hash != job.config_hash:
+        return None, "it is of another configuration"
+    if ck.messages > recorded:
+        return None, f"it counts {ck.messages} messages, the log holds {recorded}"
+    return ck, None
 
 
 def resume_run(run_dir: Path, *, progress: Callable[[str, int, int], None] | None = None

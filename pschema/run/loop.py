@@ -12,6 +12,7 @@ MCAP recorder) and reports progress through a callback.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -139,6 +140,20 @@ class Runner:
         #: a body developed before the run (maps saved with a ``--from-memory`` memory) does
         #: not babble again: its babble stages are skipped
         self._developed_at_start = bool(getattr(body, "developed", False))
+        #: called at every stage-step boundary with (stage index, the loop's state): where a
+        #: mid-run checkpoint is taken (pschema.run.checkpoint); None: no checkpoints
+        self.checkpoint: Callable[[int, dict[str, Any]], None] | None = None
+
+    #: what a checkpoint leaves out: the sinks and hooks of the process that runs it (the
+    #: resumed process attaches its own); everything else on the runner is its state
+    HOOKS = ("sink", "progress", "person", "checkpoint")
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k not in self.HOOKS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.sink, self.progress, self.person, self.checkpoint = NullSink(), None, None, None
 
     # -- perception ------------------------------------------------------------------------
     def _senses(self, world: WorldState, stage: Stage) -> WorldState:
@@ -237,21 +252,22 @@ class Runner:
     def _answerer(self, stage: Stage) -> Callable[[Question], Answer]:
         """How the robot answers a caregiver's question in ``stage``: from its memory, about
         what it perceives now (the object pointed at, or all in view) and the schema it is
-        executing (the last one executed)."""
+        executing (the last one executed). A partial, not a closure: it is checkpointed with
+        the caregiver that holds it."""
+        return functools.partial(self._answer, stage)
+
+    def _answer(self, stage: Stage, q: Question) -> Answer:
         from pschema.agent import naming
 
-        def answer(q: Question) -> Answer:
-            world = self.perceive(stage)
-            present = sorted(world.conditions(self.memory.ontology), key=Observation.sort_key)
-            attended = None
-            if q.object is not None:
-                oid = getattr(self.body, "ids", {}).get(q.object, q.object)
-                attended = [o for o in present if o.get("id") == oid]
-            inst = getattr(self, "_doing", None)
-            return naming.answer(self.memory, q, present, attended,
-                                 None if inst is None else inst.schema)
-
-        return answer
+        world = self.perceive(stage)
+        present = sorted(world.conditions(self.memory.ontology), key=Observation.sort_key)
+        attended = None
+        if q.object is not None:
+            oid = getattr(self.body, "ids", {}).get(q.object, q.object)
+            attended = [o for o in present if o.get("id") == oid]
+        inst = getattr(self, "_doing", None)
+        return naming.answer(self.memory, q, present, attended,
+                             None if inst is None else inst.schema)
 
     def _emit_answer(self, rule: int, q: Question, a: Answer) -> None:
         from pschema.messages import AnswerMsg, WordScore
@@ -482,13 +498,22 @@ class Runner:
             self.observations.append(detail)
 
     # -- stages ----------------------------------------------------------------------------
-    def run(self) -> list[ev.SummaryRow]:
-        self.observations: list[dict[str, Any]] = []
+    def run(self, resumed: tuple[int, dict[str, Any]] | None = None) -> list[ev.SummaryRow]:
+        """Run every stage; ``resumed``: (stage index, loop state) of a checkpoint to go on
+        from, on a runner restored from it (pschema.run.checkpoint)."""
+        if resumed is None:
+            self.observations: list[dict[str, Any]] = []
+        start = 0 if resumed is None else resumed[0]
         for i, stage in enumerate(self.cur.stages):
-            self.run_stage(i, stage)
+            if i < start:
+                continue
+            self.run_stage(i, stage, resumed[1] if resumed is not None and i == start else None)
         return self.state.rows
 
-    def run_stage(self, index: int, stage: Stage) -> ev.SummaryRow:
+    def run_stage(self, index: int, stage: Stage, resumed: dict[str, Any] | None = None
+                  ) -> ev.SummaryRow:
+        if resumed is not None:  # from a checkpoint: the stage is under way
+            return self._stage_loop(index, stage, **resumed)
         st = self.state
         st.stage = stage.name
         self._stage_step = 0
@@ -515,6 +540,19 @@ class Runner:
         self._map_growth: list[bool] = []
         if mode == "babble" and self._developed_at_start:
             return self._end_stage(index, stage, "developed")
+        return self._stage_loop(
+            index, stage, care=care, end=end, quiet_steps=quiet_steps,
+            created_in_stage=created_in_stage, gens_before=gens_before, max_exc=max_exc,
+            reason=reason, goals=goals, goal_run=goal_run, mode=mode)
+
+    def _stage_loop(
+        self, index: int, stage: Stage, *, care: Caregiver, end: Any, quiet_steps: int,
+        created_in_stage: int, gens_before: set[int], max_exc: list[float], reason: str,
+        goals: list, goal_run: GoalRun | None, mode: str,
+    ) -> ev.SummaryRow:
+        """The stage's time steps. Its keyword arguments are the state the loop carries from
+        step to step (with the runner's own): what a checkpoint saves at a step boundary."""
+        st = self.state
         while self._stage_step < end.max_steps:
             if care.stop_stage():  # a person ended the stage ('next', docs/LIVE.md)
                 reason = "caregiver"
@@ -559,6 +597,8 @@ class Runner:
                                  max_exc, goal_run, goals, mode)
             if reason:
                 break
+            if self.checkpoint is not None:  # a stage-step boundary: resumable from here
+                self.checkpoint(index, {k: v for k, v in locals().items() if k in LOOP_STATE})
         else:
             reason = "max_steps"
         if mode == "babble":
@@ -628,6 +668,12 @@ class Runner:
         if mode == "goal" and goal_run is None and not goals and care.goal is None:
             return "goals_done"
         return ""
+
+
+#: the loop state a checkpoint saves: every keyword argument of Runner._stage_loop
+LOOP_STATE = Runner._stage_loop.__code__.co_varnames[
+    Runner._stage_loop.__code__.co_argcount:
+    Runner._stage_loop.__code__.co_argcount + Runner._stage_loop.__code__.co_kwonlyargcount]
 
 
 def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:
