@@ -1,7 +1,12 @@
 """``kill -9`` at seeded random moments of a real ``pschema run``: the ``.partial`` log replays
 up to within one step of the kill, the manifest reads CRASHED (never RUNNING), and
 ``pschema run --resume`` completes the run to a log whose messages equal those of the
-uninterrupted run with the same seed (issue 27). 4 moments here, 20 under ``-m reproduction``.
+uninterrupted run with the same seed (issue 27). 4 moments here, 16 more under
+``-m reproduction``: 20 in all.
+
+The killed run writes a checkpoint every :data:`EVERY` steps (``PSCHEMA_CHECKPOINT_STEPS``):
+the resume goes on from the last one written before the kill (the manifest's ``from_step``),
+not from the start, and the steps between it and the kill are re-executed and checked.
 
 The moments are steps (the manifest's heartbeat, every step here via
 ``PSCHEMA_HEARTBEAT_SECONDS=0``) plus a random delay inside the next step, so the test kills
@@ -47,6 +52,8 @@ _rng = random.Random(27)
 MOMENTS = [(_rng.randrange(0, 170), round(_rng.uniform(0.0, 0.05), 3)) for _ in range(20)]
 
 Message = tuple[str, int, bytes]
+#: steps between checkpoints in the killed runs
+EVERY = 20
 
 
 def _messages(path: Path) -> list[Message]:
@@ -72,7 +79,8 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> list[Message]:
 def _kill_at(tmp: Path, steps: int, delay: float) -> tuple[Path, int]:
     """Start a real run, SIGKILL it once ``steps`` steps are done plus ``delay`` s."""
     (tmp / "killed.yaml").write_text(CURRICULUM)
-    env = dict(os.environ, PYTHONPATH=str(ROOT), PSCHEMA_HEARTBEAT_SECONDS="0")
+    env = dict(os.environ, PYTHONPATH=str(ROOT), PSCHEMA_HEARTBEAT_SECONDS="0",
+               PSCHEMA_CHECKPOINT_STEPS=str(EVERY))
     p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(tmp / "killed.yaml"),
                           "--out", str(tmp / "runs"), "--quiet"], env=env, cwd=tmp,
                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -134,7 +142,15 @@ def _check(tmp: Path, steps: int, delay: float, reference: list[Message],
     assert not (run / "log.mcap.partial").exists() and not (run / RESUME_BASE).exists()
     final = json.loads((run / "manifest.json").read_text())
     assert final["status"] == "COMPLETED" and len(final["resumed"]) == 1
-    assert final["resumed"][0]["previous_status"] == "CRASHED"
+    resumed = final["resumed"][0]
+    assert resumed["previous_status"] == "CRASHED"
+    # from the last checkpoint before the kill (one may have been cut off while written)
+    assert "checkpoint_unusable" not in resumed
+    start = resumed["from_step"]
+    assert start % EVERY == 0 and done - EVERY <= start <= done, (start, done)
+    if done >= 2 * EVERY:
+        assert start > 0 and resumed["from_message"] > 0
+    assert not (run / "checkpoint.pkl").exists()  # completed: removed
     assert json.loads((run / "summary.json").read_text())["status"] == "COMPLETED"
 
 
@@ -186,10 +202,12 @@ def test_resume_refuses_a_completed_run_and_a_running_one(
 
 
 def test_resume_of_an_interrupted_run_gives_the_uninterrupted_log(
-    tmp_path: Path, reference: list[Message], capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, reference: list[Message], capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     from pschema.run.api import StepLimit
 
+    monkeypatch.setenv("PSCHEMA_CHECKPOINT_STEPS", str(EVERY))
     (tmp_path / "killed.yaml").write_text(CURRICULUM)
     with pytest.raises(StepLimit) as stop:  # closed as an interrupt would close it
         execute(prepare(tmp_path / "killed.yaml"), tmp_path / "runs", stop_after_step=90)
@@ -201,3 +219,5 @@ def test_resume_of_an_interrupted_run_gives_the_uninterrupted_log(
         raise SystemExit(0)
     assert exc.value.code == 0, capsys.readouterr().err
     assert _messages(run / "log.mcap") == reference
+    resumed = json.loads((run / "manifest.json").read_text())["resumed"][0]
+    assert resumed["from_step"] == 80  # the last checkpoint before step 90
