@@ -5,11 +5,8 @@ manifest, summary and log agree (actions, steps, schemas) and its memory.json st
 from __future__ import annotations
 
 import json
-import os
 import random
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -19,8 +16,7 @@ from pschema.agent.persist import load_memory
 from pschema.log import read_log
 from pschema.messages import ActionMsg, SchemaEventMsg, StageMsg
 from pschema.run.api import prepare
-
-ROOT = Path(__file__).resolve().parents[2]
+from tests.spawn import log_appeared, reaped, spawn, wait_for
 
 LONG = """id: long
 robot: {scene: icub, perception: state, objects: [blue, red]}
@@ -44,23 +40,14 @@ MOMENTS = [round(_rng.uniform(-2.5, 6.0), 2) for _ in range(20)]
 def _interrupt_at(tmp: Path, moment: float) -> tuple[int, str]:
     cur = tmp / "long.yaml"
     cur.write_text(LONG)
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(cur), "--out",
-                          str(tmp / "runs"), "--quiet"], env=env, cwd=tmp,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        start = time.time()
+    with reaped(spawn("run", str(cur), "--out", str(tmp / "runs"), "--quiet", cwd=tmp)) as p:
         if moment < 0:
             time.sleep(2.5 + moment)  # while python starts, imports, builds the scene
         else:
-            while time.time() - start < 120 and not list((tmp / "runs").rglob("log.mcap*")):
-                time.sleep(0.05)
+            wait_for(lambda: log_appeared(tmp / "runs"), timeout=120, every=0.05)
             time.sleep(moment)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
     return p.returncode, err
 
 

@@ -5,17 +5,13 @@ job's real state, and ``pschema compare <sweep dir>`` tabulates the jobs that fi
 from __future__ import annotations
 
 import json
-import os
 import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.spawn import reaped, spawn, wait_for
 
 LONG = """id: long
 robot: {scene: icub, perception: state, objects: [blue, red]}
@@ -29,12 +25,6 @@ stages:
     end: {max_steps: 800}
 """
 SEEDS = 5
-
-
-def _pschema(*args: str, cwd: Path) -> subprocess.Popen[str]:
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.Popen([sys.executable, "-m", "pschema", *args], cwd=cwd, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def _sweep_doc(tmp: Path) -> dict | None:
@@ -52,22 +42,18 @@ def test_ctrl_c_on_a_sweep_leaves_a_truthful_sweep_yaml(tmp_path: Path, executor
     if executor == "ray":
         pytest.importorskip("ray")
     (tmp_path / "long.yaml").write_text(LONG)
-    p = _pschema("compare", "long.yaml", "--seeds", str(SEEDS), "--executor", executor,
-                 "--jobs", "2", "--perception", "state", "--out", "runs", cwd=tmp_path)
-    try:
+    with reaped(spawn("compare", "long.yaml", "--seeds", str(SEEDS), "--executor", executor,
+                      "--jobs", "2", "--perception", "state", "--out", "runs",
+                      cwd=tmp_path)) as p:
         # wait until sweep.yaml (rewritten as each job ends) shows a finished job
-        deadline = time.monotonic() + 400
-        while time.monotonic() < deadline and p.poll() is None:
+        def one_completed() -> bool:
             doc = _sweep_doc(tmp_path)
-            if doc and any(j["status"] == "COMPLETED" for j in doc["jobs"]):
-                break
-            time.sleep(0.2)
+            return bool(doc and any(j["status"] == "COMPLETED" for j in doc["jobs"]))
+
+        wait_for(one_completed, timeout=400, every=0.2, alive=p)
         assert p.poll() is None, p.communicate()[1]
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=300)
-    finally:
-        if p.poll() is None:
-            p.kill()
     assert p.returncode == 130, err
     assert err.strip().splitlines()[-1] == "Error: interrupted"
     assert "Traceback" not in err and "(raylet)" not in err and "INFO" not in err
@@ -91,7 +77,7 @@ def test_ctrl_c_on_a_sweep_leaves_a_truthful_sweep_yaml(tmp_path: Path, executor
         assert json.loads(m.read_text())["status"] in ("COMPLETED", "INTERRUPTED")
 
     # compare on the sweep directory: the finished jobs tabulated, the others listed
-    q = _pschema("compare", str(sweep_dir), "--format", "json", cwd=tmp_path)
+    q = spawn("compare", str(sweep_dir), "--format", "json", cwd=tmp_path)
     out, err2 = q.communicate(timeout=120)
     assert q.returncode == 3, err2  # a partial result
     rows = json.loads(out)

@@ -20,7 +20,6 @@ import os
 import random
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -30,8 +29,7 @@ from pschema.cli import main
 from pschema.log import read_log
 from pschema.run.api import RESUME_BASE, execute, prepare
 from pschema.run.rundir import read_manifest
-
-ROOT = Path(__file__).resolve().parents[2]
+from tests.spawn import Message, messages, pschema_env, reaped, spawn, wait_for
 
 CURRICULUM = """id: killed
 robot: {scene: icub, perception: state, objects: [blue, red]}
@@ -51,14 +49,11 @@ _rng = random.Random(27)
 #: (steps finished, extra seconds into the next step) at which the run is killed
 MOMENTS = [(_rng.randrange(0, 170), round(_rng.uniform(0.0, 0.05), 3)) for _ in range(20)]
 
-Message = tuple[str, int, bytes]
 #: steps between checkpoints in the killed runs
 EVERY = 20
 
 
-def _messages(path: Path) -> list[Message]:
-    log = read_log(path)
-    return [(e.topic, e.log_time, e.data) for e in sorted(log.entries, key=lambda e: e.sequence)]
+_messages = messages
 
 
 def _step(m: Message) -> int | None:
@@ -79,30 +74,24 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> list[Message]:
 def _kill_at(tmp: Path, steps: int, delay: float) -> tuple[Path, int]:
     """Start a real run, SIGKILL it once ``steps`` steps are done plus ``delay`` s."""
     (tmp / "killed.yaml").write_text(CURRICULUM)
-    env = dict(os.environ, PYTHONPATH=str(ROOT), PSCHEMA_HEARTBEAT_SECONDS="0",
-               PSCHEMA_CHECKPOINT_STEPS=str(EVERY))
-    p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(tmp / "killed.yaml"),
-                          "--out", str(tmp / "runs"), "--quiet"], env=env, cwd=tmp,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 300
-        while time.monotonic() < deadline and p.poll() is None:
-            mans = list((tmp / "runs").glob("*/*/manifest.json"))
-            if mans and list((tmp / "runs").glob("*/*/log.mcap.partial")):
-                try:
-                    done = int(json.loads(mans[0].read_text()).get("steps", 0))
-                except (ValueError, OSError):  # caught between write and rename: try again
-                    done = -1
-                if done >= steps:
-                    break
-            time.sleep(0.005)
+    env = pschema_env(PSCHEMA_HEARTBEAT_SECONDS="0", PSCHEMA_CHECKPOINT_STEPS=str(EVERY))
+
+    def steps_done() -> bool:
+        mans = list((tmp / "runs").glob("*/*/manifest.json"))
+        if not mans or not list((tmp / "runs").glob("*/*/log.mcap.partial")):
+            return False
+        try:
+            return int(json.loads(mans[0].read_text()).get("steps", 0)) >= steps
+        except (ValueError, OSError):  # caught between write and rename: try again
+            return False
+
+    with reaped(spawn("run", str(tmp / "killed.yaml"), "--out", str(tmp / "runs"), "--quiet",
+                      cwd=tmp, env=env, stdout=subprocess.DEVNULL)) as p:
+        wait_for(steps_done, every=0.005, alive=p)
         time.sleep(delay)
         assert p.poll() is None, f"the run ended before the kill: {p.stderr.read()}"  # type: ignore[union-attr]
         p.send_signal(signal.SIGKILL)
         p.wait(timeout=60)
-    finally:
-        if p.poll() is None:
-            p.kill()
     (run,) = [m.parent for m in (tmp / "runs").glob("*/*/manifest.json")]
     return run, p.returncode
 

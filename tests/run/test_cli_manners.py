@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.spawn import log_appeared, reaped, spawn, wait_for
 
 LONG = """id: long
 robot: {scene: icub, perception: state, objects: [blue, red]}
@@ -28,20 +28,12 @@ stages:
 def test_ctrl_c_on_a_plain_run_prints_the_table_of_what_was_done(tmp_path: Path) -> None:
     cur = tmp_path / "long.yaml"
     cur.write_text(LONG)
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(cur), "--out",
-                          str(tmp_path / "runs"), "--quiet"], env=env, cwd=tmp_path,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        start = time.time()
-        while time.time() - start < 120 and not list((tmp_path / "runs").rglob("log.mcap*")):
-            time.sleep(0.05)
+    with reaped(spawn("run", str(cur), "--out", str(tmp_path / "runs"), "--quiet",
+                      cwd=tmp_path)) as p:
+        wait_for(lambda: log_appeared(tmp_path / "runs"), timeout=120, every=0.05)
         time.sleep(3.0)  # into the second stage (the first is 50 actions, well under 1 s)
         p.send_signal(signal.SIGINT)
         out, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
     assert p.returncode == 130, err
     assert err.strip().endswith("Error: interrupted")
     lines = out.splitlines()

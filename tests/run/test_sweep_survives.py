@@ -1,5 +1,6 @@
 """Sweeps that survive a killed worker and resume after a killed sweep (issue 27): a
-process-pool worker SIGKILLed mid-job is retried (its crashed run continued), a sweep whose
+process-pool worker or a Ray worker SIGKILLed mid-job is retried (the pool's resubmission;
+Ray's own ``max_retries``) and its crashed run continued, a sweep whose
 process was killed is finished by ``pschema compare --resume SWEEP_DIR`` running only the jobs
 that did not complete — and either way the table equals an undisturbed sweep's."""
 
@@ -63,17 +64,20 @@ def _running_manifest(root: Path, steps: int) -> dict | None:  # type: ignore[ty
     return None
 
 
-def test_a_sigkilled_process_pool_worker_is_retried_and_the_table_is_unchanged(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, undisturbed: str,
+@pytest.mark.parametrize("executor", ["process", "ray"])
+def test_a_sigkilled_worker_is_retried_and_the_table_is_unchanged(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, undisturbed: str, executor: str,
 ) -> None:
     monkeypatch.setenv("PSCHEMA_HEARTBEAT_SECONDS", "0")  # inherited by the spawned workers
+    monkeypatch.setenv("PSCHEMA_CHECKPOINT_STEPS", "20")  # the retry goes on from a checkpoint
+    monkeypatch.setenv("RAY_USAGE_STATS_ENABLED", "0")
     (tmp_path / "swept.yaml").write_text(CURRICULUM)
     plan = plan_sweep(tmp_path / "swept.yaml", seeds=2)
     box: dict[str, object] = {}
 
     def sweep() -> None:
         try:
-            box["res"] = run_sweep(plan, tmp_path / "runs", executor="process", jobs=2)
+            box["res"] = run_sweep(plan, tmp_path / "runs", executor=executor, jobs=2)
         except BaseException as exc:  # noqa: BLE001 - reported by the assertion below
             box["exc"] = exc
 
@@ -85,6 +89,7 @@ def test_a_sigkilled_process_pool_worker_is_retried_and_the_table_is_unchanged(
         victim = _running_manifest(tmp_path / "runs", 40)
         time.sleep(0.01)
     assert victim is not None, box
+    assert victim["pid"] != os.getpid()  # a worker process, not this one
     os.kill(int(victim["pid"]), signal.SIGKILL)
     t.join(timeout=600)
     assert "exc" not in box, box.get("exc")
@@ -92,7 +97,13 @@ def test_a_sigkilled_process_pool_worker_is_retried_and_the_table_is_unchanged(
     assert [o.status for o in res.outcomes] == ["COMPLETED", "COMPLETED"]  # type: ignore[attr-defined]
     assert _table(res.outcomes) == undisturbed  # type: ignore[attr-defined]
     resumed = [json.loads(m.read_text()) for m in (tmp_path / "runs").rglob("manifest.json")]
-    assert any(m.get("resumed") for m in resumed)  # continued, not started again
+    retried = [m for m in resumed if m.get("resumed")]
+    # continued, not started again, from its checkpoint; Ray retries the task whose worker
+    # died alone (a broken process pool: every job it held)
+    (killed,) = [m for m in retried if m["resumed"][0]["previous_pid"] == victim["pid"]]
+    assert killed["resumed"][0]["from_step"] >= 20  # 40 steps done: 20 or 40 written
+    if executor == "ray":
+        assert retried == [killed]
     assert all(m["status"] == "COMPLETED" for m in resumed)
 
 

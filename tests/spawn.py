@@ -1,0 +1,71 @@
+"""What the tests that start a real ``python -m pschema`` process share: its environment, the
+process (killed if a test leaves it running), waiting for a file it writes, and a log's
+messages in write order for comparisons."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import IO, Any, TypeVar
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: a log message as compared between runs: (topic, log time, data)
+Message = tuple[str, int, bytes]
+
+T = TypeVar("T")
+
+
+def pschema_env(**extra: str) -> dict[str, str]:
+    """This environment, with this checkout importable, plus ``extra``."""
+    return dict(os.environ, PYTHONPATH=str(ROOT), **extra)
+
+
+def spawn(*args: str, cwd: Path, env: dict[str, str] | None = None,
+          stdout: int | IO[Any] | None = subprocess.PIPE,
+          stderr: int | IO[Any] | None = subprocess.PIPE) -> subprocess.Popen[str]:
+    """``python -m pschema ARGS`` in ``cwd`` (text pipes by default)."""
+    return subprocess.Popen([sys.executable, "-m", "pschema", *args], cwd=cwd,
+                            env=env or pschema_env(), stdout=stdout, stderr=stderr, text=True)
+
+
+@contextlib.contextmanager
+def reaped(p: subprocess.Popen[str]) -> Iterator[subprocess.Popen[str]]:
+    """The process, killed on the way out if the test left it running."""
+    try:
+        yield p
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait(timeout=60)
+
+
+def wait_for(probe: Callable[[], T], *, timeout: float = 300.0, every: float = 0.01,
+             alive: subprocess.Popen[str] | None = None) -> T | None:
+    """Call ``probe`` until it returns something true (returned), ``timeout`` seconds pass
+    or the process ``alive`` ended (None)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and (alive is None or alive.poll() is None):
+        got = probe()
+        if got:
+            return got
+        time.sleep(every)
+    return None
+
+
+def log_appeared(runs: Path) -> bool:
+    """A run under ``runs`` has opened its log."""
+    return bool(list(runs.rglob("log.mcap*")))
+
+
+def messages(path: Path) -> list[Message]:
+    """A log's messages in the order they were written."""
+    from pschema.log import read_log
+
+    log = read_log(path)
+    return [(e.topic, e.log_time, e.data) for e in sorted(log.entries, key=lambda e: e.sequence)]
