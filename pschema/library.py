@@ -78,6 +78,12 @@ def ablations() -> list[str]:
 def scene_dirs() -> list[Path]:
     """Where scenes are looked up, in order: ``$PSCHEMA_SCENES`` entries, then the shipped."""
     extra = [Path(p) for p in os.environ.get(SCENES_ENV, "").split(os.pathsep) if p]
+    for d in extra:
+        if not d.is_dir():  # a typo there would silently fall back on the shipped scenes
+            from pschema.errors import UsageError
+
+            raise UsageError(f"${SCENES_ENV}: {d} is not a folder (it lists folders of "
+                             f"scenes, separated by '{os.pathsep}')")
     return [*extra, root("scenes")]
 
 

@@ -32,7 +32,7 @@ Continue a run that crashed or was interrupted, in its own directory (its seed a
 
 
 def register(app: typer.Typer) -> None:
-    @app.command("run", help=HELP, no_args_is_help=True)
+    @app.command("run", help=HELP)
     def run_cmd(
         file: Annotated[Path | None, typer.Argument(help="Curriculum YAML file.",
                                                     show_default=False)] = None,
@@ -50,7 +50,8 @@ def register(app: typer.Typer) -> None:
         live: Annotated[bool, typer.Option(
             help="Serve the run's topics to Foxglove over WebSocket while it runs.")] = False,
         host: Annotated[str, typer.Option(help="--live: interface to bind.")] = "127.0.0.1",
-        port: Annotated[int, typer.Option(help="--live: port (0: any free one).")] = 8765,
+        port: Annotated[int | None, typer.Option(
+            help="--live: port (0: any free one)  [default: 8765]", show_default=False)] = None,
         realtime: Annotated[float | None, typer.Option(
             metavar="[FACTOR]",
             help="Pace the run: simulated time at FACTOR x wall-clock time (alone: 1, real time).")] = None,
@@ -119,6 +120,10 @@ def register(app: typer.Typer) -> None:
             raise UnknownNameError("caregiver", caregiver, ("interactive",))
         if wait and not live:
             raise UsageError("--wait is for --live (it waits for a Foxglove client)")
+        if port is not None and not live:
+            raise UsageError("--port is for --live (the port of its Foxglove WebSocket server)")
+        if port is not None and not 0 <= port <= 65535:
+            raise UsageError(f"--port must be between 0 and 65535, not {port}")
         if realtime is not None and realtime <= 0:
             raise UsageError(f"--realtime must be more than 0, not {realtime}")
         job = prepare(file, ablations=ablate, overrides=set_, seed=seed, perception=perception,
@@ -135,7 +140,7 @@ def register(app: typer.Typer) -> None:
             if interactive or live or realtime is not None:
                 from pschema.live.session import run_live
 
-                result = run_live(job, out, live=live, host=host, port=port,
+                result = run_live(job, out, live=live, host=host, port=8765 if port is None else port,
                                   realtime=realtime, wait=wait, interactive=interactive,
                                   quiet=quiet)
             else:

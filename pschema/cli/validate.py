@@ -9,7 +9,8 @@ import typer
 
 
 def validate(
-    file: Annotated[Path, typer.Argument(help="The curriculum YAML file.", show_default=False)],
+    file: Annotated[Path | None, typer.Argument(help="The curriculum YAML file.",
+                                                show_default=False)] = None,
     ablate: Annotated[
         list[str] | None,
         typer.Option(
@@ -56,7 +57,10 @@ def validate(
     from pschema.run.scenecheck import scene_problems
 
     use_scene_dirs(scenes)
+    if file is None:
+        from pschema.errors import UsageError
 
+        raise UsageError("give a curriculum FILE; see pschema validate --help")
     cur = load_curriculum(
         file, ablations=ablate or (), overrides=set_ or (), known_scenes=known_scenes(),
         checks=scene_problems,
@@ -72,4 +76,4 @@ def validate(
 
 def register(app: typer.Typer) -> None:
     """Add the ``validate`` command to the ``pschema`` app."""
-    app.command("validate", no_args_is_help=True)(validate)
+    app.command("validate")(validate)

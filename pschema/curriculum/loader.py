@@ -116,6 +116,9 @@ def load_curriculum(
     root = read_yaml(path)
     root = _expand_includes(root, path, (path.resolve(),))
     directives = AblationDirectives()
+    twice = [str(a) for i, a in enumerate(ablations) if str(a) in map(str, ablations[:i])]
+    if twice:  # as compare refuses it: an ablation applied twice is a typo, not a variant
+        raise CurriculumError(f"ablation {twice[0]!r} given twice")
     for ablation in ablations:
         file = find_ablation(ablation, path, ablation_dir)
         root, directives = _apply_ablation(root, file, directives)
@@ -168,6 +171,10 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
             raise CurriculumError(f"--ablate {text}: no shipped ablation of that name"
                                   f"{suggest(Path(rel).stem, library.ablations())}")
         return hit
+    if Path(text).is_dir() and (text.endswith((".yaml", ".yml")) or "/" in text
+                                or not _named_ablation(text, curriculum, ablation_dir)):
+        raise CurriculumError(f"--ablate {text}: is a folder, not an ablation file (a YAML "
+                              "file of overrides)")
     if text.endswith((".yaml", ".yml")) or "/" in text:
         p = Path(text)
         if not p.is_file():
@@ -193,6 +200,14 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
     raise CurriculumError(
         f"--ablate {text}: unknown ablation {text!r}{suggest(text, seen)} (looked in {where})"
     )
+
+
+def _named_ablation(text: str, curriculum: Path, ablation_dir: Path | None) -> bool:
+    """An ablation of that name exists (then a folder of the same name does not matter)."""
+    dirs = [ablation_dir] if ablation_dir is not None else [
+        curriculum.parent / "ablations", curriculum.parent.parent / "ablations",
+        library.root("curricula") / "ablations"]
+    return any((d / f"{text}{e}").is_file() for d in dirs for e in (".yaml", ".yml"))
 
 
 def _canonical(cur: Curriculum) -> Any:
@@ -246,6 +261,8 @@ def _include_file(ref: str, path: Path, src: Src, ipath: Path_) -> Path:
     local = (path.parent / ref).resolve()
     if local.is_file():
         return local
+    if local.is_dir():
+        raise fail(src, ipath, f"{ref!r} is a folder, not a YAML file of a stage")
     hit = library.shipped_file(ref)
     if hit is not None and not Path(ref).is_absolute():
         return hit.resolve()
@@ -336,7 +353,12 @@ def _apply_override(root: Node, text: str) -> None:
     try:
         value = parse_yaml(raw, src.file)
     except CurriculumError as exc:
-        raise CurriculumError(f"{src}: cannot parse the value: {exc}") from None
+        # the value is one line: its column, not a file:line:col that repeats the option
+        msg, where = str(exc), f"{src.file}:"
+        if msg.startswith(where):
+            _, col, msg = msg[len(where):].split(":", 2)
+            msg = f"(column {col}):{msg}"
+        raise CurriculumError(f"{src}: cannot parse the value {raw!r} {msg}") from None
     value = _retag(value, src) if value is not None else Node(None, src, raw="")
     node: Node = root
     path: Path_ = ()

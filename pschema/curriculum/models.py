@@ -613,10 +613,16 @@ def _caregiver_word(value: Any) -> Any:
     return value
 
 
+def _stage_name(value: Any) -> Any:
+    if isinstance(value, str) and value and not value.strip():
+        raise PydanticCustomError("blank", "a stage name cannot be blank (only spaces)")
+    return value
+
+
 class Stage(StrictModel):
     """One LCAS stage: constraints lifted, a controller mode, caregiver rules and an end."""
 
-    name: Name
+    name: Annotated[Name, BeforeValidator(_stage_name)]
     mode: ModeField = Mode.play
     constraints: StageConstraints = Field(default_factory=StageConstraints)
     caregiver: Annotated[list[Rule], BeforeValidator(_caregiver_word)] = Field(

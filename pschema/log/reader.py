@@ -113,9 +113,16 @@ def resolve_log_path(path: Path) -> Path:
     """A run directory means its ``log.mcap``; a missing log is an error with a hint."""
     path = Path(path)
     if path.is_dir():
-        path = path / "log.mcap"
+        folder, path = path, path / "log.mcap"
         if not path.exists() and partial_path(path).is_file():
             return partial_path(path)  # an unfinished run: read what it recorded
+        runs = sorted({p.parent for p in folder.glob("*/log.mcap*")}
+                      | {p.parent for p in folder.glob("*/*/log.mcap*")})
+        if not path.exists() and runs:  # e.g. runs/exp01_touch: a folder of runs
+            raise LogError(
+                f"{folder}: a folder of {len(runs)} run(s), not a run directory; replay one of "
+                f"them, e.g. pschema replay {runs[-1]} (or tabulate them: pschema compare "
+                f"{folder})")
     if not path.exists():
         part = partial_path(path)
         if part.exists():

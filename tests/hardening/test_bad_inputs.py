@@ -53,11 +53,14 @@ class Case:
     code: int = 2
     files: tuple[tuple[str, str | bytes], ...] = ()
     setup: Callable[[Path, Path], None] | None = None  # (folder, a valid memory.json)
+    env: tuple[tuple[str, str], ...] = ()  # environment variables set for the case
 
 
-def c(id: str, argv: str, first_line: str, code: int = 2, setup=None, **files: str | bytes) -> Case:
+def c(id: str, argv: str, first_line: str, code: int = 2, setup=None,
+      env: dict[str, str] | None = None, **files: str | bytes) -> Case:
     return Case(id, tuple(argv.split()), first_line, code,
-                tuple((k.replace("__", "."), v) for k, v in files.items()), setup)
+                tuple((k.replace("__", "."), v) for k, v in files.items()), setup,
+                tuple((env or {}).items()))
 
 
 def _memory(edit: Callable[[dict], object]) -> Callable[[Path, Path], None]:
@@ -147,6 +150,12 @@ def _target_folder(folder: Path, _: Path) -> None:
 def _broken_link(folder: Path, _: Path) -> None:
     (folder / "good.yaml").write_text(GOOD)
     (folder / "gone").symlink_to(folder / "nowhere")
+
+
+def _folder_of_runs(folder: Path, _: Path) -> None:
+    for run in ("20260101T000000Z-aaaaaaaa", "20260102T000000Z-bbbbbbbb"):
+        (folder / "runs" / "exp" / run).mkdir(parents=True)
+        shutil.copy(GOLDEN_LOG, folder / "runs" / "exp" / run / "log.mcap")
 
 
 def _log_and_file(folder: Path, _: Path) -> None:
@@ -330,6 +339,20 @@ CASES = [
     c("robot-keep-out-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:33:34: body.keep_out.0.r: -0.08 must be more than 0", setup=_robot("r: 0.08", "r: -0.08")),
     c("robot-nudge-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:37:22: table.survey.nudge_mm: -2 must be more than 0", setup=_robot("nudge_mm: 2", "nudge_mm: -2")),
     c("robot-limit-infinite", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:55: actions.grid.joints.0.limits_deg.1: inf is not a finite number", setup=_robot("limits_deg: [20, 160]", "limits_deg: [20, .inf]")),
+    # ---- the issue's "partial" cases, now one exact line (issue 27) ---------------------------
+    c("ablate-a-folder", "validate good.yaml --ablate sub", "Error: --ablate sub: is a folder, not an ablation file (a YAML file of overrides)", good__yaml=GOOD, sub__keep="x"),
+    c("include-a-folder", "validate bad.yaml", "Error: bad.yaml:4:14: stages.0.include: 'sub' is a folder, not a YAML file of a stage", bad__yaml=_with(GOOD, "  - name: babble\n", "  - include: sub\n    name: babble\n"), sub__keep="x"),
+    c("blank-stage-name", "validate bad.yaml", "Error: bad.yaml:4:11: stages.0.name: a stage name cannot be blank (only spaces)", bad__yaml=_with(GOOD, "name: babble", "name: '  '")),
+    c("set-value-unparsable", "validate good.yaml --set robot.objects=[blue", "Error: --set robot.objects=[blue: cannot parse the value '[blue' (column 6): syntax: expected ',' or ']', but got '<stream end>' (while parsing a flow sequence at line 1)", good__yaml=GOOD),
+    c("validate-ablate-twice", "validate good.yaml --ablate no_generalisation --ablate no_generalisation", "Error: ablation 'no_generalisation' given twice", good__yaml=GOOD),
+    c("run-ablate-twice", "run good.yaml --ablate no_stages --ablate no_stages", "Error: ablation 'no_stages' given twice", good__yaml=GOOD),
+    c("port-without-live", "run good.yaml --port 9000", "Error: --port is for --live (the port of its Foxglove WebSocket server)", good__yaml=GOOD),
+    c("port-too-high", "run good.yaml --live --port 99999", "Error: --port must be between 0 and 65535, not 99999", good__yaml=GOOD),
+    c("port-negative", "run good.yaml --live --port -1", "Error: --port must be between 0 and 65535, not -1", good__yaml=GOOD),
+    c("run-without-file", "run", "Error: give a curriculum FILE (or --resume RUN_DIR); see pschema run --help"),
+    c("validate-without-file", "validate", "Error: give a curriculum FILE; see pschema validate --help"),
+    c("replay-a-folder-of-runs", "replay runs/exp", "Error: runs/exp: a folder of 2 run(s), not a run directory; replay one of them, e.g. pschema replay runs/exp/20260102T000000Z-bbbbbbbb (or tabulate them: pschema compare runs/exp)", setup=_folder_of_runs),
+    c("scenes-env-nowhere", "validate good.yaml", "Error: $PSCHEMA_SCENES: /nonexistent is not a folder (it lists folders of scenes, separated by ':')", env={"PSCHEMA_SCENES": "/nonexistent"}, good__yaml=GOOD),
     c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
@@ -388,6 +411,8 @@ def test_bad_input_gives_one_error_line_its_exit_code_and_creates_nothing(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("PSCHEMA_FULL_ERROR", raising=False)
+    for name, value in case.env:
+        monkeypatch.setenv(name, value)
     _prepare(case, tmp_path, valid_memory)
     before = _tree(tmp_path)
     code, out, err = _run(case.argv, capsys)

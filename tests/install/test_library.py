@@ -161,7 +161,7 @@ def test_list_shows_what_is_shipped(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 2 and "unknown kind 'robots'" in err
 
 
-@pytest.mark.parametrize("robot", ["icub", "adept"])
+@pytest.mark.parametrize("robot", ["icub", "adept", "planar3"])
 def test_init_writes_a_curriculum_that_runs_and_learns_to_touch(
     elsewhere: Path, robot: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
