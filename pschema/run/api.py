@@ -98,7 +98,8 @@ def prepare(
     The curriculum is checked against its scene too (parameters, colours, locations,
     generalisable actions: :mod:`pschema.run.scenecheck`). A ``seed`` given here replaces the
     curriculum's, so ``config.resolved.yaml``, ``--print-config`` and the config hash (and
-    with it the run directory's name) all carry the seed that runs. ``check_scene=False``
+    with it the run directory's name) all carry the seed that runs; so does a ``perception``
+    given here (a state run is not the rendered run's configuration). ``check_scene=False``
     skips the scene checks for a job already validated (a sweep's jobs, by ``plan_sweep``).
     """
     from pschema.run.scenecheck import scene_problems
@@ -116,6 +117,10 @@ def prepare(
     if from_memory is not None:
         check_memory_for(Path(from_memory), cur)
     p = perception or str(getattr(cur.robot.perception, "value", cur.robot.perception))
+    if p != str(getattr(cur.robot.perception, "value", cur.robot.perception)):
+        # the perception that runs is the configuration's: in config.resolved.yaml and the hash
+        cur = cur.model_copy(update={"robot": cur.robot.model_copy(
+            update={"perception": type(cur.robot.perception)(p)})})  # type: ignore[call-arg]
     return Job(cur, str(path), cur.seed, p, from_memory, record_images)
 
 

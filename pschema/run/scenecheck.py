@@ -169,6 +169,7 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
                 field = "to" if key == "fetch" else "at"
                 yield from _location_problems(
                     getattr(spec, field), (*rp, "do", key, field), facts, robot.scene)
+        yield from _goal_problems(stage.goals, (*sp, "goals"), robot.objects)
         cond = stage.end.condition
         if cond is not None and cond.generalised_schema is not None:
             name = cond.generalised_schema.action
@@ -189,6 +190,28 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
                     yield path, (
                         f"action {name!r} cannot be generalised in this stage: none of its "
                         f"constraints.actions ({', '.join(allowed)}) produces it")
+
+
+def _goal_problems(goals: Any, path: tuple[str | int, ...], objects: Any) -> Iterator[Problem]:
+    """A goal about a block the run does not have can never be achieved (§3.6 target states):
+    block ids (``id``, ``top``, ``bottom``: 1 blue, 2 red, ... docs/BODY.md) and colours."""
+    from pschema.body.scene import BLOCK_COLOURS
+
+    present = ", ".join(objects)
+    for gi, goal in enumerate(goals):
+        for oi, obs in enumerate(goal):
+            for key, value in dict(obs.props).items():
+                colour = None
+                if key in ("id", "top", "bottom") and isinstance(value, int) and \
+                        not isinstance(value, bool) and 1 <= value <= len(BLOCK_COLOURS):
+                    colour = BLOCK_COLOURS[value - 1]
+                    what = f"id {value} is the {colour} block"
+                elif key == "colour" and value in BLOCK_COLOURS:
+                    colour, what = str(value), f"colour {value!r} is a block"
+                if colour is not None and colour not in objects:
+                    yield (*path, gi, oi, "props", key), (
+                        f"{what}, which is not in this run (robot.objects: {present}): the "
+                        "goal can never be achieved")
 
 
 def _location_problems(

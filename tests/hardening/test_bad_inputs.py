@@ -353,6 +353,8 @@ CASES = [
     c("validate-without-file", "validate", "Error: give a curriculum FILE; see pschema validate --help"),
     c("replay-a-folder-of-runs", "replay runs/exp", "Error: runs/exp: a folder of 2 run(s), not a run directory; replay one of them, e.g. pschema replay runs/exp/20260102T000000Z-bbbbbbbb (or tabulate them: pschema compare runs/exp)", setup=_folder_of_runs),
     c("scenes-env-nowhere", "validate good.yaml", "Error: $PSCHEMA_SCENES: /nonexistent is not a folder (it lists folders of scenes, separated by ':')", env={"PSCHEMA_SCENES": "/nonexistent"}, good__yaml=GOOD),
+    c("goal-object-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:42: stages.0.goals.0.0.props.id: id 3 is the green block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: holding, props: {id: 3}}]]\n    end:")),
+    c("goal-colour-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:45: stages.0.goals.0.0.props.colour: colour 'red' is a block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: visual, props: {colour: red}}]]\n    end:")),
     c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
@@ -422,3 +424,24 @@ def test_bad_input_gives_one_error_line_its_exit_code_and_creates_nothing(
     if case.code == 2:
         assert len(lines) == 1 and "Traceback" not in err, err
     assert _tree(tmp_path) == before  # nothing created, nothing changed
+
+
+def test_a_state_run_says_state_in_its_resolved_config_and_hash(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``--perception state`` is part of the run's configuration (issue 27): its
+    ``config.resolved.yaml`` says so and its hash is not the rendered run's."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "good.yaml").write_text(_with(GOOD, "perception: state", "perception: rendered"))
+    prints = {}
+    for p in ("state", "rendered"):
+        code, out, err = _run(("run", "good.yaml", "--perception", p, "--print-config"), capsys)
+        assert code == 0, err
+        prints[p] = out
+    assert "perception: state" in prints["state"] and "perception: rendered" not in prints["state"]
+    assert "perception: rendered" in prints["rendered"]
+    from pschema.run.api import prepare
+
+    state, rendered = (prepare(tmp_path / "good.yaml", perception=p) for p in ("state", "rendered"))
+    assert state.config_hash != rendered.config_hash
+    assert prepare(tmp_path / "good.yaml").config_hash == rendered.config_hash
