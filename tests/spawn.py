@@ -28,10 +28,12 @@ def pschema_env(**extra: str) -> dict[str, str]:
 
 def spawn(*args: str, cwd: Path, env: dict[str, str] | None = None,
           stdout: int | IO[Any] | None = subprocess.PIPE,
-          stderr: int | IO[Any] | None = subprocess.PIPE) -> subprocess.Popen[str]:
+          stderr: int | IO[Any] | None = subprocess.PIPE,
+          stdin: int | IO[Any] | None = None) -> subprocess.Popen[str]:
     """``python -m pschema ARGS`` in ``cwd`` (text pipes by default)."""
     return subprocess.Popen([sys.executable, "-m", "pschema", *args], cwd=cwd,
-                            env=env or pschema_env(), stdout=stdout, stderr=stderr, text=True)
+                            env=env or pschema_env(), stdin=stdin, stdout=stdout,
+                            stderr=stderr, text=True)
 
 
 @contextlib.contextmanager

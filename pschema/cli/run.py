@@ -31,6 +31,19 @@ Continue a run that crashed or was interrupted, in its own directory (its seed a
 """
 
 
+def _stdin_is_dev_null() -> bool:
+    """stdin is /dev/null (``< /dev/null``, a detached job): every prompt would read an end of
+    file at once, so a teaching session would end before it began."""
+    import stat
+
+    try:
+        here, null = os.fstat(0), os.stat(os.devnull)
+    except OSError:
+        return False
+    return stat.S_ISCHR(here.st_mode) and (here.st_rdev, here.st_ino) == (null.st_rdev,
+                                                                         null.st_ino)
+
+
 def register(app: typer.Typer) -> None:
     @app.command("run", help=HELP)
     def run_cmd(
@@ -136,11 +149,16 @@ def register(app: typer.Typer) -> None:
             typer.echo(resolved_yaml(job.curriculum), nl=False)
             return
         interactive = any(getattr(s, "interactive", False) for s in job.curriculum.stages)
+        if interactive and _stdin_is_dev_null():
+            raise UsageError("an interactive caregiver reads your commands from the terminal, "
+                             "but stdin is /dev/null; run it in a terminal, or pipe the "
+                             "commands in (docs/LIVE.md)")
         try:
             if interactive or live or realtime is not None:
                 from pschema.live.session import run_live
 
-                result = run_live(job, out, live=live, host=host, port=8765 if port is None else port,
+                result = run_live(job, out, live=live, host=host,
+                                  port=8765 if port is None else port,
                                   realtime=realtime, wait=wait, interactive=interactive,
                                   quiet=quiet)
             else:

@@ -445,3 +445,22 @@ def test_a_state_run_says_state_in_its_resolved_config_and_hash(
     state, rendered = (prepare(tmp_path / "good.yaml", perception=p) for p in ("state", "rendered"))
     assert state.config_hash != rendered.config_hash
     assert prepare(tmp_path / "good.yaml").config_hash == rendered.config_hash
+
+
+
+def test_an_interactive_run_with_stdin_from_dev_null_is_one_line_and_creates_nothing(
+    tmp_path: Path,
+) -> None:
+    """``< /dev/null`` (a detached job): the session would read an end of file at once; it is
+    refused before any run directory, not an 'interrupted' run (issue 27)."""
+    from tests.spawn import spawn
+
+    (tmp_path / "inter.yaml").write_text(_INTERACTIVE)
+    with open(os.devnull) as null:
+        p = spawn("run", "inter.yaml", "--out", "runs", cwd=tmp_path, stdin=null)
+        _, err = p.communicate(timeout=120)
+    assert p.returncode == 2, err
+    assert err.strip() == (
+        "Error: an interactive caregiver reads your commands from the terminal, but stdin is "
+        "/dev/null; run it in a terminal, or pipe the commands in (docs/LIVE.md)")
+    assert not (tmp_path / "runs").exists()
