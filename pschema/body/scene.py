@@ -45,13 +45,39 @@ def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
 
 
 def _mjcf_error(path: Path, exc: Exception) -> MJCFError:
+    from pschema.curriculum.source import display_path  # as the user would type the path
+
     msg = str(exc).strip()
-    m = re.search(r"line (\d+)", msg)
-    fm = re.search(r"[Ff]ile[: ]+'?([^'\n,]+\.xml)", msg)
-    file = fm.group(1) if fm else str(path)
-    line = m.group(1) if m else "?"
     flat = " ".join(msg.split())
+    m = re.search(r"[Ll]ine (?:number=)?(\d+)", msg)  # MuJoCo's "line N", tinyxml's "Line number=N"
+    line = m.group(1) if m else "?"
+    missing = re.search(r"Error opening file '([^']+)'", msg)
+    if missing:  # an <include> of a file not there: the including file's line is at fault
+        ref = missing.group(1)
+        inc = _including_file(path, ref)
+        where = (inc.parent / ref).resolve()
+        return MJCFError(f"{display_path(inc)}:{line}: MJCF error: includes {ref}, which "
+                         f"does not exist (no {display_path(where)})")
+    fm = re.search(r"[Ff]ile[: ]+'?([^'\n,]+\.xml)", msg)
+    file = fm.group(1) if fm else display_path(Path(path))
     return MJCFError(f"{file}:{line}: MJCF error: {flat}")
+
+
+def _including_file(path: Path, ref: str) -> Path:
+    """The file (``path`` or one it includes, itself there) whose text names ``ref``."""
+    seen: list[Path] = [Path(path)]
+    for f in seen:
+        try:
+            text = f.read_text(errors="replace")
+        except OSError:
+            continue
+        if f'"{ref}"' in text or f"'{ref}'" in text:
+            return f
+        for inc in re.findall(r"<include\s+file=[\"']([^\"']+)", text):
+            nxt = (f.parent / inc)
+            if nxt.is_file() and nxt not in seen:
+                seen.append(nxt)
+    return Path(path)
 
 
 def keep_objects(spec: mujoco.MjSpec, objects: Iterable[str]) -> None:

@@ -136,6 +136,18 @@ def _robot(old: str, new: str) -> Callable[[Path, Path], None]:
     return setup
 
 
+def _scene_xml(old: str, new: str, common: bool = True) -> Callable[[Path, Path], None]:
+    """``myarm`` (a copy of planar3) with one edit to its scene.xml; ``common=False``: the
+    ``../common`` folder its scene.xml includes is not there."""
+    def setup(folder: Path, _: Path) -> None:
+        shutil.copytree(ROOT / "scenes" / "planar3", folder / "myarm")
+        if common:
+            shutil.copytree(ROOT / "scenes" / "common", folder / "common")
+        xml = folder / "myarm" / "scene.xml"
+        xml.write_text(_with(xml.read_text(), old, new))
+    return setup
+
+
 def _fifo(name: str) -> Callable[[Path, Path], None]:
     def setup(folder: Path, _: Path) -> None:
         shutil.copy(GOLDEN_LOG, folder / "log.mcap")
@@ -355,6 +367,8 @@ CASES = [
     c("scenes-env-nowhere", "validate good.yaml", "Error: $PSCHEMA_SCENES: /nonexistent is not a folder (it lists folders of scenes, separated by ':')", env={"PSCHEMA_SCENES": "/nonexistent"}, good__yaml=GOOD),
     c("goal-object-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:42: stages.0.goals.0.0.props.id: id 3 is the green block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: holding, props: {id: 3}}]]\n    end:")),
     c("goal-colour-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:45: stages.0.goals.0.0.props.colour: colour 'red' is a block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: visual, props: {colour: red}}]]\n    end:")),
+    c("scene-xml-not-well-formed", "scene check ./myarm --no-render", "Error: myarm/scene.xml:9: MJCF error: XML parse error 14: Error=XML_ERROR_MISMATCHED_ELEMENT ErrorID=14 (0xe) Line number=9: XMLElement name=worldbody", setup=_scene_xml("</worldbody>", "</worldbod>")),
+    c("scene-xml-missing-common", "scene check ./myarm --no-render", "Error: myarm/scene.xml:6: MJCF error: includes ../common/visual.xml, which does not exist (no common/visual.xml)", setup=_scene_xml("<mujoco ", "<mujoco ", common=False)),
     c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
