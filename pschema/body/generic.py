@@ -204,6 +204,18 @@ class SpecEmbodiment(MujocoEmbodiment):
         mujoco.mj_camlight(self.model, self.data)
         return self.data.geom_xpos[self.effector_geom].copy()
 
+    def rest_in_view(self) -> bool:
+        """The rest pose puts the effector in the camera image: the arm would be perceived
+        between actions although it starts out of view (§4.1.2). The body's state is kept."""
+        qpos = self.data.qpos.copy()
+        try:
+            uv = self.camera.project(self.data, self._effector_at(self.rest.joints))[0]
+            return bool(self.camera.in_view(uv))
+        finally:
+            self.data.qpos[:] = qpos
+            mujoco.mj_kinematics(self.model, self.data)
+            mujoco.mj_camlight(self.model, self.data)
+
     def _valid(self, c: Config) -> bool:
         p = self._effector_at(c.joints)
         ws = self.acts.workspace

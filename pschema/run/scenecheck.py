@@ -292,6 +292,11 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
             "no unreachable placement spot (a pointing plane, actions.pointing, gives some): "
             "stages with region: unreachable cannot run"]
         warnings += _unreachable_spots(body, near)
+        in_view = getattr(body, "rest_in_view", None)
+        if fields is not None and callable(in_view) and in_view():
+            warnings.append(f"the rest pose (body.rest_deg) puts the {body.effector_id} in the "
+                            "camera's view: it is seen between actions; fold it out of view "
+                            "(§4.1.2)")
         images: list[str] = []
         if render:
             images, more = _render(body, near, far, Path(out), where.name)

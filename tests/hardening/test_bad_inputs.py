@@ -367,6 +367,8 @@ CASES = [
     c("scenes-env-nowhere", "validate good.yaml", "Error: $PSCHEMA_SCENES: /nonexistent is not a folder (it lists folders of scenes, separated by ':')", env={"PSCHEMA_SCENES": "/nonexistent"}, good__yaml=GOOD),
     c("goal-object-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:42: stages.0.goals.0.0.props.id: id 3 is the green block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: holding, props: {id: 3}}]]\n    end:")),
     c("goal-colour-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:45: stages.0.goals.0.0.props.colour: colour 'red' is a block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: visual, props: {colour: red}}]]\n    end:")),
+    c("robot-step-zero-literal", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:71: actions.grid.joints.0.step_deg: 0 must be more than 0", setup=_robot("step_deg: $grid_step_deg", "step_deg: 0")),
+    c("robot-step-negative-literal", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:71: actions.grid.joints.0.step_deg: -0.1 must be more than 0", setup=_robot("step_deg: $grid_step_deg", "step_deg: -0.1")),
     c("scene-xml-not-well-formed", "scene check ./myarm --no-render", "Error: myarm/scene.xml:9: MJCF error: XML parse error 14: Error=XML_ERROR_MISMATCHED_ELEMENT ErrorID=14 (0xe) Line number=9: XMLElement name=worldbody", setup=_scene_xml("</worldbody>", "</worldbod>")),
     c("scene-xml-missing-common", "scene check ./myarm --no-render", "Error: myarm/scene.xml:6: MJCF error: includes ../common/visual.xml, which does not exist (no common/visual.xml)", setup=_scene_xml("<mujoco ", "<mujoco ", common=False)),
     c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
@@ -478,3 +480,18 @@ def test_an_interactive_run_with_stdin_from_dev_null_is_one_line_and_creates_not
         "Error: an interactive caregiver reads your commands from the terminal, but stdin is "
         "/dev/null; run it in a terminal, or pipe the commands in (docs/LIVE.md)")
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_rest_pose_in_the_cameras_view_is_warned_about(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The arm starts out of view (§4.1.2); a rest pose the camera sees is a warning of
+    ``scene check`` (exit 1), and the shipped pose (folded back) is not (issue 27)."""
+    monkeypatch.chdir(tmp_path)
+    warning = ("  warning: the rest pose (body.rest_deg) puts the hand in the camera's view: it "
+               "is seen between actions; fold it out of view (§4.1.2)")
+    _robot("rest_deg: {shoulder: -90", "rest_deg: {shoulder: 90")(tmp_path, tmp_path)
+    code, out, _ = _run(("scene", "check", "./myarm", "--no-render"), capsys)
+    assert code == 1 and warning in out.splitlines()
+    code, out, _ = _run(("scene", "check", "planar3", "--no-render"), capsys)
+    assert code == 0 and "rest pose" not in out
