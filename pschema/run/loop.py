@@ -670,12 +670,6 @@ class Runner:
         return ""
 
 
-#: the loop state a checkpoint saves: every keyword argument of Runner._stage_loop
-LOOP_STATE = Runner._stage_loop.__code__.co_varnames[
-    Runner._stage_loop.__code__.co_argcount:
-    Runner._stage_loop.__code__.co_argcount + Runner._stage_loop.__code__.co_kwonlyargcount]
-
-
 def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:
     out: dict[str, dict[str, int]] = {}
     table = None
@@ -692,3 +686,9 @@ def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:
                 out[s.name] = {k: v for k, v in row.items() if isinstance(v, int)
                                and k in ("schemas", "generalised", "actions", "placements")}
     return out
+
+
+#: the loop state a checkpoint saves: every keyword argument of Runner._stage_loop
+LOOP_STATE = Runner._stage_loop.__code__.co_varnames[
+    Runner._stage_loop.__code__.co_argcount:
+    Runner._stage_loop.__code__.co_argcount + Runner._stage_loop.__code__.co_kwonlyargcount]
