@@ -257,10 +257,12 @@ def execute(
         if progress is not None:
             progress(stage, step, budget)
 
-    if ckpt is None:
-        runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
-                        record_images=job.record_images, person=person)
-    else:  # the checkpointed runner, with this process's sink and hooks
+    runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
+                    record_images=job.record_images, person=person)
+    t0 = time.perf_counter()
+    status, failure = "COMPLETED", None
+    log_status = "complete"
+    if ckpt is not None:  # the checkpointed runner goes on, with this process's sink and hooks
         runner = ckpt.runner
         runner.sink, runner.progress, runner.person = recorder, tick, person
     checkpointer: Checkpointer | None = None
@@ -271,9 +273,6 @@ def execute(
                                     every_seconds=every_seconds)
         checkpointer.runner = runner
         runner.checkpoint = checkpointer
-    t0 = time.perf_counter()
-    status, failure = "COMPLETED", None
-    log_status = "complete"
     try:
         if on_record is not None:
             on_record(recorder)

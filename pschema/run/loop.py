@@ -507,13 +507,13 @@ class Runner:
         for i, stage in enumerate(self.cur.stages):
             if i < start:
                 continue
-            self.run_stage(i, stage, resumed[1] if resumed is not None and i == start else None)
+            if resumed is not None and i == start:  # from a checkpoint: the stage is under way
+                self._stage_loop(i, **resumed[1])
+            else:
+                self.run_stage(i, stage)
         return self.state.rows
 
-    def run_stage(self, index: int, stage: Stage, resumed: dict[str, Any] | None = None
-                  ) -> ev.SummaryRow:
-        if resumed is not None:  # from a checkpoint: the stage is under way
-            return self._stage_loop(index, stage, **resumed)
+    def run_stage(self, index: int, stage: Stage) -> ev.SummaryRow:
         st = self.state
         st.stage = stage.name
         self._stage_step = 0
@@ -541,12 +541,12 @@ class Runner:
         if mode == "babble" and self._developed_at_start:
             return self._end_stage(index, stage, "developed")
         return self._stage_loop(
-            index, stage, care=care, end=end, quiet_steps=quiet_steps,
+            index, stage=stage, care=care, end=end, quiet_steps=quiet_steps,
             created_in_stage=created_in_stage, gens_before=gens_before, max_exc=max_exc,
             reason=reason, goals=goals, goal_run=goal_run, mode=mode)
 
     def _stage_loop(
-        self, index: int, stage: Stage, *, care: Caregiver, end: Any, quiet_steps: int,
+        self, index: int, *, stage: Stage, care: Caregiver, end: Any, quiet_steps: int,
         created_in_stage: int, gens_before: set[int], max_exc: list[float], reason: str,
         goals: list, goal_run: GoalRun | None, mode: str,
     ) -> ev.SummaryRow:

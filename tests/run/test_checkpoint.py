@@ -98,6 +98,7 @@ def test_the_stage_loop_carries_no_state_a_checkpoint_would_miss() -> None:
     one recomputed every step. A new loop-carried local must become an argument."""
     code = Runner._stage_loop.__code__
     per_step = {"st", "words", "spec", "g", "info", "created", "finished", "n_created"}
+    assert "stage" in LOOP_STATE and "care" in LOOP_STATE  # the stage as it runs, its caregiver
     args = set(code.co_varnames[:code.co_argcount]) | set(LOOP_STATE)
     assert set(code.co_varnames) - args == per_step
 
