@@ -1,7 +1,12 @@
 """``kill -9`` at seeded random moments of a real ``pschema run``: the ``.partial`` log replays
 up to within one step of the kill, the manifest reads CRASHED (never RUNNING), and
 ``pschema run --resume`` completes the run to a log whose messages equal those of the
-uninterrupted run with the same seed (issue 27). 4 moments here, 20 under ``-m reproduction``.
+uninterrupted run with the same seed (issue 27). 4 moments here, 16 more under
+``-m reproduction``: 20 in all.
+
+The killed run writes a checkpoint every :data:`EVERY` steps (``PSCHEMA_CHECKPOINT_STEPS``):
+the resume goes on from the last one written before the kill (the manifest's ``from_step``),
+not from the start, and the steps between it and the kill are re-executed and checked.
 
 The moments are steps (the manifest's heartbeat, every step here via
 ``PSCHEMA_HEARTBEAT_SECONDS=0``) plus a random delay inside the next step, so the test kills
@@ -15,7 +20,6 @@ import os
 import random
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -25,8 +29,7 @@ from pschema.cli import main
 from pschema.log import read_log
 from pschema.run.api import RESUME_BASE, execute, prepare
 from pschema.run.rundir import read_manifest
-
-ROOT = Path(__file__).resolve().parents[2]
+from tests.spawn import Message, messages, pschema_env, reaped, spawn, wait_for
 
 CURRICULUM = """id: killed
 robot: {scene: icub, perception: state, objects: [blue, red]}
@@ -46,12 +49,11 @@ _rng = random.Random(27)
 #: (steps finished, extra seconds into the next step) at which the run is killed
 MOMENTS = [(_rng.randrange(0, 170), round(_rng.uniform(0.0, 0.05), 3)) for _ in range(20)]
 
-Message = tuple[str, int, bytes]
+#: steps between checkpoints in the killed runs
+EVERY = 20
 
 
-def _messages(path: Path) -> list[Message]:
-    log = read_log(path)
-    return [(e.topic, e.log_time, e.data) for e in sorted(log.entries, key=lambda e: e.sequence)]
+_messages = messages
 
 
 def _step(m: Message) -> int | None:
@@ -72,29 +74,24 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> list[Message]:
 def _kill_at(tmp: Path, steps: int, delay: float) -> tuple[Path, int]:
     """Start a real run, SIGKILL it once ``steps`` steps are done plus ``delay`` s."""
     (tmp / "killed.yaml").write_text(CURRICULUM)
-    env = dict(os.environ, PYTHONPATH=str(ROOT), PSCHEMA_HEARTBEAT_SECONDS="0")
-    p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(tmp / "killed.yaml"),
-                          "--out", str(tmp / "runs"), "--quiet"], env=env, cwd=tmp,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 300
-        while time.monotonic() < deadline and p.poll() is None:
-            mans = list((tmp / "runs").glob("*/*/manifest.json"))
-            if mans and list((tmp / "runs").glob("*/*/log.mcap.partial")):
-                try:
-                    done = int(json.loads(mans[0].read_text()).get("steps", 0))
-                except (ValueError, OSError):  # caught between write and rename: try again
-                    done = -1
-                if done >= steps:
-                    break
-            time.sleep(0.005)
+    env = pschema_env(PSCHEMA_HEARTBEAT_SECONDS="0", PSCHEMA_CHECKPOINT_STEPS=str(EVERY))
+
+    def steps_done() -> bool:
+        mans = list((tmp / "runs").glob("*/*/manifest.json"))
+        if not mans or not list((tmp / "runs").glob("*/*/log.mcap.partial")):
+            return False
+        try:
+            return int(json.loads(mans[0].read_text()).get("steps", 0)) >= steps
+        except (ValueError, OSError):  # caught between write and rename: try again
+            return False
+
+    with reaped(spawn("run", str(tmp / "killed.yaml"), "--out", str(tmp / "runs"), "--quiet",
+                      cwd=tmp, env=env, stdout=subprocess.DEVNULL)) as p:
+        wait_for(steps_done, every=0.005, alive=p)
         time.sleep(delay)
         assert p.poll() is None, f"the run ended before the kill: {p.stderr.read()}"  # type: ignore[union-attr]
         p.send_signal(signal.SIGKILL)
         p.wait(timeout=60)
-    finally:
-        if p.poll() is None:
-            p.kill()
     (run,) = [m.parent for m in (tmp / "runs").glob("*/*/manifest.json")]
     return run, p.returncode
 
@@ -134,7 +131,15 @@ def _check(tmp: Path, steps: int, delay: float, reference: list[Message],
     assert not (run / "log.mcap.partial").exists() and not (run / RESUME_BASE).exists()
     final = json.loads((run / "manifest.json").read_text())
     assert final["status"] == "COMPLETED" and len(final["resumed"]) == 1
-    assert final["resumed"][0]["previous_status"] == "CRASHED"
+    resumed = final["resumed"][0]
+    assert resumed["previous_status"] == "CRASHED"
+    # from the last checkpoint before the kill (one may have been cut off while written)
+    assert "checkpoint_unusable" not in resumed
+    start = resumed["from_step"]
+    assert start % EVERY == 0 and done - EVERY <= start <= done, (start, done)
+    if done >= 2 * EVERY:
+        assert start > 0 and resumed["from_message"] > 0
+    assert not (run / "checkpoint.pkl").exists()  # completed: removed
     assert json.loads((run / "summary.json").read_text())["status"] == "COMPLETED"
 
 
@@ -186,10 +191,12 @@ def test_resume_refuses_a_completed_run_and_a_running_one(
 
 
 def test_resume_of_an_interrupted_run_gives_the_uninterrupted_log(
-    tmp_path: Path, reference: list[Message], capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, reference: list[Message], capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     from pschema.run.api import StepLimit
 
+    monkeypatch.setenv("PSCHEMA_CHECKPOINT_STEPS", str(EVERY))
     (tmp_path / "killed.yaml").write_text(CURRICULUM)
     with pytest.raises(StepLimit) as stop:  # closed as an interrupt would close it
         execute(prepare(tmp_path / "killed.yaml"), tmp_path / "runs", stop_after_step=90)
@@ -201,3 +208,5 @@ def test_resume_of_an_interrupted_run_gives_the_uninterrupted_log(
         raise SystemExit(0)
     assert exc.value.code == 0, capsys.readouterr().err
     assert _messages(run / "log.mcap") == reference
+    resumed = json.loads((run / "manifest.json").read_text())["resumed"][0]
+    assert resumed["from_step"] == 80  # the last checkpoint before step 90
