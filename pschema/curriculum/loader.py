@@ -116,6 +116,9 @@ def load_curriculum(
     root = read_yaml(path)
     root = _expand_includes(root, path, (path.resolve(),))
     directives = AblationDirectives()
+    twice = [str(a) for i, a in enumerate(ablations) if str(a) in map(str, ablations[:i])]
+    if twice:  # as compare refuses it: an ablation applied twice is a typo, not a variant
+        raise CurriculumError(f"ablation {twice[0]!r} given twice")
     for ablation in ablations:
         file = find_ablation(ablation, path, ablation_dir)
         root, directives = _apply_ablation(root, file, directives)
@@ -123,6 +126,7 @@ def load_curriculum(
         _apply_override(root, text)
     cur = _validate(root)
     _check_references(cur, root, known_scenes)
+    cur = _resolve_teachers(cur, root, path)
     if checks is not None:
         for where, message in checks(cur):
             _, src, found = locate(root, where)
@@ -168,6 +172,10 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
             raise CurriculumError(f"--ablate {text}: no shipped ablation of that name"
                                   f"{suggest(Path(rel).stem, library.ablations())}")
         return hit
+    if Path(text).is_dir() and (text.endswith((".yaml", ".yml")) or "/" in text
+                                or not _named_ablation(text, curriculum, ablation_dir)):
+        raise CurriculumError(f"--ablate {text}: is a folder, not an ablation file (a YAML "
+                              "file of overrides)")
     if text.endswith((".yaml", ".yml")) or "/" in text:
         p = Path(text)
         if not p.is_file():
@@ -193,6 +201,14 @@ def find_ablation(name: str | Path, curriculum: Path, ablation_dir: Path | None 
     raise CurriculumError(
         f"--ablate {text}: unknown ablation {text!r}{suggest(text, seen)} (looked in {where})"
     )
+
+
+def _named_ablation(text: str, curriculum: Path, ablation_dir: Path | None) -> bool:
+    """An ablation of that name exists (then a folder of the same name does not matter)."""
+    dirs = [ablation_dir] if ablation_dir is not None else [
+        curriculum.parent / "ablations", curriculum.parent.parent / "ablations",
+        library.root("curricula") / "ablations"]
+    return any((d / f"{text}{e}").is_file() for d in dirs for e in (".yaml", ".yml"))
 
 
 def _canonical(cur: Curriculum) -> Any:
@@ -246,6 +262,8 @@ def _include_file(ref: str, path: Path, src: Src, ipath: Path_) -> Path:
     local = (path.parent / ref).resolve()
     if local.is_file():
         return local
+    if local.is_dir():
+        raise fail(src, ipath, f"{ref!r} is a folder, not a YAML file of a stage")
     hit = library.shipped_file(ref)
     if hit is not None and not Path(ref).is_absolute():
         return hit.resolve()
@@ -336,7 +354,12 @@ def _apply_override(root: Node, text: str) -> None:
     try:
         value = parse_yaml(raw, src.file)
     except CurriculumError as exc:
-        raise CurriculumError(f"{src}: cannot parse the value: {exc}") from None
+        # the value is one line: its column, not a file:line:col that repeats the option
+        msg, where = str(exc), f"{src.file}:"
+        if msg.startswith(where):
+            _, col, msg = msg[len(where):].split(":", 2)
+            msg = f"(column {col}):{msg}"
+        raise CurriculumError(f"{src}: cannot parse the value {raw!r} {msg}") from None
     value = _retag(value, src) if value is not None else Node(None, src, raw="")
     node: Node = root
     path: Path_ = ()
@@ -468,6 +491,30 @@ def _check_references(cur: Curriculum, root: Node, known_scenes: Collection[str]
         _check_stage(stage, sp, objects, at)
 
 
+def _resolve_teachers(cur: Curriculum, root: Node, path: Path) -> Curriculum:
+    """A robot caregiver's memory (docs/POPULATIONS.md): relative to the curriculum file,
+    made absolute (the resolved curriculum runs anywhere), and there."""
+
+    def resolved(teacher: Any, where: Path_) -> Any:
+        if teacher is None:
+            return None
+        p = Path(teacher.robot).expanduser()
+        if not p.is_absolute():
+            p = (path.parent / p).resolve()
+        if not p.is_file():
+            _, src, found = locate(root, where)
+            raise fail(src, found if len(found) >= len(where) else where,
+                       f"no robot memory at {p} (a run's memory.json)")
+        return teacher.model_copy(update={"robot": str(p)})
+
+    if cur.caregiver is None and all(s.teacher is None for s in cur.stages):
+        return cur
+    stages = [s if s.teacher is None else s.model_copy(update={"teacher": resolved(
+        s.teacher, ("stages", i, "caregiver", "robot"))}) for i, s in enumerate(cur.stages)]
+    return cur.model_copy(update={"stages": stages, "caregiver": resolved(
+        cur.caregiver, ("caregiver", "robot"))})
+
+
 def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
     c = stage.constraints
     for i, obj in enumerate(c.objects or ()):
@@ -505,7 +552,10 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             if spec is not None:
                 obj_ok((*rp, "do", key, "object"), spec.object)
         if d.other_agent is not None:
-            obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            if d.other_agent.touch is not None:
+                obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            for k, name in enumerate(d.other_agent.object or []):
+                obj_ok((*rp, "do", "other_agent", "object", k), name)
         if d.ask is not None and d.ask.object is not None:  # §6.2.4: what is pointed at
             obj_ok((*rp, "do", "ask", "object"), d.ask.object)
         if d.say is not None and c.words is not None:
@@ -520,9 +570,11 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             _check_goal(d.request_goal, (*rp, "do", "request_goal"), at)
     for gi, goal in enumerate(stage.goals):
         _check_goal(goal, (*sp, "goals", gi), at)
-    requested = any(r.do.request_goal for r in stage.caregiver)
+    requested = any(r.do.request_goal or (r.do.other_agent is not None
+                                          and r.do.other_agent.imitate) for r in stage.caregiver)
     if stage.mode is Mode.goal and not stage.goals and not requested:
-        raise at((*sp, "mode"), "a goal stage needs goals or a request_goal caregiver rule")
+        raise at((*sp, "mode"), "a goal stage needs goals, a request_goal caregiver rule or an "
+                 "other_agent act to imitate")
     cond = stage.end.condition
     if cond is not None and cond.holding is not None:
         obj_ok((*sp, "end", "condition", "holding"), cond.holding)

@@ -27,6 +27,7 @@ from pschema.curriculum import config_hash, load_curriculum, resolved_yaml
 from pschema.curriculum.models import Curriculum
 from pschema.errors import SIGINT_SEEN, MemoryFileError, PschemaError, UsageError
 from pschema.messages import StageMsg, SummaryRow
+from pschema.run.checkpoint import Checkpoint
 from pschema.run.rundir import Manifest, git_info, make_run_dir, utc_now, versions, write_json
 
 
@@ -97,7 +98,8 @@ def prepare(
     The curriculum is checked against its scene too (parameters, colours, locations,
     generalisable actions: :mod:`pschema.run.scenecheck`). A ``seed`` given here replaces the
     curriculum's, so ``config.resolved.yaml``, ``--print-config`` and the config hash (and
-    with it the run directory's name) all carry the seed that runs. ``check_scene=False``
+    with it the run directory's name) all carry the seed that runs; so does a ``perception``
+    given here (a state run is not the rendered run's configuration). ``check_scene=False``
     skips the scene checks for a job already validated (a sweep's jobs, by ``plan_sweep``).
     """
     from pschema.run.scenecheck import scene_problems
@@ -115,6 +117,10 @@ def prepare(
     if from_memory is not None:
         check_memory_for(Path(from_memory), cur)
     p = perception or str(getattr(cur.robot.perception, "value", cur.robot.perception))
+    if p != str(getattr(cur.robot.perception, "value", cur.robot.perception)):
+        # the perception that runs is the configuration's: in config.resolved.yaml and the hash
+        cur = cur.model_copy(update={"robot": cur.robot.model_copy(
+            update={"perception": type(cur.robot.perception)(p)})})  # type: ignore[call-arg]
     return Job(cur, str(path), cur.seed, p, from_memory, record_images)
 
 
@@ -160,8 +166,10 @@ def execute(
     """Run ``job`` into a new run directory under ``out_root``.
 
     ``resume``: continue a crashed or interrupted run in its own directory instead
-    (:func:`prepare_resume`): the run is re-executed from its start with the same seed, every
-    message it writes checked against the recorded ones, and goes on from where they end.
+    (:func:`prepare_resume`): from its last checkpoint (:mod:`pschema.run.checkpoint`: the
+    log's messages up to it are copied, the runner is loaded) or, without a usable one, from
+    its start with the same seed; every message written after that is checked against the
+    recorded ones until they end, and the run goes on.
 
     ``person``: who acts on the curriculum's interactive stages (a terminal, or a
     :class:`~pschema.run.caregiver.RecordedSession`); ``on_record(recorder)`` is called once the
@@ -171,6 +179,7 @@ def execute(
     are done — ``replay --verify`` of a run that was interrupted re-runs only as far."""
     from pschema.body.registry import make_embodiment
     from pschema.log.writer import Recorder
+    from pschema.run.checkpoint import Checkpointer, policy_from_env
     from pschema.run.loop import Runner, memory_config
 
     cur = job.curriculum
@@ -178,12 +187,19 @@ def execute(
         raise UsageError(f"{job.source}: a stage has an interactive caregiver (a person at the "
                          "terminal): run it with 'pschema run', not in a sweep")
     memory: SchemaMemory | None = None
-    body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception, job.seed)
+    ckpt = resume.checkpoint if resume is not None else None
+    if ckpt is not None:
+        body = ckpt.runner.body  # the checkpointed body (its renderer rebuilt when loaded)
+    else:
+        body = make_embodiment(cur.robot.scene, dict(cur.robot.params), job.perception,
+                               job.seed)
     if job.perception == "rendered":
         probe = getattr(body, "camera_images", None)
-        if callable(probe):
+        if callable(probe) and ckpt is None:
             probe()  # no headless GL: RenderingUnavailableError now, before any run directory
-    if job.from_memory is not None:
+    if ckpt is not None:
+        memory = ckpt.runner.memory
+    elif job.from_memory is not None:
         memory = load_memory(job.from_memory)
         developed = load_body(job.from_memory)  # learnt maps: no babbling again
         if developed is not None and callable(getattr(body, "develop_from_json", None)):
@@ -243,15 +259,36 @@ def execute(
 
     runner = Runner(cur, body, seed=job.seed, memory=memory, sink=recorder, progress=tick,
                     record_images=job.record_images, person=person)
+    beside = Path(job.from_memory).parent / "classifier.json" if job.from_memory else None
+    if beside is not None and beside.is_file():  # the act classifier saved with the memory
+        from pschema.vision.classifier import load as load_classifier
+
+        runner.classifier = load_classifier(beside)  # type: ignore[attr-defined]
     t0 = time.perf_counter()
     status, failure = "COMPLETED", None
     log_status = "complete"
+    if ckpt is not None:  # the checkpointed runner goes on, with this process's sink and hooks
+        runner = ckpt.runner
+        runner.sink, runner.progress, runner.person = recorder, tick, person
+    checkpointer: Checkpointer | None = None
+    every_steps, every_seconds = policy_from_env()
+    if person is None and (every_steps or every_seconds is not None):
+        # a person's acts are not re-done on resume: runs with one are not checkpointed
+        checkpointer = Checkpointer(run_dir, recorder, job.config_hash, every_steps=every_steps,
+                                    every_seconds=every_seconds)
+        checkpointer.runner = runner
+        runner.checkpoint = checkpointer
     try:
         if on_record is not None:
             on_record(recorder)
         if stop():
             raise KeyboardInterrupt
-        runner.run()
+        if ckpt is not None:
+            assert resume is not None
+            resume.copy_to(recorder, ckpt.messages)
+            runner.run(resumed=(ckpt.stage_index, ckpt.loop))
+        else:
+            runner.run()
     except KeyboardInterrupt:
         status, failure, log_status = "INTERRUPTED", interrupt.reason(), "interrupted"
         raise
@@ -284,6 +321,10 @@ def execute(
         try:
             save_memory(runner.memory, run_dir / "memory.json", robot=cur.robot.scene,
                         body=runner.developed_body())
+            if getattr(runner, "classifier", None) is not None:  # beside the memory (§6.2.5)
+                from pschema.vision.classifier import save as save_classifier
+
+                save_classifier(runner.classifier, run_dir / "classifier.json")  # type: ignore[attr-defined]
             write_json(run_dir / "summary.json", {
                 "curriculum": cur.id, "seed": job.seed, "status": status, "stages": rows,
                 "actions": st.actions, "steps": st.step,
@@ -293,8 +334,13 @@ def execute(
         finally:
             try:
                 recorder.close(log_status)  # type: ignore[arg-type]
+                extra: dict[str, Any] = {}
+                if checkpointer is not None:
+                    extra["checkpoints"] = checkpointer.stats()
+                    if status == "COMPLETED":
+                        checkpointer.remove()
                 manifest.finish(status, failure, seconds=round(seconds, 3),
-                                actions=st.actions, steps=st.step)
+                                actions=st.actions, steps=st.step, **extra)
             finally:
                 close = getattr(body, "close", None)
                 if callable(close):
@@ -323,6 +369,16 @@ class Resume:
     metadata: dict[str, str]
     previous: dict[str, Any]
     checked: int = 0
+    #: the last checkpoint, when usable (else the run is re-executed from its start)
+    checkpoint: Checkpoint | None = None
+    #: why a checkpoint there is was not used
+    unusable: str | None = None
+
+    def copy_to(self, recorder: Any, n: int) -> None:
+        """Begin the new log with the first ``n`` recorded messages (those before the
+        checkpoint); the check tap counts them as reproduced."""
+        for topic, log_time, data in self.expected[:n]:
+            recorder.write_recorded(topic, log_time, data)
 
     def check(self, topic: str, name: str, schema: bytes, log_time: int, data: bytes) -> None:
         """A recorder tap: the message being written equals the recorded one at its place."""
@@ -343,9 +399,14 @@ class Resume:
     def manifest_fields(self) -> dict[str, Any]:
         prev = self.previous
         history = list(prev.get("resumed", []))
+        ck = self.checkpoint
         history.append({"at": utc_now(), "recorded_messages": len(self.expected),
                         "previous_status": prev.get("status"), "previous_pid": prev.get("pid"),
-                        "previous_host": prev.get("host")})
+                        "previous_host": prev.get("host"),
+                        # where it went on from: a checkpoint's step, or 0 (re-executed)
+                        "from_step": ck.step if ck is not None else 0,
+                        "from_message": ck.messages if ck is not None else 0,
+                        **({"checkpoint_unusable": self.unusable} if self.unusable else {})})
         return {"first_started": prev.get("first_started") or prev.get("started"),
                 "resumed": history, "argv": list(prev.get("argv", [])) + ["(resumed)"]}
 
@@ -361,9 +422,11 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
 
     A run is resumable when its manifest says CRASHED (its process is gone) or INTERRUPTED
     or FAILED; its ``config.resolved.yaml`` and manifest give the job (seed, perception,
-    ``--record-images``, ``--from-memory``). The checkpoint is the run's start with its seed
-    (every RNG stream is seeded from it): the run is re-executed deterministically and every
-    message it writes is checked against what the log recorded, then it goes on.
+    ``--record-images``, ``--from-memory``). It goes on from its last checkpoint
+    (``checkpoint.pkl``, :mod:`pschema.run.checkpoint`) when there is a usable one; else from
+    the run's start with its seed (every RNG stream is seeded from it), re-executed
+    deterministically. Every message written past the checkpoint is checked against what the
+    log recorded, then the run goes on.
 
     Raises:
         UsageError: (exit 2) not a run directory, still running, already completed, an
@@ -427,6 +490,10 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
     if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
         raise UsageError(f"--resume {run_dir}: a run with an interactive caregiver cannot be "
                          "resumed (the person's acts after the crash were never recorded)")
+    checkpoint, unusable = _usable_checkpoint(run_dir, job, len(expected))
+    if unusable:
+        print(f"resume: not from the checkpoint ({unusable}): re-executing from the start",
+              file=sys.stderr)
     # keep the record being reproduced until the resumed run has written at least as much
     base = run_dir / RESUME_BASE
     if best != base:
@@ -434,7 +501,26 @@ def prepare_resume(run_dir: Path) -> tuple[Job, Resume]:
     for p in (partial_path(run_dir / "log.mcap"), run_dir / "log.mcap"):
         with contextlib.suppress(FileNotFoundError):
             p.unlink()
-    return job, Resume(run_dir, expected, metadata, man)
+    return job, Resume(run_dir, expected, metadata, man, checkpoint=checkpoint,
+                       unusable=unusable)
+
+
+def _usable_checkpoint(run_dir: Path, job: Job, recorded: int
+                       ) -> tuple[Checkpoint | None, str | None]:
+    """The run's checkpoint if it can be continued from, else (None, why not)."""
+    from pschema.run.checkpoint import CheckpointUnusable, load
+
+    try:
+        ck = load(run_dir)
+    except CheckpointUnusable as exc:
+        return None, str(exc)
+    if ck is None:
+        return None, None
+    if ck.config_hash != job.config_hash:
+        return None, "it is of another configuration"
+    if ck.messages > recorded:
+        return None, f"it counts {ck.messages} messages, the log holds {recorded}"
+    return ck, None
 
 
 def resume_run(run_dir: Path, *, progress: Callable[[str, int, int], None] | None = None
