@@ -523,8 +523,10 @@ def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("part", choices=["synthetic", "replay", "thesis", "step", "rebuild", "all",
-                                     "replay-json", "step-json", "rebuild-json"])
+    ap.add_argument("part", nargs="?", default="step",
+                    choices=["synthetic", "replay", "thesis", "step", "rebuild", "all",
+                             "replay-json", "step-json", "rebuild-json"],
+                    help="which benchmark (default: step, the whole agent step; `make bench`)")
     ap.add_argument("--sizes", default="1000,20000,100000")
     ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--run", type=Path, default=None, help="run directory to replay")
