@@ -26,7 +26,7 @@ install:
 lock:
 	$(PY) -m venv .venv-lock
 	.venv-lock/bin/python -m pip install -q uv==$(UV_VERSION)
-	.venv-lock/bin/uv pip compile pyproject.toml scripts/lock-build.in --extra dev --extra ray \
+	.venv-lock/bin/uv pip compile pyproject.toml scripts/lock-build.in --extra dev --extra ray --extra models \
 	  --python-version 3.11 --python-platform linux --generate-hashes --no-header \
 	  --custom-compile-command 'make lock' -o $(LOCK)
 	$(PY) scripts/check_lock.py
