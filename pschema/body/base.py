@@ -41,6 +41,11 @@ class MujocoEmbodiment:
         # a spec robot names its own scene.xml (a user's folder); a hook robot is found by name
         path: Path = getattr(self, "scene_xml", None) or scene_path(self.name)
         spec = load_spec(path)
+        robot = getattr(self, "spec", None)
+        if getattr(robot, "model", None) is not None:  # a robot from an installed model package
+            from pschema.body.models import compose
+
+            compose(spec, robot.model, path.parent, robot.name)  # type: ignore[union-attr]
         for kind, name, what in (("geom", "table", "a box geom named 'table'"),
                                  ("body", "other_hand", "the blocks and the other agent's hand "
                                   "(<include file=\"../common/blocks.xml\"/>)")):
@@ -51,7 +56,13 @@ class MujocoEmbodiment:
         width, depth = params["table_size"]
         self.table = (-width / 2, width / 2, 0.0, depth)
         set_table(spec, width, depth, 0.0)
-        self.model = compile_spec(spec, path)
+        if getattr(robot, "model", None) is not None:
+            from pschema.body.models import quiet_attach
+
+            with quiet_attach():
+                self.model = compile_spec(spec, path)
+        else:
+            self.model = compile_spec(spec, path)
         self.physics = Physics(self.model)
         self.data = self.physics.data
         self.ids = {c: BLOCK_COLOURS.index(c) + 1 for c in self.physics.objects}

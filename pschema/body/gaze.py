@@ -25,7 +25,7 @@ from pschema.body.base import MujocoEmbodiment
 from pschema.body.camera import Camera, layered_blobs, robust_lookup
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
-from pschema.body.smc import quantise
+from pschema.body.smc import names_of, quantise
 from pschema.body.spec import Body, Gaze, GazeReach, RobotSpec, SceneDir, resolve_value, spec_error
 
 OTHER_COLOUR = "cyan"
@@ -70,12 +70,16 @@ class GazeEmbodiment(MujocoEmbodiment):
         self._ik = self._hook(self.reach_spec.ik, ("actions", "reach", "ik"))
         self._maps_cls = self._hook(self.gaze_spec.maps, ("perception", "gaze", "maps"))
         learner = self._hook(self.gaze_spec.learner, ("perception", "gaze", "learner"))
-        self.smc: Any = learner(self.model, params, int(self.v(self.gaze_spec.seed)), self.hover, BLOCK_HALF, self.table)
+        self.gaze_names = names_of(spec, params)  # what the learner babbles, from the spec
+        self.smc: Any = learner(self.model, params, int(self.v(self.gaze_spec.seed)), self.hover,
+                                BLOCK_HALF, self.table, names=self.gaze_names)
         self.step = float(self.v(self.gaze_spec.step_deg))
         self.az_limits = self.v(self.gaze_spec.az_limits_deg)
         self.el_limits = self.v(self.gaze_spec.el_limits_deg)
         self._set_reaches(self.smc.reaches)
-        self.shoulder = self.model.body(body.base).pos.copy()  # the centre of reach
+        rest_data = mujoco.MjData(self.model)
+        mujoco.mj_kinematics(self.model, rest_data)
+        self.shoulder = rest_data.xpos[self.model.body(body.base).id].copy()  # the centre of reach
         reach = body.reach
         self.reach_len = (sum(float(np.linalg.norm(self.model.body(b).pos)) for b in reach.along)
                           if reach is not None else 0.0)

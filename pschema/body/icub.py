@@ -20,5 +20,6 @@ from pschema.body.smc import Learner
 def ik(body: Any, q0: np.ndarray, target: np.ndarray) -> np.ndarray:
     """The arm configuration placing the hand at ``target``, from ``q0`` (the SMC's
     Gauss-Newton correction on error, :meth:`pschema.body.smc.Learner.ik`)."""
-    q, _ = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF).ik(q0, target)
+    q, _ = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF,
+                   names=getattr(body, "gaze_names", None)).ik(q0, target)
     return q

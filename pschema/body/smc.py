@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -113,14 +114,52 @@ class SMC:
                    {k: int(v) for k, v in d.get("stats", {}).items()})
 
 
+@dataclass(frozen=True)
+class GazeNames:
+    """What the learner babbles, by MJCF name (the spec's ``perception.gaze`` and
+    ``actions.reach``, :func:`names_of`); the defaults are our simplified iCub's."""
+
+    camera: str = "left_eye"  # the eye the gaze is computed from
+    head: tuple[str, ...] = ("head_pan", "head_tilt")  # pan, tilt
+    eyes: tuple[str, ...] = ("eye_pan", "eye_tilt")  # pan, tilt
+    arm: tuple[str, ...] = ("shoulder_yaw", "shoulder_pitch", "elbow")
+    hand: str = "hand"  # the body whose origin is the hand
+    shoulder: str = "upper_arm"  # the centre of reach
+    reach_along: tuple[str, ...] = ("forearm", "hand")  # the arm's length: these bodies' offsets
+    arm_rest: tuple[float, ...] = (0.0, -1.3, 0.0)  # rad: lowered at the side, out of view
+    rest_deg: tuple[float, float] = (0.0, -45.0)  # the head's rest gaze (pan, tilt)
+    #: joint group -> joints a babble stage's ``constraints.joints`` lifts (held while absent);
+    #: arm joints are held mid-range, others (the torso) at their rest
+    groups: tuple[tuple[str, tuple[str, ...]], ...] = (("elbow", ("elbow",)),)
+
+
+def names_of(spec: Any, params: dict) -> GazeNames:
+    """The :class:`GazeNames` of a gaze robot's spec (:class:`pschema.body.spec.RobotSpec`)."""
+    from pschema.body.spec import resolve_value
+
+    g, body, reach = spec.perception.gaze, spec.body, spec.actions.reach
+    head = tuple(g.joints[:2])
+    eyes = tuple(g.eyes) if g.eyes is not None else tuple(g.joints[2:4])
+    along = tuple(body.reach.along) if body.reach is not None else ()
+    hand = body.effector.body or body.effector.geom
+    rest = tuple(math.radians(float(resolve_value(body.rest_deg.get(n, 0.0), params))) for n in reach.joints)
+    return GazeNames(camera=spec.perception.camera, head=head, eyes=eyes, arm=tuple(reach.joints),
+                     hand=hand, shoulder=body.base, reach_along=along, arm_rest=rest,
+                     rest_deg=(float(g.rest_deg[0]), float(g.rest_deg[1])),
+                     groups=tuple((k, tuple(v)) for k, v in g.joint_groups.items()))
+
+
 class Learner:
     table: tuple[float, float, float, float]
     """Runs the babbling stages on the model's kinematics."""
 
-    HEAD_REST_DEG = (0.0, -45.0)
+    HEAD_REST_DEG = GazeNames.rest_deg
 
     def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
-                 renderer: Renderer | None = None, stimulus: str | None = None) -> None:
+                 renderer: Renderer | None = None, stimulus: str | None = None,
+                 names: GazeNames | None = None) -> None:
+        self.names = names = names or GazeNames()
+        self.head_rest = names.rest_deg
         self.m, self.d = model, mujoco.MjData(model)
         #: rendered babbling: stimulus and hand found as colour blobs in the left eye's image
         self.renderer, self.stimulus = renderer, stimulus
@@ -136,23 +175,27 @@ class Learner:
         self.p, self.rng = params, np.random.default_rng(seed)
         self.hover, self.block_half = hover, block_half
         w, h = params["image_size"]
-        self.cam = Camera(model, "left_eye", int(w), int(h))
+        self.cam = Camera(model, names.camera, int(w), int(h))
         self.centre = np.array([w / 2 - 0.5, h / 2 - 0.5])
         j = lambda n: int(model.joint(n).qposadr[0])  # noqa: E731
-        self.head_q = [j("head_pan"), j("head_tilt")]
-        self.eye_q = [j("eye_pan"), j("eye_tilt")]
-        self.arm_q = [j("shoulder_yaw"), j("shoulder_pitch"), j("elbow")]
-        self.arm_lo = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 0]
-        self.arm_hi = model.jnt_range[[model.joint(n).id for n in ("shoulder_yaw", "shoulder_pitch", "elbow")], 1]
-        self.hand_body = model.body("hand").id
+        self.head_q = [j(n) for n in names.head]
+        self.eye_q = [j(n) for n in names.eyes]
+        self.arm_q = [j(n) for n in names.arm]
+        self.arm_lo = model.jnt_range[[model.joint(n).id for n in names.arm], 0]
+        self.arm_hi = model.jnt_range[[model.joint(n).id for n in names.arm], 1]
+        self.hand_body = model.body(names.hand).id
+        #: joints outside the arm that a lifted group moves (the torso): qpos address, range
+        self.extra = {n: (j(n), model.jnt_range[model.joint(n).id].copy())
+                      for _, js in names.groups for n in js if n not in names.arm}
         if renderer is not None:  # the arm lowered at the side, out of view, as at reset
-            self.d.qpos[self.arm_q] = (0.0, -1.3, 0.0)
-        self.shoulder = model.body("upper_arm").pos.copy()
-        self.reach_len = float(model.body("forearm").pos[1] + model.body("hand").pos[1])
+            self.d.qpos[self.arm_q] = names.arm_rest
+        mujoco.mj_kinematics(model, self.d)
+        self.shoulder = self.d.xpos[model.body(names.shoulder).id].copy()
+        self.reach_len = float(sum(np.linalg.norm(model.body(b).pos) for b in names.reach_along))
 
     # -- kinematics helpers -------------------------------------------------------------------
-    def pose(self, head_deg=HEAD_REST_DEG, eye_deg=(0.0, 0.0), arm=None) -> None:
-        self.d.qpos[self.head_q] = np.radians(head_deg)
+    def pose(self, head_deg=None, eye_deg=(0.0, 0.0), arm=None) -> None:
+        self.d.qpos[self.head_q] = np.radians(self.head_rest if head_deg is None else head_deg)
         self.d.qpos[self.eye_q] = np.radians(eye_deg)
         if arm is not None:
             self.d.qpos[self.arm_q] = arm
@@ -224,8 +267,8 @@ class Learner:
             e = target - h
             if np.linalg.norm(e) < 1e-4:
                 break
-            jac = np.empty((3, 3))
-            for i in range(3):
+            jac = np.empty((3, len(q)))
+            for i in range(len(q)):
                 dq = q.copy()
                 dq[i] += 1e-4
                 jac[:, i] = (self.hand_at(dq) - h) / 1e-4
@@ -330,7 +373,8 @@ class SaccadeStage:
         self.steps = 0
 
     def _pose_for(self, m: np.ndarray) -> tuple[tuple, tuple]:
-        head = tuple(np.add(Learner.HEAD_REST_DEG, m)) if self.joints == "head" else Learner.HEAD_REST_DEG
+        rest = self.ln.head_rest
+        head = tuple(np.add(rest, m)) if self.joints == "head" else rest
         eye = tuple(m) if self.joints == "eye" else (0.0, 0.0)
         return head, eye
 
@@ -378,19 +422,32 @@ class ArmStage:
         self.seen: dict[tuple[float, float], list[np.ndarray]] = {}
         self.reaches: list[ReachField] = []
         self.last: tuple[np.ndarray, np.ndarray, tuple[float, float]] | None = None
-        self.free = np.ones(3, bool)  # shoulder_yaw, shoulder_pitch, elbow
+        self.free = np.ones(len(ln.arm_q), bool)  # the arm joints babbled (ours: shoulder x2, elbow)
         #: a constrained joint is held mid-range (the elbow bent: a straight arm is singular)
         self.held = (ln.arm_lo + ln.arm_hi) / 2
+        self.moving: list[str] = []  # joints outside the arm babbled too (a lifted torso)
 
     def constrain(self, elbow: bool) -> None:
         """Hold the elbow bent mid-range (True) or let it move (False)."""
-        self.free[2] = not elbow
+        self.lift(None if not elbow else [g for g, _ in self.ln.names.groups if g != "elbow"])
+
+    def lift(self, groups: list[str] | None) -> None:
+        """Babble the joints of ``groups`` (None: every joint; a babble stage's
+        ``constraints.joints``), holding those of the other groups: arm joints mid-range,
+        others (the torso) at rest."""
+        names = self.ln.names
+        held = {n for g, js in names.groups if groups is not None and g not in groups for n in js}
+        self.free = np.array([n not in held for n in names.arm], bool)
+        self.moving = [n for n in self.ln.extra if n not in held]
 
     def step(self) -> list[MapEvent]:
         ln, p = self.ln, self.ln.p
         q = ln.rng.uniform(ln.arm_lo, ln.arm_hi)
         if not self.free.all():
             q = np.where(self.free, q, self.held)
+        for n in self.moving:  # a lifted torso moves the shoulder and the eyes with it
+            adr, (lo, hi) = ln.extra[n]
+            ln.d.qpos[adr] = ln.rng.uniform(lo, hi)
         h = ln.hand_at(q)
         if h[2] < ln.hover - 1e-3:
             return []  # the hand would be inside the table
@@ -400,6 +457,10 @@ class ArmStage:
         cell = quantise(g, float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"])
         if cell is None:
             return []
+        if self.moving:  # the torso back at rest: the reach is linked at rest (link_reaches)
+            for n in self.moving:
+                ln.d.qpos[ln.extra[n][0]] = 0.0
+            mujoco.mj_kinematics(ln.m, ln.d)
         new = cell not in self.seen
         self.seen.setdefault(cell, []).append(q)
         self.last = (q, h, cell)  # the sample just seen (for studies of the map's growth)
@@ -413,16 +474,17 @@ class ArmStage:
 _CACHE: dict[tuple, SMC] = {}
 
 
-def learn(model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float, table: tuple[float, float, float, float]) -> SMC:
+def learn(model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
+          table: tuple[float, float, float, float], names: GazeNames | None = None) -> SMC:
     """Babble eye -> head -> arm (constraints lifted in turn) and return the learnt maps."""
-    key = (repr(sorted((k, repr(v)) for k, v in params.items() if k not in ("depth", "forget_after", "objects", "start_poses", "motion_steps"))), seed)
+    key = (repr(sorted((k, repr(v)) for k, v in params.items() if k not in ("depth", "forget_after", "objects", "start_poses", "motion_steps"))), seed, names)
     if key in _CACHE:
         return _CACHE[key]
-    ln = Learner(model, params, seed, hover, block_half)
+    ln = Learner(model, params, seed, hover, block_half, names=names)
     ln.table = table
     eye = ln.learn_saccades("eye", 900, (45.0, 38.0))
     head = ln.learn_saccades("head", 300, (45.0, 38.0))
-    rest = np.array(Learner.HEAD_REST_DEG)
+    rest = np.array(ln.head_rest)
     reaches, seen = ln.learn_reaches(eye, rest)
     smc = SMC(eye, head, rest, reaches, {"eye_fields": len(eye), "head_fields": len(head), "hand_cells": seen})
     _CACHE[key] = smc

@@ -164,10 +164,16 @@ class Gaze(StrictModel):
     learner: str
     maps: str
     seed: Num
-    joints: list[Name] = Field(min_length=1)
+    joints: list[Name] = Field(min_length=1)  # head pan, tilt, then the eyes' pan, tilt
     step_deg: Num
     az_limits_deg: Pair
     el_limits_deg: Pair
+    eyes: list[Name] | None = None  # the eyes' pan, tilt joints (default: joints[2:4])
+    rest_deg: tuple[float, float] = (0.0, -45.0)  # the head's rest gaze: pan, tilt (degrees)
+    #: joint group -> the joints a babble stage's ``constraints.joints`` lifts (§4.2.2,
+    #: appendix A.3); arm joints of a group not lifted are held mid-range, others (a torso)
+    #: at rest; a lifted torso moves during arm babbling (pschema.body.smc.ArmStage.lift)
+    joint_groups: dict[Name, list[Name]] = Field(default_factory=dict)
 
 
 class Stereo(StrictModel):
@@ -275,6 +281,50 @@ class Table(StrictModel):
     survey: Survey = Field(default_factory=Survey)
 
 
+class Mount(StrictModel):
+    """Where the model goes: at ``site`` of ``scene.xml``, offset by ``pos`` (m) and turned by
+    ``euler_deg`` (x, y, z, degrees) relative to it (the table's frame: x across, y away, z up)."""
+
+    site: Name
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    euler_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+class ModelPart(StrictModel):
+    """Another model of a package attached at a site of the robot's model (the Jaco's hand)."""
+
+    resource: str
+    site: Name
+    package: str | None = None  # default: the model's package
+    prefix: str = ""
+
+
+class ModelAdd(StrictModel):
+    """What the model lacks that the thesis's body has, added from an MJCF fragment beside
+    ``robot.yaml`` (its first-level bodies) at body ``to``, ``pos`` m from its origin; the
+    fragment is written in table coordinates (its frame aligned with the world at rest)."""
+
+    to: Name
+    file: str
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    why: Annotated[str, Field(min_length=1)]  # shown by ``pschema scene check``
+
+
+class Model(StrictModel):
+    """A robot model an installed Python package ships (pschema/body/models.py): the
+    distribution ``package``, the file ``resource`` among its files (a path suffix), URDF or
+    MJCF, mounted at a site of ``scene.xml``. Never copied into a scene folder: licences differ."""
+
+    package: Name
+    resource: str
+    format: Literal["urdf", "mjcf"] | None = None  # default: from the file's suffix
+    mesh_dir: str | None = None  # URDF: the meshes' folder, relative to the URDF's
+    attach: list[ModelPart] = Field(default_factory=list)
+    mount: Mount
+    prefix: str = ""
+    add: list[ModelAdd] = Field(default_factory=list)
+
+
 class RobotSpec(StrictModel):
     """``robot.yaml``: how pschema uses the robot of ``scene.xml``."""
 
@@ -283,6 +333,10 @@ class RobotSpec(StrictModel):
     thesis: str = ""  # the thesis section it follows, if any
     scene: Name = SCENE_FILE
     hook: str | None = None  # "module:Class": a robot implemented in code (uses only params)
+    #: a robot model from an installed package, composed with scene.xml (pschema/body/models.py)
+    model: Model | None = None
+    license: str = ""  # the robot model's licence (shown by scene check and list scenes)
+    source: str = ""  # where the robot model comes from (package, upstream URL)
     params: dict[Name, Param] = Field(default_factory=dict)
     actions: Actions | None = None
     perception: Perception | None = None

@@ -27,7 +27,8 @@ def entries(kind: str) -> list[tuple[str, str]]:
     from pschema.errors import UnknownNameError
 
     if kind == "scenes":
-        return [(n, _rel(library.scene_file(n))) for n in library.scenes()]
+        return [(n, _rel(library.scene_file(n)) + _model_of(library.scene_file(n).parent))
+                for n in library.scenes()]
     if kind == "curricula":
         return [(n, _field(library.shipped_file(n), "description")) for n in library.curricula()]
     if kind == "stages":
@@ -36,6 +37,14 @@ def entries(kind: str) -> list[tuple[str, str]]:
     if kind == "ablations":
         return [(n, _comment(library.shipped_file(f"ablations/{n}"))) for n in library.ablations()]
     raise UnknownNameError("kind", kind, KINDS)
+
+
+def _model_of(folder: Path) -> str:
+    """`` (license: ..., source: ...)`` of a robot from a model package, else ``""``."""
+    doc = _load(folder / "robot.yaml")
+    if not isinstance(doc, dict) or not (doc.get("license") or doc.get("source")):
+        return ""
+    return f" (license: {doc.get('license', '?')}; source: {doc.get('source', '?')})"
 
 
 def _rel(path: Path) -> str:

@@ -42,6 +42,14 @@ def check(
     echo = typer.echo
     echo(f"robot {r.scene}: {r.folder}")
     echo(f"  spec: {r.spec} (valid); MJCF compiled; implementation: {r.implementation}")
+    if r.model:
+        echo(f"  model: {r.model} (from the installed package, composed with scene.xml)")
+    for a in r.added:
+        echo(f"    added: {a}")
+    if r.license:
+        echo(f"  license: {r.license}")
+    if r.source:
+        echo(f"  source: {r.source}")
     names = list(dict.fromkeys(a.split("(")[0] for a in r.actions))
     echo(f"  actions: {len(r.actions)} ({', '.join(names)})")
     for a in r.actions if full else r.actions[:3] + (["..."] if len(r.actions) > 4 else []) + r.actions[-1:]:

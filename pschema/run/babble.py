@@ -63,12 +63,13 @@ class Babbler:
                 renderer = body.renderer(int(w), int(h))
                 stimulus = body.object_names()[0]
             self._ln = Learner(body.model, body.params, int(body.params["smc_seed"]), body.hover,
-                               BLOCK_HALF, renderer=renderer, stimulus=stimulus)
+                               BLOCK_HALF, renderer=renderer, stimulus=stimulus,
+                               names=getattr(body, "gaze_names", None))
             self._ln.table = body.table
         return self._ln
 
     def _smc_stage(self, stage: Stage) -> SaccadeStage | ArmStage:
-        from pschema.body.smc import ArmStage, Learner, SaccadeStage
+        from pschema.body.smc import ArmStage, SaccadeStage
 
         name = _value(stage.babble.map)  # type: ignore[union-attr]
         st = self.stages.get(name)
@@ -80,11 +81,12 @@ class Babbler:
                 eye = self.stages.get("eye")
                 if eye is None:
                     raise ValueError("the arm map needs the eye map: babble 'eye' first")
-                st = ArmStage(ln, eye.map, np.array(Learner.HEAD_REST_DEG))  # type: ignore[union-attr]
+                st = ArmStage(ln, eye.map, np.array(ln.head_rest))  # type: ignore[union-attr]
             self.stages[name] = st
         if name == "arm":
             joints = stage.constraints.joints
-            st.constrain(joints is not None and "elbow" not in {_value(j) for j in joints})  # type: ignore[union-attr]
+            # the spec's joint groups: those not named stay held (ours: the elbow, bent)
+            st.lift(None if joints is None else [_value(j) for j in joints])  # type: ignore[union-attr]
         return st
 
     # -- one step / the end of a stage -----------------------------------------------------
@@ -108,7 +110,7 @@ class Babbler:
     def smc(self) -> Any:
         """The maps learnt so far, as an :class:`pschema.body.smc.SMC` (missing ones: the
         body's current ones)."""
-        from pschema.body.smc import SMC, Learner
+        from pschema.body.smc import SMC
 
         cur: Any = getattr(self.body, "smc", None)
         eye = self.stages.get("eye")
@@ -117,7 +119,7 @@ class Babbler:
         return SMC(
             eye.map if eye is not None else cur.eye,  # type: ignore[union-attr]
             head.map if head is not None else cur.head,  # type: ignore[union-attr]
-            np.array(Learner.HEAD_REST_DEG),
+            np.array(self._learner().head_rest),
             list(arm.reaches) if arm is not None and arm.reaches else list(cur.reaches),  # type: ignore[union-attr]
             {"eye_fields": len(eye.map) if eye is not None else len(cur.eye),  # type: ignore[union-attr]
              "head_fields": len(head.map) if head is not None else len(cur.head),  # type: ignore[union-attr]

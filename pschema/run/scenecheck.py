@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -234,6 +234,11 @@ class RobotReport:
     images: list[str]
     warnings: list[str]
     notes: list[str]  # worth knowing, not wrong
+    #: a robot from a model package: its licence, source and what the spec adds to it
+    license: str = ""
+    source: str = ""
+    model: str = ""
+    added: list[str] = field(default_factory=list)
 
 
 def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
@@ -279,7 +284,10 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
         scene=where.name, folder=str(where.folder), spec=str(where.spec_file),
         implementation=spec.hook or f"spec ({factory_of(spec).split(':')[0]})", actions=actions,
         perception=perception, reachable=[_loc(x) for x in near],
-        unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes)
+        unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes,
+        license=spec.license, source=spec.source,
+        model=(f"{spec.model.package}: {spec.model.resource}" if spec.model is not None else ""),
+        added=[f"{a.file} on {a.to}: {a.why}" for a in (spec.model.add if spec.model else [])])
 
 
 def _loc(loc: Any) -> str:

@@ -37,6 +37,7 @@ perception:
     step_deg: $gaze_step_deg
     az_limits_deg: $gaze_az_limits_deg
     el_limits_deg: $gaze_el_limits_deg
+    joint_groups: {elbow: [elbow]}  # a babble stage not lifting "elbow" holds it bent (A.3)
   stereo: {camera: right_eye, reachable: $depth}
   memory: {forget_after: $forget_after}
 body:

@@ -1,0 +1,162 @@
+"""Robots from installed model packages (``robot.yaml`` ``model:``; docs/BODY.md "Robots from
+model packages").
+
+A scene's ``scene.xml`` holds the table, the blocks and a mount site; the robot itself is a
+model an installed Python package ships — a URDF (the official iCub of ``icub-models``) or an
+MJCF (the Kinova Jaco of ``dm-control``) — found by resource path among the package's files,
+never copied into this repository (their licences differ from ours). It is composed with the
+scene through MuJoCo's ``MjSpec``: parsed, further models attached at its named sites (the Jaco's
+hand at the arm's ``wristsite``), then attached at the scene's mount site with a mount pose
+relative to the table. What the model lacks that the thesis's body has (§4.2.1: the iCub's eye
+joints and cameras, a yellow hand marker for the virtual grasp, §5.1.2) is added from MJCF
+fragments beside ``robot.yaml`` (``model.add``, each saying why). The model's own geoms are put
+in the link group the perception cameras do not render, without contacts, and its bodies
+compensate gravity: the arm is driven kinematically as our own robots' are (§4.3).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.metadata as md
+import re
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from pschema.errors import UsageError
+
+#: the optional extra of pyproject.toml that installs the model packages
+EXTRA = "models"
+#: MJCF geom group of robot links (not rendered by the perception cameras; pschema.body.camera)
+LINK_GROUP = 2
+
+
+class MissingModelPackage(UsageError):
+    """A scene needs a Python package that is not installed (one line naming the extra)."""
+
+
+def package_file(package: str, resource: str, scene: str) -> Path:
+    """The installed file of distribution ``package`` whose path ends with ``resource``.
+
+    Raises:
+        MissingModelPackage: the package is not installed (names ``pip install 'pschema[models]'``).
+        UsageError: it is installed but ships no such file.
+    """
+    try:
+        dist = md.distribution(package)
+    except md.PackageNotFoundError:
+        raise MissingModelPackage(
+            f"scene {scene!r} needs the Python package {package!r}, which is not installed: "
+            f"pip install 'pschema[{EXTRA}]' (or make install)") from None
+    want = resource.strip("/")
+    for f in dist.files or []:
+        if str(f).replace("\\", "/").endswith(want):
+            return Path(str(dist.locate_file(f))).resolve()
+    raise UsageError(f"scene {scene!r}: the package {package} {dist.version} ships no file "
+                     f"ending {resource!r}")
+
+
+def _load_model(path: Path, fmt: str, mesh_dir: str | None) -> mujoco.MjSpec:
+    if fmt == "urdf":
+        # MuJoCo reads a URDF given a <mujoco><compiler/> block: meshes by base name from the
+        # package's mesh folder, visual geoms kept, fixed links kept as bodies (named frames)
+        text = path.read_text(encoding="utf-8")
+        meshes = (path.parent / mesh_dir).resolve() if mesh_dir else path.parent
+        block = (f'<mujoco><compiler meshdir="{meshes}" strippath="true" discardvisual="false" '
+                 'balanceinertia="true" fusestatic="false"/></mujoco>')
+        text = re.sub(r"(<robot\b[^>]*>)", lambda m: m.group(1) + block, text, count=1)
+        return mujoco.MjSpec.from_string(text)
+    spec = mujoco.MjSpec.from_file(str(path))
+    if spec.meshdir and not Path(spec.meshdir).is_absolute():
+        spec.meshdir = str((path.parent / spec.meshdir).resolve())
+    return spec
+
+
+@contextlib.contextmanager
+def quiet_attach() -> Iterator[None]:
+    """Compile without MuJoCo's "attaching a spec with an empty prefix" warning: the model's
+    names are kept as its package writes them (robot.yaml names its joints so)."""
+    old = mujoco.get_mju_user_warning()
+
+    def warn(msg: str) -> None:
+        if "empty prefix" not in msg:
+            (old or (lambda m: print(f"WARNING: {m}")))(msg)
+
+    mujoco.set_mju_user_warning(warn)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=".*empty prefix.*")
+            yield
+    finally:
+        mujoco.set_mju_user_warning(old)
+
+
+def _quat_deg(euler_deg: Any) -> np.ndarray:
+    q = np.zeros(4)
+    mujoco.mju_euler2Quat(q, np.radians(np.asarray(euler_deg, float)), "xyz")
+    return q
+
+
+def compose(scene: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) -> None:
+    """Attach ``model`` (a :class:`pschema.body.spec.Model`) into ``scene`` at its mount site."""
+    with quiet_attach():
+        _compose(scene, model, spec_dir, scene_name)
+
+
+def _compose(scene: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) -> None:
+    path = package_file(model.package, model.resource, scene_name)
+    fmt = model.format or ("urdf" if path.suffix.lower() == ".urdf" else "mjcf")
+    robot = _load_model(path, fmt, model.mesh_dir)
+    for part in model.attach:
+        ppath = package_file(part.package or model.package, part.resource, scene_name)
+        child = _load_model(ppath, "mjcf", None)
+        site = robot.site(part.site)
+        if site is None:
+            raise UsageError(f"scene {scene_name!r}: the model has no site {part.site!r} to attach "
+                             f"{part.resource} at")
+        robot.attach(child, site=site, prefix=part.prefix)
+    # the model's own parts: links perception does not see, no contacts, weightless (kinematic)
+    for g in robot.geoms:
+        g.group, g.contype, g.conaffinity = LINK_GROUP, 0, 0
+    for b in robot.bodies:
+        b.gravcomp = 1.0
+    if model.add:
+        _add_parts(robot, model, spec_dir, scene_name)
+    site = scene.site(model.mount.site)
+    if site is None:
+        raise UsageError(f"scene {scene_name!r}: scene.xml has no site {model.mount.site!r} to "
+                         "mount the robot at")
+    frame = scene.worldbody.add_frame(pos=site.pos, quat=site.quat)
+    inner = frame.add_frame(pos=list(model.mount.pos), quat=_quat_deg(model.mount.euler_deg))
+    scene.attach(robot, frame=inner, prefix=model.prefix)
+
+
+def _add_parts(robot: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) -> None:
+    """Attach each ``model.add`` fragment to its body, its frame aligned with the world at the
+    model's rest pose after mounting (so the fragment is written in table coordinates)."""
+    compiled = robot.compile()
+    data = mujoco.MjData(compiled)
+    mujoco.mj_kinematics(compiled, data)
+    mount = np.zeros(9)
+    mujoco.mju_quat2Mat(mount, _quat_deg(model.mount.euler_deg))
+    mount_m = mount.reshape(3, 3)
+    for add in model.add:
+        body = robot.body(add.to)
+        if body is None:
+            raise UsageError(f"scene {scene_name!r}: model.add: the model has no body {add.to!r}")
+        # world rotation of the body at rest = mount @ R_body; the fragment is world-aligned
+        r_body = mount_m @ data.xmat[compiled.body(add.to).id].reshape(3, 3)
+        local = r_body.T  # world-aligned axes expressed in the body's frame
+        q = np.zeros(4)
+        mujoco.mju_mat2Quat(q, local.flatten())
+        pos = local @ np.asarray(add.pos, float)
+        frag = mujoco.MjSpec.from_file(str(spec_dir / add.file))
+        frame = body.add_frame(pos=pos, quat=q)
+        frame.attach_body(frag.worldbody.first_body(), "", "")
+        for b in list(frag.worldbody.bodies)[1:]:
+            frame.attach_body(b, "", "")
+
