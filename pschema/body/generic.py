@@ -207,7 +207,7 @@ class SpecEmbodiment(MujocoEmbodiment):
     def _valid(self, c: Config) -> bool:
         p = self._effector_at(c.joints)
         ws = self.acts.workspace
-        for bound, i, sign in ((ws.min_y, 1, 1), (ws.max_y, 1, -1), (ws.min_z, 2, 1)):
+        for bound, i, sign in ((ws.min_y, 1, 1), (ws.max_y, 1, -1), (ws.min_z, 2, 1), (ws.max_z, 2, -1)):
             if bound is not None and sign * (p[i] - float(self.v(bound))) < 0:
                 return False
         return True

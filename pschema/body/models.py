@@ -155,6 +155,8 @@ def _add_parts(robot: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str
         mujoco.mju_mat2Quat(q, local.flatten())
         pos = local @ np.asarray(add.pos, float)
         frag = mujoco.MjSpec.from_file(str(spec_dir / add.file))
+        if add.local:
+            pos, q = np.asarray(add.pos, float), np.array([1.0, 0.0, 0.0, 0.0])
         frame = body.add_frame(pos=pos, quat=q)
         frame.attach_body(frag.worldbody.first_body(), "", "")
         for b in list(frag.worldbody.bodies)[1:]:

@@ -101,6 +101,7 @@ class Workspace(StrictModel):
     min_y: Num | None = None
     max_y: Num | None = None
     min_z: Num | None = None
+    max_z: Num | None = None  # e.g. low enough to touch a block (an arm that also lifts)
 
 
 class Gripper(StrictModel):
@@ -307,6 +308,8 @@ class ModelAdd(StrictModel):
     to: Name
     file: str
     pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: ``pos`` and the fragment in the body's own frame instead (a point on a moving hand)
+    local: bool = False
     why: Annotated[str, Field(min_length=1)]  # shown by ``pschema scene check``
 
 
