@@ -441,26 +441,45 @@ class ArmStage:
         self.moving = [n for n in self.ln.extra if n not in held]
 
     def step(self) -> list[MapEvent]:
-        ln, p = self.ln, self.ln.p
+        ln = self.ln
         q = ln.rng.uniform(ln.arm_lo, ln.arm_hi)
         if not self.free.all():
             q = np.where(self.free, q, self.held)
-        for n in self.moving:  # a lifted torso moves the shoulder and the eyes with it
-            adr, (lo, hi) = ln.extra[n]
-            ln.d.qpos[adr] = ln.rng.uniform(lo, hi)
+        if self.moving:
+            return self._step_moving(q)
         h = ln.hand_at(q)
         if h[2] < ln.hover - 1e-3:
             return []  # the hand would be inside the table
         g = ln.gaze_of(self.eye, self.rest, h, seen=True)
         if g is None:
             return []
-        cell = quantise(g, float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"])
-        if cell is None:
-            return []
-        if self.moving:  # the torso back at rest: the reach is linked at rest (link_reaches)
+        return self._note(q, h, g)
+
+    def _step_moving(self, q: np.ndarray) -> list[MapEvent]:
+        """A babble with the torso lifted: it moves the shoulder and the eyes with it; the hand
+        is seen from there, then the torso goes back to rest (reaches are linked at rest)."""
+        ln = self.ln
+        for n in self.moving:
+            adr, (lo, hi) = ln.extra[n]
+            ln.d.qpos[adr] = ln.rng.uniform(lo, hi)
+        try:
+            h = ln.hand_at(q)
+            mujoco.mj_camlight(ln.m, ln.d)
+            if h[2] < ln.hover - 1e-3:
+                return []
+            g = ln.gaze_of(self.eye, self.rest, h, seen=True)
+        finally:
             for n in self.moving:
                 ln.d.qpos[ln.extra[n][0]] = 0.0
             mujoco.mj_kinematics(ln.m, ln.d)
+            mujoco.mj_camlight(ln.m, ln.d)
+        return [] if g is None else self._note(q, h, g)
+
+    def _note(self, q: np.ndarray, h: np.ndarray, g: np.ndarray) -> list[MapEvent]:
+        p = self.ln.p
+        cell = quantise(g, float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"])
+        if cell is None:
+            return []
         new = cell not in self.seen
         self.seen.setdefault(cell, []).append(q)
         self.last = (q, h, cell)  # the sample just seen (for studies of the map's growth)

@@ -115,6 +115,7 @@ def load_curriculum(
     path = library.find_curriculum(path)
     root = read_yaml(path)
     root = _expand_includes(root, path, (path.resolve(),))
+    _scene_relative_to_file(root, path)
     directives = AblationDirectives()
     for ablation in ablations:
         file = find_ablation(ablation, path, ablation_dir)
@@ -128,6 +129,24 @@ def load_curriculum(
             _, src, found = locate(root, where)
             raise fail(src, found if len(found) >= len(where) else where, message)
     return _apply_directives(cur, directives)
+
+
+def _scene_relative_to_file(root: Node, path: Path) -> None:
+    """``robot.scene: ./x`` (a relative folder) is relative to the file it is written in, as
+    an include is (not to the working directory); the curriculum's own file when that file is
+    not at hand. A name (``icub``) and an absolute path stay as they are."""
+    from pschema.body.spec import is_scene_path
+
+    robot = root.value.get("robot") if root.is_map else None
+    node = robot.value.get("scene") if robot is not None and robot.is_map else None
+    if node is None or not isinstance(node.value, str) or not is_scene_path(node.value):
+        return
+    p = Path(node.value).expanduser()
+    if p.is_absolute():
+        return
+    written = Path(node.src.file)
+    base = written.parent if written.is_file() else path.parent
+    node.value = str((base / p).resolve())
 
 
 def resolved_yaml(cur: Curriculum) -> str:

@@ -1,0 +1,99 @@
+"""Robots from installed model packages (issue 23; docs/BODY.md "Robots from model packages"):
+the official iCub (icub-models URDF) and dm_control's Kinova Jaco, composed with our table,
+blocks and cameras through MjSpec; the gaze learner's names come from the spec."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pschema.body.models import MissingModelPackage, package_file
+from pschema.body.registry import make_embodiment
+from pschema.curriculum.loader import load_curriculum
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.rendered
+@pytest.mark.parametrize("scene", ["icub_official", "jaco"])
+def test_scene_check_passes_and_renders_a_robot_from_a_model_package(scene: str, tmp_path: Path) -> None:
+    import cv2
+
+    from pschema.run.scenecheck import check_robot
+
+    r = check_robot(scene, tmp_path)
+    assert r.warnings == []
+    assert r.reachable, "the hand touches blocks on the table"
+    assert r.license and r.source and r.model  # shown by scene check
+    assert any("marker" in a for a in r.added)  # what the spec adds, said so
+    assert r.images
+    for img in r.images:
+        png = cv2.imread(img)
+        assert png is not None and png.std() > 10  # a rendered scene, not a blank frame
+
+
+def test_the_official_icubs_eyes_hands_and_gaze_names_come_from_its_spec() -> None:
+    body = make_embodiment("icub_official", {}, "state", 0)
+    names = body.gaze_names  # type: ignore[attr-defined]
+    assert names.head == ("neck_yaw", "neck_pitch") and names.eyes == ("eye_pan", "eye_tilt")
+    assert names.arm == ("r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw", "r_elbow")
+    # the URDF's own joints plus the two eye joints the spec adds (32 + 2 + 5 blocks' free joints)
+    assert body.model.njnt == 32 + 2 + 3  # type: ignore[attr-defined]
+    reaches = body.smc.reaches  # type: ignore[attr-defined]
+    assert any(r.reachable for r in reaches) and any(not r.reachable for r in reaches)
+    # a reach moves the official arm's hand to the spot its reach field was learnt for
+    r = next(r for r in reaches if r.reachable)
+    from pschema.agent.observation import Action
+
+    body.execute(Action.of("reach", x=r.gaze[0], y=r.gaze[1]))
+    assert np.linalg.norm(body.end_effector() - r.hand) < 0.005  # type: ignore[attr-defined]
+
+
+def test_the_torso_moves_during_arm_babbling_only_when_its_group_is_lifted() -> None:
+    from pschema.body.scene import BLOCK_HALF
+    from pschema.body.smc import ArmStage, Learner
+
+    body = make_embodiment("icub_official", {}, "state", 0)
+    ln = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF, names=body.gaze_names)  # type: ignore[attr-defined]
+    ln.table = body.table  # type: ignore[attr-defined]
+    ln.pose()
+    adr = [ln.extra[n][0] for n in ("torso_yaw", "torso_pitch")]
+    torso: list[np.ndarray] = []
+    real = ln.gaze_of
+    ln.gaze_of = lambda *a, **k: (torso.append(ln.d.qpos[adr].copy()), real(*a, **k))[1]  # type: ignore[method-assign]
+    st = ArmStage(ln, body.smc.eye, np.array(ln.head_rest))  # type: ignore[attr-defined]
+    st.lift(["shoulder", "elbow"])  # the torso constrained
+    for _ in range(30):
+        st.step()
+    assert torso and all(np.all(t == 0.0) for t in torso)
+    torso.clear()
+    st.lift(["shoulder", "elbow", "torso"])
+    for _ in range(30):
+        st.step()
+    assert torso and all(np.all(t != 0.0) for t in torso)
+    assert np.all(ln.d.qpos[adr] == 0.0)  # back at rest after each babble
+
+
+def test_a_missing_model_package_is_one_line_naming_the_extra() -> None:
+    with pytest.raises(MissingModelPackage) as exc:
+        package_file("no-such-robot-models", "robot.urdf", "myrobot")
+    msg = str(exc.value)
+    assert "\n" not in msg and "pschema[models]" in msg and "no-such-robot-models" in msg
+
+
+def test_robot_scene_path_is_relative_to_the_curriculum_file(tmp_path: Path, monkeypatch) -> None:
+    (tmp_path / "work").mkdir()
+    shutil.copytree(ROOT / "scenes" / "planar3", tmp_path / "work" / "myarm")
+    shutil.copytree(ROOT / "scenes" / "common", tmp_path / "work" / "common")
+    cur = tmp_path / "work" / "arm.yaml"
+    cur.write_text("id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\n"
+                   "stages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 3}\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # no ./myarm here: a cwd-relative path would not be found
+    c = load_curriculum(cur)
+    assert Path(c.robot.scene) == (tmp_path / "work" / "myarm").resolve()
+    assert len(make_embodiment(c.robot.scene, {}, "state", 0).actions()) == 105
