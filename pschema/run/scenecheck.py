@@ -125,6 +125,16 @@ def scene_problems(cur: Curriculum) -> Iterator[Problem]:
     yield from _stage_problems(cur, got)
 
 
+def _is_gaze_robot(scene: str) -> bool:
+    from pschema.body.spec import spec_of
+
+    try:
+        spec = spec_of(scene)
+    except PschemaError:
+        return False
+    return spec.perception is not None and spec.perception.gaze is not None
+
+
 def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
     robot = cur.robot
     for i, obj in enumerate(robot.objects):
@@ -135,6 +145,8 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
                 "(see docs/BODY.md, Colours)")
     #: the sensorimotor maps each robot develops in babble stages (pschema.run.babble)
     maps = {"icub": ("eye", "head", "arm"), "adept": ("vision",)}.get(robot.scene, ())
+    if not maps and _is_gaze_robot(robot.scene):  # any robot with perception.gaze (its spec)
+        maps = ("eye", "head", "arm")
     babbled: set[str] = set()
     for si, stage in enumerate(cur.stages):
         sp: tuple[str | int, ...] = ("stages", si)
