@@ -97,3 +97,11 @@ def test_robot_scene_path_is_relative_to_the_curriculum_file(tmp_path: Path, mon
     c = load_curriculum(cur)
     assert Path(c.robot.scene) == (tmp_path / "work" / "myarm").resolve()
     assert len(make_embodiment(c.robot.scene, {}, "state", 0).actions()) == 105
+
+
+def test_list_scenes_shows_the_licence_and_source_of_a_model_package_robot() -> None:
+    from pschema.cli.listing import entries
+
+    rows = dict(entries("scenes"))
+    assert "CC-BY-SA-4.0" in rows["icub_official"] and "icub-models" in rows["icub_official"]
+    assert "dm-control" in rows["jaco"] and "license" not in rows["icub"]
