@@ -268,7 +268,7 @@ CASES = [
     c("robot-unknown-camera", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:25:11: perception.camera: no camera 'overhed' in scene.xml; did you mean 'overhead'?", setup=_robot("camera: overhead", "camera: overhed")),
     c("robot-block-coloured-effector", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:29:46: body.effector.blob: the effector's blob colour 'blue' must be a colour of pschema/body/colours.py that is not a block's nor the other agent's (cyan); expected one of: yellow, magenta", setup=_robot("blob: yellow", "blob: blue")),
     c("robot-missing-body", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:28:1: bodies: unknown key 'bodies'; did you mean 'body'?", setup=_robot("body:\n  effector", "bodies:\n  effector")),
-    c("robot-no-folder", "scene check ./nowhere --no-render", "Error: ./nowhere: no scene.xml there (a scene folder holds scene.xml and robot.yaml; scenes by name: adept, icub, planar3)"),
+    c("robot-no-folder", "scene check ./nowhere --no-render", "Error: ./nowhere: no scene.xml there (a scene folder holds scene.xml and robot.yaml; scenes by name: adept, icub, icub_official, jaco, planar3)"),
     c("robot-run-bad-spec", "validate arm.yaml", "Error: myarm/robot.yaml:29:46: body.effector.blob: the effector's blob colour 'blue' must be a colour of pschema/body/colours.py that is not a block's nor the other agent's (cyan); expected one of: yellow, magenta", setup=_robot("blob: yellow", "blob: blue"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
     # ---- output paths: checked before any work (issue 27) ----------------------------------
