@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -125,6 +125,16 @@ def scene_problems(cur: Curriculum) -> Iterator[Problem]:
     yield from _stage_problems(cur, got)
 
 
+def _is_gaze_robot(scene: str) -> bool:
+    from pschema.body.spec import spec_of
+
+    try:
+        spec = spec_of(scene)
+    except PschemaError:
+        return False
+    return spec.perception is not None and spec.perception.gaze is not None
+
+
 def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
     robot = cur.robot
     for i, obj in enumerate(robot.objects):
@@ -135,6 +145,8 @@ def _stage_problems(cur: Curriculum, facts: SceneFacts) -> Iterator[Problem]:
                 "(see docs/BODY.md, Colours)")
     #: the sensorimotor maps each robot develops in babble stages (pschema.run.babble)
     maps = {"icub": ("eye", "head", "arm"), "adept": ("vision",)}.get(robot.scene, ())
+    if not maps and _is_gaze_robot(robot.scene):  # any robot with perception.gaze (its spec)
+        maps = ("eye", "head", "arm")
     babbled: set[str] = set()
     for si, stage in enumerate(cur.stages):
         sp: tuple[str | int, ...] = ("stages", si)
@@ -257,6 +269,11 @@ class RobotReport:
     images: list[str]
     warnings: list[str]
     notes: list[str]  # worth knowing, not wrong
+    #: a robot from a model package: its licence, source and what the spec adds to it
+    license: str = ""
+    source: str = ""
+    model: str = ""
+    added: list[str] = field(default_factory=list)
 
 
 def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
@@ -307,7 +324,10 @@ def check_robot(scene: str, out: Any, render: bool = True) -> RobotReport:
         scene=where.name, folder=str(where.folder), spec=str(where.spec_file),
         implementation=spec.hook or f"spec ({factory_of(spec).split(':')[0]})", actions=actions,
         perception=perception, reachable=[_loc(x) for x in near],
-        unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes)
+        unreachable=[_loc(x) for x in far], images=images, warnings=warnings, notes=notes,
+        license=spec.license, source=spec.source,
+        model=(f"{spec.model.package}: {spec.model.resource}" if spec.model is not None else ""),
+        added=[f"{a.file} on {a.to}: {a.why}" for a in (spec.model.add if spec.model else [])])
 
 
 def _loc(loc: Any) -> str:
