@@ -11,4 +11,4 @@ constraints:
   objects: []
 end:
   saturation: {map_growth: {window: 200, fields_below: 3}}
-  max_steps: 1000
+  max_steps: 4000

@@ -29,6 +29,10 @@ from pschema.body.smc import quantise
 from pschema.body.spec import Body, Gaze, GazeReach, RobotSpec, SceneDir, resolve_value, spec_error
 
 OTHER_COLOUR = "cyan"
+#: offsets over a block's top face (within 4 mm of its edges), nearest its centre first
+_FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016, 9)
+                     for dy in np.linspace(-0.016, 0.016, 9)),
+                    key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
 class GazeEmbodiment(MujocoEmbodiment):
@@ -150,9 +154,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         start = self.data.qpos[self.arm_q].copy()
         if action.name == self.reach_spec.action and action in self._reach:
             r = self._reach[action]
-            target = r.q
+            aim = self._aim(r)
+            target = r.q if aim is None else aim[1]
             if self._held is not None:  # carry the held block above the table and other blocks
-                target = self._lifted(r)
+                target = self._lifted(r, None if aim is None else aim[0])
             self._step_motion(self.arm_q, start, target, steps, during, self._carry)
             self._reach_now = r
         elif action.name == "press":  # no effect (§5.1.2): a small dip and back
@@ -173,7 +178,51 @@ class GazeEmbodiment(MujocoEmbodiment):
                 self._where.pop(held, None)
             self._step_motion(self.arm_q, start, start, steps, during)
 
-    def _lifted(self, r: Any) -> np.ndarray:
+    def _aim(self, r: Any) -> tuple[np.ndarray, np.ndarray] | None:
+        """Reach what is seen (§4.2.3, appendix A.3): the eyes fixate the block seen in ``r``'s
+        gaze cell and the hand goes "as close as possible to an object along a given gaze
+        direction" — above the block itself, from ``r``'s configuration (the nearest learnt
+        one along that gaze) corrected on error. None (``r`` as learnt) when no block is seen
+        in the cell, the cell is a pointing one, the block is where ``r`` already goes, or the
+        hand cannot get above it (``params.reach_seen: false`` turns this off: reaches go to
+        the learnt cell centres only)."""
+        if not r.reachable or not bool(self.params.get("reach_seen", True)):
+            return None
+        seen = [self.physics.object_pos(n) for n in self.present_objects() if n != self._held]
+        seen = [p for p in seen if self._gaze_of_point(p) == r.gaze]
+        if not seen:
+            return None
+        top = max(seen, key=lambda p: float(p[2]))
+        over = np.array([float(top[0]), float(top[1]), float(top[2]) - BLOCK_HALF + float(r.hand[2])])
+        if float(np.hypot(over[0] - r.hand[0], over[1] - r.hand[1])) < 1e-3 and \
+                abs(float(over[2] - r.hand[2])) < 1e-3:
+            return None  # the block is where the learnt reach goes
+        # the hand over the block's top face (touching it), at the point nearest its centre
+        # that is still seen in the block's gaze cell: the eyes look down obliquely, so right
+        # above a block near a cell's edge the hand is seen in the next cell
+        point = next((p for p in (over + off for off in _FOOTPRINT)
+                      if self._gaze_of_point(p) == r.gaze), over)
+        if not self._within_reach(float(point[0]), float(point[1])):
+            return None
+        return point, np.asarray(self._ik(self, r.q, point))
+
+    def location_at(self, x: float, y: float) -> Location | None:
+        """A continuous place on the table at ``(x, y)`` (``at: random_place``): labelled with
+        the gaze cell it is seen in, reachable when the hand can get above it; None if it is
+        off the table, inside the robot or out of the gaze grid."""
+        xyz = (float(x), float(y), BLOCK_HALF)
+        if self._inside(xyz[0], xyz[1]):
+            return None
+        x0, x1, y0, y1 = self.table
+        if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
+            return None
+        g = self._gaze_of_point(np.array(xyz))
+        if g is None:
+            return None
+        return Location(f"at-{xyz[0]:.3f},{xyz[1]:.3f}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF),
+                        g, self._within_reach(xyz[0], xyz[1]))
+
+    def _lifted(self, r: Any, over: np.ndarray | None = None) -> np.ndarray:
         """The reach to ``r`` while holding a block: raised to clear the blocks on the table.
 
         §4.2.3: a reach goes "as close as possible to an object along a given gaze direction".
@@ -184,7 +233,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         then seen at its gaze, as in Fig. 5.44.
         """
         lift = self.lift
-        hand = np.asarray(r.hand, dtype=float)
+        hand = np.asarray(r.hand if over is None else over, dtype=float)
         up = hand + np.array([0.0, 0.0, lift])
         eye = self.data.cam_xpos[self.eyes[0].id]
         along = hand + (eye - hand) * (lift / float(eye[2] - hand[2]))  # same line of sight

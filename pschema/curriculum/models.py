@@ -77,6 +77,10 @@ KNOWN_OBSERVATION_TYPES: frozenset[str] = frozenset(
 RANDOM_UNUSED = "random_unused"
 RANDOM_USED = "random_used"
 RANDOM = "random"
+#: a continuous place drawn uniformly over the region of the table (not a surveyed spot),
+#: at least a block's width from the places drawn before (a caregiver puts a block on the
+#: table, not on the robot's reach targets)
+RANDOM_PLACE = "random_place"
 
 
 # --------------------------------------------------------------------------- closed sets
@@ -509,17 +513,31 @@ class ExcitationPlateau(StrictModel):
 
 
 class Saturation(StrictModel):
-    """Little novel input: no new schema for K steps and/or an excitation plateau (§2.2)."""
+    """Little novel input (§2.2: the system "operates in this mode until there is little novel
+    input being found"; the 2011 paper: "the point at which these constraints should be lifted
+    is determined by the system's excitation level").
 
+    ``window: K`` — LCAS saturation: no schema created and none generalised for K steps; with
+    ``excitation_below_running: true`` also the selected excitation of each of those K steps
+    below the stage's running mean before it (the robot is habituated). The older forms:
+    ``no_new_schema_for`` (the same without generalisations counted apart), an excitation
+    plateau, and the growth of a babbled map.
+    """
+
+    window: Annotated[int, Field(ge=1)] | None = None
+    excitation_below_running: bool = False
     no_new_schema_for: Annotated[int, Field(ge=1)] | None = None
     excitation_plateau: ExcitationPlateau | None = None
     map_growth: MapGrowth | None = None  # babble stages: the map's growth has levelled off
 
     @model_validator(mode="after")
     def _one_given(self) -> Saturation:
-        if self.no_new_schema_for is None and self.excitation_plateau is None and self.map_growth is None:
+        if self.window is None and self.no_new_schema_for is None \
+                and self.excitation_plateau is None and self.map_growth is None:
             raise _error("saturation",
-                         "give no_new_schema_for, excitation_plateau and/or map_growth")
+                         "give window, no_new_schema_for, excitation_plateau and/or map_growth")
+        if self.excitation_below_running and self.window is None:
+            raise _error("saturation", "excitation_below_running needs window: K")
         return self
 
 

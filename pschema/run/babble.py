@@ -11,7 +11,8 @@ A babble stage develops one map; its ``constraints.joints`` say which joint grou
 * Adept ``vision``: the motor schemas babbled with vision constrained are exercised with vision
   lifted; the finger's field becomes their post-condition (:mod:`pschema.agent.develop`).
 
-Each babble is one time step; the stage ends when its map saturates (``end.saturation.
+The babbling draws from the run seed unless ``robot.params.smc_seed`` pins it (:meth:`Babbler.
+seed`): each run seed develops its own body. Each babble is one time step; the stage ends when its map saturates (``end.saturation.
 map_growth``) or its budget runs out. After an iCub stage the body is given the maps learnt so
 far (``GazeEmbodiment.develop``): its perception and reaches use them from then on. The maps of the
 stepwise learners are those of :func:`pschema.body.smc.learn` when run on the same budgets.
@@ -62,10 +63,16 @@ class Babbler:
                 w, h = body.params["image_size"]
                 renderer = body.renderer(int(w), int(h))
                 stimulus = body.object_names()[0]
-            self._ln = Learner(body.model, body.params, int(body.params["smc_seed"]), body.hover,
+            self._ln = Learner(body.model, body.params, self.seed(), body.hover,
                                BLOCK_HALF, renderer=renderer, stimulus=stimulus)
             self._ln.table = body.table
         return self._ln
+
+    def seed(self) -> int:
+        """The babbling's random draws: the run seed, so each run develops its own body,
+        unless the curriculum pins ``robot.params.smc_seed`` (then every run babbles the same)."""
+        pinned = self.r.cur.robot.params.get("smc_seed")
+        return int(pinned) if pinned is not None else int(self.r.seed)
 
     def _smc_stage(self, stage: Stage) -> SaccadeStage | ArmStage:
         from pschema.body.smc import ArmStage, Learner, SaccadeStage

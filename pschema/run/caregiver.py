@@ -26,7 +26,7 @@ import numpy as np
 
 from pschema.agent import Observation, WorldState
 from pschema.body.protocol import Embodiment, Location
-from pschema.curriculum.models import RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
+from pschema.curriculum.models import RANDOM_PLACE, RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
 from pschema.errors import UsageError
 
 #: triggers about what the robot just did: its responses happen during the step
@@ -300,7 +300,10 @@ class Caregiver:
         raise UsageError(f"caregiver response {kind!r} is not implemented")
 
     def _choose(self, at: Any, region: str, obj: str) -> Location | None:
-        """Resolve a placement target: random_unused, random, a location name or weighted."""
+        """Resolve a placement target: random_place, random_unused, random, a location name
+        or weighted."""
+        if at == RANDOM_PLACE:
+            return _random_place(self, region, obj)
         locs = self.body.locations(region)
         occupied = {
             self.body.location_of(o).name  # type: ignore[union-attr]
@@ -343,6 +346,36 @@ class Caregiver:
         )
 
 
+#: tries of a continuous draw before the caregiver gives up (no room left in the region)
+PLACE_TRIES = 400
+
+
+def _random_place(self: Caregiver, region: str, obj: str) -> Location | None:
+    """``at: random_place``: a continuous place drawn uniformly over the table, kept if it is in
+    ``region`` (within the arm's reach or beyond it, in the robot's view), free (no block or
+    hand there) and at a location not used before as the robot perceives it (its label: the
+    gaze cell or field, §5.2 "a previously unused location"). Not a surveyed reach spot: the
+    robot has to reach to where the block is. None (and ``exhausted``) when nothing is left."""
+    place_at = getattr(self.body, "location_at", None)
+    if not callable(place_at):
+        raise UsageError(f"the {self.body.name} scene has no continuous places: use "
+                         f"'at: {RANDOM_UNUSED}' (its surveyed spots)")
+    x0, x1, y0, y1 = self.body.table  # type: ignore[attr-defined]
+    for _ in range(PLACE_TRIES):
+        x = float(self.rng.uniform(x0, x1))
+        y = float(self.rng.uniform(y0, y1))
+        loc = place_at(x, y)
+        if loc is None or (region != "any" and (region == "reachable") != loc.reachable):
+            continue
+        key = f"label:{_label(loc)}"
+        if key in self.used or self.body.place_problem(obj, loc) is not None:
+            continue
+        self.used.add(key)
+        return loc  # type: ignore[no-any-return]
+    self.exhausted = True
+    return None
+
+
 def _label(loc: Location) -> Any:
     return list(loc.label) if isinstance(loc.label, tuple) else loc.label
 
@@ -372,7 +405,7 @@ PERSON_COMMANDS: dict[str, str] = {
     "next": "end this stage",
 }
 
-_PLACE_TARGETS = (RANDOM_UNUSED, RANDOM_USED, "random")
+_PLACE_TARGETS = (RANDOM_UNUSED, RANDOM_USED, "random", RANDOM_PLACE)
 _REGIONS = ("reachable", "unreachable", "any")
 
 

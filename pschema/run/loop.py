@@ -477,6 +477,9 @@ class Runner:
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
         self._map_growth: list[bool] = []
+        #: per stage step: a schema created or generalised; the selected excitation (§2.2)
+        self._learnt: list[bool] = []
+        self._step_excitation: list[float | None] = []
         if mode == "babble" and self._developed_at_start:
             return self._end_stage(index, stage, "developed")
         while self._stage_step < end.max_steps:
@@ -506,6 +509,8 @@ class Runner:
                 info, created = self._play_step(stage, care, words)
             if mode == "babble":
                 self._map_growth.append(info.new_schema)
+            self._learnt.append(bool(created))
+            self._step_excitation.append(info.excitation)
             n_created = 0
             if created:
                 quiet_steps = 0
@@ -548,6 +553,9 @@ class Runner:
                                                     index=index, summary=row))
         return row
 
+    def _lcas_saturated(self, window: int, below_running: bool) -> bool:
+        return lcas_saturated(self._learnt, self._step_excitation, window, below_running)
+
     def _ended(
         self, stage: Stage, care: Caregiver, quiet: int, created: int, gens_before: set[int],
         max_exc: list[float], goal_run: GoalRun | None, goals: list, mode: str,
@@ -564,6 +572,9 @@ class Runner:
                 return "all_actions_tried"
         sat = end.saturation
         if sat is not None:
+            if sat.window is not None and self._lcas_saturated(sat.window,
+                                                              sat.excitation_below_running):
+                return "saturation"
             if sat.no_new_schema_for is not None and quiet >= sat.no_new_schema_for:
                 return "saturation"
             pl = sat.excitation_plateau
@@ -592,6 +603,24 @@ class Runner:
         if mode == "goal" and goal_run is None and not goals and care.goal is None:
             return "goals_done"
         return ""
+
+
+def lcas_saturated(learnt: Sequence[bool], excitation: Sequence[float | None], window: int,
+                   below_running: bool = False) -> bool:
+    """§2.2 LCAS saturation: for the last ``window`` steps nothing was learnt (no schema created
+    or generalised), and, with ``below_running``, each of those steps' selected excitation was
+    below the running mean of the stage's excitations before it (the robot habituated)."""
+    if len(learnt) < window or any(learnt[-window:]):
+        return False
+    if not below_running:
+        return True
+    start = len(excitation) - window
+    for i in range(start, len(excitation)):
+        past = [e for e in excitation[:i] if e is not None]
+        e = excitation[i]
+        if not past or e is None or e >= sum(past) / len(past):
+            return False
+    return True
 
 
 def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:

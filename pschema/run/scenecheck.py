@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
-from pschema.curriculum.models import RANDOM, RANDOM_UNUSED, RANDOM_USED, Curriculum, Weighted
+from pschema.curriculum.models import RANDOM, RANDOM_PLACE, RANDOM_UNUSED, RANDOM_USED, Curriculum, Weighted
 from pschema.errors import CurriculumError, PschemaError, suggest
 
 Problem = tuple[tuple[str | int, ...], str]
@@ -198,7 +198,7 @@ def _location_problems(
         for name in at.weighted:
             if name not in facts.locations:
                 yield (*path, "weighted", name), _unknown_location(name, facts, scene)
-    elif isinstance(at, str) and at not in (RANDOM, RANDOM_UNUSED, RANDOM_USED) and \
+    elif isinstance(at, str) and at not in (RANDOM, RANDOM_UNUSED, RANDOM_USED, RANDOM_PLACE) and \
             at not in facts.locations:
         yield path, _unknown_location(at, facts, scene)
 

@@ -18,7 +18,8 @@ params:
   objects: {default: [blue, red, green], doc: "blocks in the scene (of blue, red, green, orange, purple)"}
   start_poses: {default: {}, doc: "object -> [x, y] on the table at reset; others start off the table"}
   babble_samples: {default: 1500, doc: "SMC arm babbling samples (appendix A.3)"}
-  smc_seed: {default: 0, doc: "seed of the SMC babbling: the reach repertoire is the robot's, not the run's"}
+  smc_seed: {default: 0, doc: "seed of the SMC babbling of a body developed before the run (no babble stages); babble stages draw from the run seed unless a curriculum sets smc_seed"}
+  reach_seen: {default: true, doc: "a reach goes above the block seen in its gaze cell (§4.2.3); false: to the learnt cell centre"}
   motion_steps: {default: 10, doc: "physics steps per motion (5 ms each, §4.3)"}
 actions:
   # §4.2.3: reaches "as close as possible to an object along a given gaze direction"; the hand
