@@ -209,7 +209,8 @@ class GazeEmbodiment(MujocoEmbodiment):
     def location_at(self, x: float, y: float) -> Location | None:
         """A continuous place on the table at ``(x, y)`` (``at: random_place``): labelled with
         the gaze cell it is seen in, reachable when the hand can get above it; None if it is
-        off the table, inside the robot or out of the gaze grid."""
+        off the table, inside the robot, out of the gaze grid, or within the arm's length in a
+        cell the babbling linked no reach to (outside the work area this body developed)."""
         xyz = (float(x), float(y), BLOCK_HALF)
         if self._inside(xyz[0], xyz[1]):
             return None
@@ -219,8 +220,13 @@ class GazeEmbodiment(MujocoEmbodiment):
         g = self._gaze_of_point(np.array(xyz))
         if g is None:
             return None
+        within = self._within_reach(xyz[0], xyz[1])
+        if within and not any(r.reachable and r.gaze == g for r in self._reach.values()):
+            # within the arm's length but in a gaze cell the babbling linked no reach to: not
+            # in the work area this body developed (neither a place to touch nor to point at)
+            return None
         return Location(f"at-{xyz[0]:.3f},{xyz[1]:.3f}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF),
-                        g, self._within_reach(xyz[0], xyz[1]))
+                        g, within)
 
     def _lifted(self, r: Any, over: np.ndarray | None = None) -> np.ndarray:
         """The reach to ``r`` while holding a block: raised to clear the blocks on the table.

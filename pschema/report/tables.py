@@ -91,7 +91,39 @@ def analyse(key: str, run_dir: Path) -> dict[str, Any]:
         facts["placements"] = placements_needed(run)
     if key in checks.CHECKS:
         facts["check"] = checks.outcome(checks.CHECKS[key], run)
+    if key in ("table_5_3", "table_5_4"):
+        facts.update(stage_facts(run))
     return facts
+
+
+def stage_facts(run: checks.Run) -> dict[str, Any]:
+    """From a progression's log: per stage, the stage step at which its first generalised
+    schema appeared (None: none did), the touches, grasps and stacks it perceived, and
+    whether a stacking schema (one predicting ``stacked``, Fig. 5.44) was learnt."""
+    start: dict[str, int] = {}
+    gen_step: dict[str, int | None] = {}
+    rates: dict[str, dict[str, int]] = {}
+    for m in run.messages("/curriculum/stage"):
+        if m["event"] == "start":
+            start[m["stage"]] = int(m["step"])
+            gen_step.setdefault(m["stage"], None)
+            rates.setdefault(m["stage"], {"touch": 0, "grasp": 0, "stacked": 0, "acts": 0})
+    for m in run.messages("/agent/schemas"):
+        st = m["stage"]
+        if m["kind"] == "generalised" and st in start and gen_step.get(st) is None:
+            gen_step[st] = int(m["step"]) - start[st] + 1
+    for m in run.messages("/world/state"):
+        if m["phase"] != "after" or m["stage"] not in rates:
+            continue
+        kinds = {o["type"] for o in m["observations"]
+                 if o["type"] != "touch" or o["props"].get("id") != "hand"}
+        r = rates[m["stage"]]
+        r["acts"] += 1
+        r["touch"] += "touch" in kinds
+        r["grasp"] += "holding" in kinds
+        r["stacked"] += "stacked" in kinds
+    stack = any(o.type == "stacked" for s in run.memory.schemas for o in s.predicted())
+    return {"gen_step": gen_step, "rates": rates, "stacking_schema": stack}
 
 
 def run_all(
@@ -263,37 +295,116 @@ def _header(sw: Sweep) -> str:
 # ---------------------------------------------------------------------------- tables
 
 
+#: the cells of a progression table that are inputs, not outcomes: what initial learning
+#: counts is the repertoire (the Adept's joint grid; the iCub's learnt reaches + press, grasp,
+#: release), and every later count includes it
+INPUT_CELLS = {("initial learning", "schemas"), ("initial learning", "actions")}
+
+
+def dist_range(values: Sequence[float]) -> str:
+    """``mean ± sd (min-max)`` over seeds."""
+    if not values:
+        return "-"
+    lo, hi = min(values), max(values)
+    span = f"{lo:g}" if lo == hi else f"{lo:g}-{hi:g}"
+    return f"{dist(values)} ({span})"
+
+
+def rise(n: float) -> str:
+    return "+" if n > 0 else ("=" if n == 0 else "-")
+
+
+def thesis_pattern(trows: Sequence[dict[str, Any]]) -> list[tuple[str, str, str]]:
+    """Which counts rise in which stage in the thesis: ``[(stage, schemas, generalised)]``
+    with ``+`` (rises over the stage before) or ``=``; the first stage against zero."""
+    out, prev = [], {"schemas": 0, "generalised": 0}
+    for t in trows:
+        out.append((t["stage"], rise(t["schemas"] - prev["schemas"]),
+                    rise(t["generalised"] - prev["generalised"])))
+        prev = t
+    return out
+
+
+def seed_pattern(rows: Sequence[dict[str, Any]], stages: Sequence[str]) -> list[tuple[str, str, str]] | None:
+    """A run's pattern over the thesis's stages (None if a stage is missing)."""
+    named = {r["stage"]: r for r in rows}
+    if any(st not in named for st in stages):
+        return None
+    out, prev = [], {"schemas": 0, "generalised": 0}
+    for st in stages:
+        r = named[st]
+        out.append((st, rise(r["schemas"] - prev["schemas"]),
+                    rise(r["generalised"] - prev["generalised"])))
+        prev = r
+    return out
+
+
 def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
+    """Table 5.3 / 5.4 from saturation-ended stages: per stage, the distribution over seeds of
+    each cumulative count and of its increment over the stage before, each cell marked input
+    or outcome; the step at which each stage's generalisation appeared; the thesis's per-stage
+    pattern (which counts rise in which stage) and on how many seeds it holds; how each stage
+    ended; touch, grasp and stack rates."""
     thesis = load_thesis_results()[table]
     trows = thesis["rows"]
+    stages = [t["stage"] for t in trows]
     runs = _completed(sw)
-    parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n", _header(sw),
-             "Cumulative totals per stage; 'schemas' excludes generalised schemas (as in the "
-             "thesis).\n\n"]
-    # rows are matched to the thesis's by stage name: the sensorimotor (babble) stages that
-    # begin a progression have no thesis row
+    n = len(sw.seeds)
     by_name = {s: {r["stage"]: r for r in f["rows"]} for s, f in runs.items()}
+    parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n",
+             f"Seeds 0-{n - 1} ({n} runs), state perception; each run seed babbles its own body "
+             "(`robot.params.smc_seed` unset) and every stage after initial learning ends when "
+             "learning in it has saturated (`end.saturation.window`, §2.2) or on its budget, "
+             "never on the schema counted here. Each cell: mean ± sd (min-max) over the seeds. "
+             "**input**: set by the body or the scene (the repertoire initial learning "
+             "exercises: the Adept's joint grid, the iCub's learnt reaches + press, grasp, "
+             "release); **outcome**: what learning produced. 'schemas' excludes generalised "
+             "schemas (as in the thesis).\n\n"]
     for metric in METRICS:
         rows = []
+        # actions count from the end of the stages the thesis does not count (the Adept's
+        # blind motor babbling, appendix A.1)
+        prev: dict[int, float] = {s: float(_actions_before(f["rows"], stages[0]))
+                                  if metric == "actions" else 0.0 for s, f in runs.items()}
         for t in trows:
-            vals = {s: by_name[s][t["stage"]][metric] for s in runs if t["stage"] in by_name[s]}
-            rows.append([t["stage"], t[metric], *cell_stats(vals, t[metric])])
-        parts.append(f"**{metric}**\n\n" + _md(
-            ["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"], rows) + "\n")
-    # The thesis's table begins at its initial learning; a progression may begin with stages
-    # the thesis does not count (the Adept's blind motor babbling, appendix A.1, whose actions
-    # are arm movements): the actions counted from the end of those stages, beside the totals
-    before = {s: _actions_before(f["rows"], trows[0]["stage"]) for s, f in runs.items()}
-    if any(before.values()):
-        rows = []
-        for t in trows:
-            vals = {s: by_name[s][t["stage"]]["actions"] - before[s]
-                    for s in runs if t["stage"] in by_name[s]}
-            rows.append([t["stage"], t["actions"], *cell_stats(vals, t["actions"])])
-        parts.append("**actions from the end of the stages before the thesis's first** "
-                     f"({dist([float(v) for v in before.values()])} actions in those stages)\n\n"
-                     + _md(["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"],
-                           rows) + "\n")
+            st = t["stage"]
+            vals = {s: float(by_name[s][st][metric]) for s in runs if st in by_name[s]}
+            inc = {s: v - prev.get(s, 0.0) for s, v in vals.items()}
+            kind = "input" if (st, metric) in INPUT_CELLS else "outcome"
+            rows.append([st, t[metric], dist_range(list(vals.values())),
+                         dist_range(list(inc.values())), kind])
+            prev = vals
+        parts.append(f"**{metric}** (cumulative, and the increment in the stage)\n\n" + _md(
+            ["stage", "thesis", "ours", "increment", "cell"], rows) + "\n")
+    # the step (within the stage) at which its first generalised schema appeared
+    rows = []
+    for st in stages:
+        steps = [runs[s].get("gen_step", {}).get(st) for s in runs]
+        got = [float(v) for v in steps if v is not None]
+        ends = Counter(by_name[s][st]["end_reason"] for s in runs if st in by_name[s])
+        length = [float(by_name[s][st]["steps"]) for s in runs if st in by_name[s]]
+        rows.append([st, dist_range(got), f"{len(got)}/{len(runs)}", dist_range(length),
+                     ", ".join(f"{k} {v}" for k, v in sorted(ends.items()))])
+    parts.append("**when each stage's generalisation appeared, and how the stage ended** "
+                 "(outcomes)\n\n" + _md(
+                     ["stage", "step of its first generalisation", "seeds generalising",
+                      "stage length (steps)", "ended by"], rows) + "\n")
+    # touch, grasp, stack rates: the fraction of a stage's acts after which each was perceived
+    rows = []
+    for st in stages:
+        cells = []
+        for what in ("touch", "grasp", "stacked"):
+            fr = [r["rates"][st][what] / r["rates"][st]["acts"] for r in runs.values()
+                  if st in r.get("rates", {}) and r["rates"][st]["acts"]]
+            cells.append(dist_range([round(100 * v, 1) for v in fr]))
+        rows.append([st, *cells])
+    parts.append("**touch, grasp and stack rates** (% of the stage's acts after which the "
+                 "robot felt a block, held one, saw a stack; over seeds, each place a "
+                 "continuous draw where the curriculum says `random_place`)\n\n" + _md(
+                     ["stage", "touch %", "grasp %", "stacked %"], rows) + "\n")
+    want = thesis_pattern(trows)
+    pattern_ok = [s for s, f in runs.items() if seed_pattern(f["rows"], stages) == want]
+    misses = {s: seed_pattern(f["rows"], stages) for s, f in runs.items() if s not in pattern_ok}
 
     def exact(f: dict[str, Any]) -> bool:
         named = {r["stage"]: r for r in f["rows"]}
@@ -301,11 +412,18 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
                                             named[t["stage"]]["generalised"])
                    == (t["schemas"], t["generalised"]) for t in trows)
 
-    n = len(sw.seeds)
     n_exact = sum(1 for f in runs.values() if exact(f))
-    summary: dict[str, Any] = {"seeds": n, "schemas_and_generalised_exact": n_exact}
-    lines = [f"- Schemas and generalised schemas equal the thesis in every stage: "
-             f"**{n_exact}/{n}** seeds."]
+    summary: dict[str, Any] = {"seeds": n, "pattern": len(pattern_ok),
+                               "schemas_and_generalised_exact": n_exact}
+    shown = "; ".join(f"{st}: schemas {a}, generalised {b}" for st, a, b in want)
+    lines = [f"- The thesis's per-stage pattern ({shown}): **{len(pattern_ok)}/{n}** seeds"
+             + ("" if not misses else " (misses: " + "; ".join(
+                 f"seed {s}: " + (", ".join(f"{st} {a}{b}" for (st, a, b), w in
+                                            zip(p, want, strict=True) if (st, a, b) != w)
+                                  if p else "a stage missing") for s, p in misses.items())
+                + ")") + ".",
+             f"- The thesis's exact schema and generalised counts in every stage: "
+             f"**{n_exact}/{n}** seeds (the counts include the repertoire, an input)."]
     forms: dict[str, list[int]] = {}
     for s, f in runs.items():
         for name, why in f.get("forms", {}).items():
@@ -319,16 +437,13 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
                          f"seed {s}: {w}" for s, w in fails.items()) + ")") + ".")
         summary[f"form {name}"] = len(ok)
     if table == "table_5_4":
-        stacked = [s for s, f in runs.items() if f["rows"][-1]["end_reason"] == "condition"]
-        both = [s for s in stacked if exact(runs[s])]
-        lines.append(f"- A stack formed (the stacking stage ended on 'stacked'): "
-                     f"**{len(stacked)}/{n}** seeds; exact counts and a stack: "
-                     f"**{len(both)}/{n}**.")
+        stacked = [s for s, f in runs.items() if f.get("stacking_schema")]
+        lines.append(f"- A stack formed and a stacking schema was learnt (Fig. 5.44), blocks "
+                     f"at continuous random places: **{len(stacked)}/{n}** seeds.")
         summary["stack_formed"] = len(stacked)
-        summary["exact_and_stacked"] = len(both)
     parts.append("\n".join(lines) + "\n" + _failed_note(sw)
-                 + "\nWhere and why the actions differ: `docs/REPRODUCTION.md`. "
-                 "Regenerate with `make tables`.\n")
+                 + "\nHow the stages end, how bodies and places vary, and where ours differs "
+                 "from the thesis: `docs/REPRODUCTION.md`. Regenerate with `make tables`.\n")
     return "".join(parts), summary
 
 
