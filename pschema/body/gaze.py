@@ -209,8 +209,8 @@ class GazeEmbodiment(MujocoEmbodiment):
     def location_at(self, x: float, y: float) -> Location | None:
         """A continuous place on the table at ``(x, y)`` (``at: random_place``): labelled with
         the gaze cell it is seen in, reachable when the hand can get above it; None if it is
-        off the table, inside the robot, out of the gaze grid, or within the arm's length in a
-        cell the babbling linked no reach to (outside the work area this body developed)."""
+        off the table, inside the robot, out of the gaze grid, or in a cell the babbling linked
+        no reach of its kind to (touching within the arm's length, pointing beyond it)."""
         xyz = (float(x), float(y), BLOCK_HALF)
         if self._inside(xyz[0], xyz[1]):
             return None
@@ -221,9 +221,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         if g is None:
             return None
         within = self._within_reach(xyz[0], xyz[1])
-        if within and not any(r.reachable and r.gaze == g for r in self._reach.values()):
-            # within the arm's length but in a gaze cell the babbling linked no reach to: not
-            # in the work area this body developed (neither a place to touch nor to point at)
+        if not any(r.reachable == within and r.gaze == g for r in self._reach.values()):
+            # a gaze cell the babbling linked no reach (within the arm's length) or no pointing
+            # reach (beyond it) to: outside the work area this body developed, where it can
+            # neither touch nor point
             return None
         return Location(f"at-{xyz[0]:.3f},{xyz[1]:.3f}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF),
                         g, within)
