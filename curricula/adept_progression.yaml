@@ -25,6 +25,7 @@ stages:
       # §5.4.1: "the object will then be moved into two or three further positions"
       - when: {after_action: {schema: touching}}
         do: {move: {object: blue, at: random_unused, region: reachable}}
+        times: 2
     # LCAS (§2.2): the stage ends when learning in it has saturated, not on the schema Table
     # 5.3 counts; the Adept keeps its surveyed spots (one per visual field: it has no gaze to
     # reach along, docs/REPRODUCTION.md)

@@ -188,8 +188,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         the learnt cell centres only)."""
         if not r.reachable or not bool(self.params.get("reach_seen", True)):
             return None
-        seen = [self.physics.object_pos(n) for n in self.present_objects() if n != self._held]
-        seen = [p for p in seen if self._gaze_of_point(p) == r.gaze]
+        # the blocks as perception sees them (rendered: colour blobs in the left eye)
+        left = self._pixels()[0]
+        seen = [self.physics.object_pos(n) for n in self.present_objects()
+                if n != self._held and n in left and self._gaze(left[n]) == r.gaze]
         if not seen:
             return None
         top = max(seen, key=lambda p: float(p[2]))
