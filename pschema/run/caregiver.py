@@ -26,7 +26,14 @@ import numpy as np
 
 from pschema.agent import Observation, WorldState
 from pschema.body.protocol import Embodiment, Location
-from pschema.curriculum.models import RANDOM_PLACE, RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
+from pschema.curriculum.models import (
+    RANDOM_PLACE,
+    RANDOM_UNUSED,
+    RANDOM_USED,
+    Rule,
+    Stage,
+    Weighted,
+)
 from pschema.errors import UsageError
 
 #: triggers about what the robot just did: its responses happen during the step

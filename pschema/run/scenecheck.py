@@ -15,7 +15,14 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
-from pschema.curriculum.models import RANDOM, RANDOM_PLACE, RANDOM_UNUSED, RANDOM_USED, Curriculum, Weighted
+from pschema.curriculum.models import (
+    RANDOM,
+    RANDOM_PLACE,
+    RANDOM_UNUSED,
+    RANDOM_USED,
+    Curriculum,
+    Weighted,
+)
 from pschema.errors import CurriculumError, PschemaError, suggest
 
 Problem = tuple[tuple[str | int, ...], str]

@@ -15,7 +15,6 @@ from pschema.run.api import execute, prepare
 from pschema.run.caregiver import Caregiver
 from pschema.run.loop import lcas_saturated
 
-
 # ------------------------------------------------------------------------- the saturation rule
 
 
