@@ -4,9 +4,9 @@
 # again and returns to touching (peak b). The object is moved to another untested place
 # without a word (line c); once the robot is bored again 'touch' directs it back (peak d).
 # The caregiver watches the robot, never the clock: "the operator once again waits until the
-# robot is no longer interested in the object" (§5.9) is the robot's top excitation falling
-# below the boredom level (0.03: where the Adept's play turns from the object to its other
-# movements, Fig. 5.30). Each stage's max_steps is only a budget.
+# robot is no longer interested in the object" (§5.9) is the robot turning to another schema
+# after repeating one (`turned_away`, §3.4.1 boredom), not an excitation level fitted to the
+# run. Each stage's max_steps is only a budget.
 id: exp08_verbs
 description: "Exp. 8: learning and responding to verbs (Adept)"
 seed: 0
@@ -32,7 +32,7 @@ stages:
         do: {say: {words: touch}}
         times: 1
       # (b) "left to play ... until the excitation ... drops sufficiently": bored, 'touch'
-      - when: {excitation_below: 0.03}
+      - when: {turned_away: true}   # bored: it turned to another schema (§3.4.1)
         do: {say: {words: touch}}
         times: 1
     end: {max_steps: 30}
@@ -47,7 +47,7 @@ stages:
       - when: {stage_start: true}
         do: {place: {object: blue, at: random_unused, region: reachable}}
       # (d) "the operator once again waits until the robot is no longer interested"
-      - when: {excitation_below: 0.03}
+      - when: {turned_away: true}   # bored: it turned to another schema (§3.4.1)
         do: {say: {words: touch}}
         times: 1
     end: {max_steps: 30}

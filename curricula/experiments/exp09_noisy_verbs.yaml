@@ -29,9 +29,9 @@ stages:
         do: {say: {words: touch, noise: {words: [this, is], probability: 0.75}}}
       - when: {after_action: {schema: grasping}}
         do: {say: {words: grasp, noise: {words: [this, is], probability: 0.75}}}
-      # once holding has gone stale, 'drop' (learnt with releasing in initial learning, §5.13)
-      # is said between steps; the robot releases, hearing it in a sentence
-      - when: {every: 6}
+      # §5.10: "similar sentences are then also used in other contexts, such as ... 'this is
+      # drop'": said as the robot releases, like the other two (a reaction, not a clock)
+      - when: {after_action: {kind: release}}
         do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}}}
       # a released object falls where it is; put it somewhere new to play with again
       - when: {after_action: {kind: release}}

@@ -10,6 +10,8 @@ from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from pschema.agent.chain import Plan, Planner
 from pschema.agent.excitation import no_chains
 from pschema.agent.memory import Excitation, SchemaMemory
@@ -55,11 +57,26 @@ class Agent:
     max_depth: int = 4
     max_expansions: int = 2000
     use_chains: bool = True
+    #: how a tie for the highest excitation is broken (the thesis does not say, §3.4): "first"
+    #: keeps the first schema in memory order (a scan's maximum), "seeded" draws among the
+    #: tied candidates from ``tie_seed`` (its own stream: no other draw changes)
+    ties: str = "first"
+    tie_seed: int = 0
 
     def __post_init__(self) -> None:
+        if self.ties not in ("first", "seeded"):
+            raise ValueError(f"ties must be 'first' or 'seeded', not {self.ties!r}")
         self.planner = Planner(
             self.memory, max_depth=self.max_depth, max_expansions=self.max_expansions
         )
+        self._tie_rng = np.random.default_rng([self.tie_seed, 0x7469])  # "ti"
+
+    def _break_tie(self, ex: Excitation) -> None:
+        """Seeded tie-breaking: the selection is drawn among the equally excited candidates
+        (so a tie between two blocks does not go to the alphabetically first colour)."""
+        tied = ex.tied()
+        if len(tied) > 1:
+            ex.selected = tied[int(self._tie_rng.integers(len(tied)))]
 
     # -- play (§3.4) -----------------------------------------------------------------------
     def excite(self, world: WorldState, actions: Collection[str] | None = None) -> Excitation:
@@ -84,6 +101,8 @@ class Agent:
             if (actions is None or a.name in actions) and not self.memory.tried_in(a, cond):
                 return Decision(None, a, None, "untried")
         ex = self.excite(world, actions)
+        if ex.selected is not None and self.ties == "seeded":
+            self._break_tie(ex)
         if ex.selected is not None:
             return Decision(self.memory.instance_of(ex.selected), None, ex, "excitation")
         applicable = [c for c in ex.candidates if c.distance == 1]

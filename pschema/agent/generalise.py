@@ -93,7 +93,8 @@ def simplest_target(memory: SchemaMemory, new: Schema) -> tuple[Observation, ...
 
 
 def find_variables(
-    new: Schema, other: Schema, target: tuple[Observation, ...] | None
+    new: Schema, other: Schema, target: tuple[Observation, ...] | None,
+    lift_booleans: bool = False,
 ) -> dict[VarKey, str]:
     """Alg. 6 relative to one other similar schema (see module docstring)."""
     post_values: set[VarKey] = set()
@@ -118,7 +119,7 @@ def find_variables(
             # a binary flag is a qualifier of what is seen ("Reachable obj.", Fig. 5.7, 5.9,
             # 5.10), not a slot: the touching schema "is only successful if an object is within
             # its reachable work area" (§5.3.2)
-            if isinstance(v, bool):
+            if isinstance(v, bool) and not lift_booleans:  # switch: literal Alg. 6 lifts them
                 continue
             variables[key] = _var_name(k, used)
     return variables
@@ -197,7 +198,7 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     for other in similar_set:
         if other is new:
             continue
-        variables = find_variables(new, other, target)
+        variables = find_variables(new, other, target, memory.config.lift_booleans)
         if not variables:
             continue
         pre = generalise_state(new.pre, variables)
@@ -208,8 +209,9 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
             action = TargetAction(tuple(generalise_state(target, variables)))
         else:
             action = new.action
-        post = keep_relations(generalise_state(new.predicted(), variables), new.predicted(),
-                              pre, other)
+        post = generalise_state(new.predicted(), variables)
+        if memory.config.keep_relations:  # switch: not in Alg. 3-7 (literal: off)
+            post = keep_relations(post, new.predicted(), pre, other)
         sig = _signature(pre, action, post)
         if sig in existing:
             continue

@@ -8,6 +8,7 @@ schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``per
 from __future__ import annotations
 
 from collections.abc import Collection, Iterable, Mapping, Sequence
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -48,9 +49,26 @@ class MemoryConfig:
     conditional_parameters: bool = False  # §6.2.2, an extension, off in the thesis
     working_memory: int | None = None  # §6.2.3: max attended stimuli (None = unlimited)
     self_excites: bool = False  # does the robot's own body excite schemas? (ALGORITHMS.md)
+    # -- switches of the non-thesis decisions (docs/ALGORITHMS.md "Switches"); the defaults
+    # are ours, the thesis-literal reading is the other value
+    lift_booleans: bool = False  # Alg. 6 lifts binary flags (`reachable`) too
+    held_is_body: bool = True  # a held object is part of the body while held (§5.13)
+    #: excitation divided by executions that taught nothing, per instantiation (ours), or by
+    #: every execution of the schema (literal Alg. 1 / §3.4.1)
+    activations_per_instance: bool = True
+    keep_relations: bool = True  # generalise.keep_relations (not in Alg. 3-7)
 
     def to_json(self) -> dict[str, Any]:
-        return dict(self.__dict__)
+        # the switches at their defaults are left out: a memory saved as before they existed
+        out = dict(self.__dict__)
+        for k, v in _SWITCH_DEFAULTS.items():
+            if out.get(k) == v:
+                out.pop(k)
+        return out
+
+
+_SWITCH_DEFAULTS = {"lift_booleans": False, "held_is_body": True,
+                    "activations_per_instance": True, "keep_relations": True}
 
 
 @dataclass
@@ -97,6 +115,22 @@ class Excitation:
     def __len__(self) -> int:
         return len(self._ids) + len(self._extra)
 
+    def tied(self, rel: float = 1e-9) -> list[Candidate]:
+        """The candidates whose excitation equals the selected one's (within ``rel`` of it,
+        for rounding between the indexed and the direct pass), by schema id and binding."""
+        best = self.selected
+        if best is None:
+            return []
+        floor = best.excitation * (1.0 - rel)
+        out = [
+            Candidate(int(self._ids[r]), (), float(self._exc[r]), float(self._raw[r]),
+                      int(self._dist[r]))
+            for r in np.flatnonzero(self._exc >= floor)
+        ] if len(self._exc) else []
+        out += [c for c in self._extra if c.excitation >= floor]
+        out.sort(key=lambda c: (c.schema_id, repr(c.binding)))
+        return out
+
     @property
     def candidates(self) -> list[Candidate]:
         if self._all is None:
@@ -131,6 +165,9 @@ class SchemaMemory:
     def __init__(self, ontology: Ontology | None = None, config: MemoryConfig | None = None):
         self.ontology = ontology or Ontology()
         self.config = config or MemoryConfig()
+        if not self.config.held_is_body and self.ontology.attached_by:
+            # switch: a held object is an object like any other (no attachment relation)
+            self.ontology = dataclasses.replace(self.ontology, attached_by={})
         self.schemas: list[Schema] = []
         self.attention: dict[Observation, int] = {}
         self.obs_assoc = ObservationAssociations()
@@ -248,6 +285,8 @@ class SchemaMemory:
     def add(self, schema: Schema) -> Schema:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
+        if not self.config.activations_per_instance:
+            schema.shared_repeats = True
         self.schemas.append(schema)
         self._by_context.setdefault(_context_key(schema), []).append(schema)
         if schema.generalised:
@@ -436,6 +475,8 @@ class SchemaMemory:
                 s.record(a_all - (b_all - frozenset(s.predicted())))
                 events.append(SchemaEvent("updated", s.id, {"schema": s.to_json()}))
             s.executions += 1
+            if not self.config.activations_per_instance:
+                s.count_repeat()  # literal Alg. 1: every execution counts
             executed = s.instantiate({})
             self._attend(executed, before, after)
             events += self._associate(s, before, after)
@@ -487,7 +528,9 @@ class SchemaMemory:
                     from pschema.agent.generalise import add_conditions
 
                     events += self._generalise_events(add_conditions(self, s))
-        if not any(e.kind == "created" for e in events):
+        if not self.config.activations_per_instance:
+            s.count_repeat()  # literal Alg. 1: "number of times this schema has been executed"
+        elif not any(e.kind == "created" for e in events):
             s.count_repeat(executed.binding)  # nothing new came of it (§3.4.1)
         self._attend(executed, before, after)
         events += self._associate(s, before, after)

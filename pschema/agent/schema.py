@@ -94,6 +94,7 @@ class Schema:
         "conditions",
         "repeats",
         "instance_repeats",
+        "shared_repeats",
         "_plain",
         "_insts",
         "_shape",
@@ -136,6 +137,8 @@ class Schema:
         # ...counted per instantiation for a generalised schema, which "is treated as a normal
         # schema" once its variables are bound (§3.6): a new object in a new place is novel
         self.instance_repeats: dict[tuple[tuple[str, Scalar], ...], int] = {}
+        #: switch (MemoryConfig.activations_per_instance off): one count for the whole schema
+        self.shared_repeats = False
         self._plain: Instance | None = None  # cached instance of a specific schema
         # cached instances of a generalised schema by binding: a decision scores the same
         # bindings step after step; only :meth:`record` changes what an instance predicts
@@ -257,7 +260,7 @@ class Schema:
     def executions_of(self, binding: tuple[tuple[str, Scalar], ...] = ()) -> int:
         """The activation count excitation divides by: executions that taught nothing new
         (of this instantiation, for a generalised schema)."""
-        if self._variables:
+        if self._variables and not self.shared_repeats:
             return self.instance_repeats.get(binding, 0)
         return self.repeats
 

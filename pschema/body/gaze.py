@@ -106,6 +106,14 @@ class GazeEmbodiment(MujocoEmbodiment):
             extra += [Action.of("release")] if gr.release else []
         self._actions = [*self._reach, *extra]
 
+    #: mechanism switches (pschema.run.loop.apply_body_switches, docs/ALGORITHMS.md)
+    raised_reach = "gaze_cell"  # or "line_of_sight"
+    spot_survey = "seen_in_field"  # or "at_effector"
+
+    def resurvey(self) -> None:
+        """Survey the placement spots again (after ``spot_survey`` changed)."""
+        self._locs = self._survey()
+
     def develop(self, smc: Any) -> None:
         """Use maps learnt in babble stages (pschema.run.babble): perception reads the learnt
         eye map, the reaches are the learnt reach fields, the places are surveyed again."""
@@ -189,6 +197,8 @@ class GazeEmbodiment(MujocoEmbodiment):
         eye = self.data.cam_xpos[self.eyes[0].id]
         along = hand + (eye - hand) * (lift / float(eye[2] - hand[2]))  # same line of sight
         target = along
+        if self.raised_reach == "line_of_sight":  # switch: along the gaze line all the way
+            return np.asarray(self._ik(self, r.q, target))
         for s in np.linspace(0.0, 1.0, 21):
             p = up + (along - up) * s
             if self._gaze_of_point(p) == r.gaze:
@@ -210,7 +220,7 @@ class GazeEmbodiment(MujocoEmbodiment):
                 xyz = (float(r.hand[0]), float(r.hand[1]), BLOCK_HALF)
             else:
                 xyz = (float(r.table_spot[0]), float(r.table_spot[1]), float(r.table_spot[2]))
-            if self._gaze_of_point(np.array(xyz)) != r.gaze:
+            if self.spot_survey == "seen_in_field" and self._gaze_of_point(np.array(xyz)) != r.gaze:
                 continue
             lst = near if r.reachable else far
             lst.append(Location(f"{'near' if r.reachable else 'far'}-{len(lst) + 1}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF), r.gaze, r.reachable))

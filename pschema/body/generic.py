@@ -221,6 +221,16 @@ class SpecEmbodiment(MujocoEmbodiment):
         return list(self._actions)
 
     # -- survey (§5.2) -------------------------------------------------------------------------
+    #: mechanism switch (pschema.run.loop.apply_body_switches): "seen_in_field" keeps a spot
+    #: only where a block is seen in the field of the configuration that touches it (ours);
+    #: "at_effector" takes the nearest spot the configuration touches (§5.2, literal)
+    spot_survey = "seen_in_field"
+
+    def resurvey(self) -> None:
+        """Survey the placement spots again (after ``spot_survey`` changed)."""
+        self._locs = self._survey()
+        self.reset(self.seed)
+
     def _reach(self) -> float:
         """How far (xy) from the base the effector gets over the table configurations."""
         d = [float(np.hypot(*(self._effector_at(c.joints) - self.base)[:2])) for c in self.configs if not c.pointing]
@@ -308,7 +318,7 @@ class SpecEmbodiment(MujocoEmbodiment):
             self.physics.set_object(probe, xyz)
             mujoco.mj_kinematics(self.model, self.data)
             uv = self.camera.project(self.data, np.asarray(xyz))[0]
-            if fields.lookup((float(uv[0]), float(uv[1]))) != field:
+            if self.spot_survey == "seen_in_field" and fields.lookup((float(uv[0]), float(uv[1]))) != field:
                 continue
             if self.physics.touching(self.effector_geom, [probe], self.within):
                 return xyz

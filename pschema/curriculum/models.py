@@ -42,6 +42,7 @@ __all__ = [
     "GeneralisedSchemaCondition",
     "HoldsAbove",
     "Interference",
+    "Mechanism",
     "Mode",
     "Noise",
     "ObservationSpec",
@@ -309,6 +310,76 @@ class Agent(StrictModel):
     planner: Planner = Field(default_factory=Planner)
 
 
+class Activations(StrEnum):
+    """What excitation is divided by (§3.4.1, Alg. 1)."""
+
+    #: ours: executions that created no schema, per instantiation of a generalised schema
+    novel_per_instance = "novel_per_instance"
+    #: literal Alg. 1: "the number of times this schema has been executed"
+    executions = "executions"
+
+
+class Ties(StrEnum):
+    """How a tie for the highest excitation is broken (the thesis says nothing)."""
+
+    seeded = "seeded"  # ours: a draw from the run seed (its own stream)
+    first = "first"  # the first schema in memory order, the first binding (a scan's max)
+
+
+class RaisedReach(StrEnum):
+    """Where a reach carrying a block goes (iCub, §4.2.3)."""
+
+    gaze_cell = "gaze_cell"  # ours: raised, still inside the gaze cell reached to
+    line_of_sight = "line_of_sight"  # literal: raised along the gaze line all the way
+
+
+class VisionOrder(StrEnum):
+    """The order the Adept's babbled schemas are exercised when vision is lifted."""
+
+    grid = "grid"  # ours: §5.1.1's joint-grid order
+    babble = "babble"  # literal appendix A.1: babbling goes on, in a seeded random order
+
+
+class SpotSurvey(StrEnum):
+    """Which surveyed placement spots are kept (the caregiver's learnt places)."""
+
+    seen_in_field = "seen_in_field"  # ours: a block there is seen in the reach's own field
+    at_effector = "at_effector"  # literal §5.2: where the effector was seen, unchecked
+
+
+ActivationsField = Annotated[Activations, _enum_check(Activations, "activation count")]
+TiesField = Annotated[Ties, _enum_check(Ties, "tie-breaking")]
+RaisedReachField = Annotated[RaisedReach, _enum_check(RaisedReach, "raised reach")]
+VisionOrderField = Annotated[VisionOrder, _enum_check(VisionOrder, "vision-mapping order")]
+SpotSurveyField = Annotated[SpotSurvey, _enum_check(SpotSurvey, "spot survey")]
+
+
+class Mechanism(StrictModel):
+    """Every decision the thesis does not state, as a switch (docs/ALGORITHMS.md, "Switches").
+
+    The defaults are ours; ``curricula/ablations/thesis_literal.yaml`` sets each to the
+    thesis-literal reading. A curriculum at the defaults serialises (and hashes) as before the
+    section existed.
+    """
+
+    #: Alg. 6 lifts binary flags (``reachable``) to variables too (literal: true)
+    lift_booleans: bool = False
+    #: the robot's own body excites schemas (literal Alg. 1 loops over every observation: true)
+    self_excites: bool = False
+    #: a held block is part of the body: not a pre-condition, its carried motion no news
+    #: (literal: false)
+    held_is_body: bool = True
+    #: what excitation is divided by (literal: executions)
+    activations: ActivationsField = Activations.novel_per_instance
+    #: post-condition replacements undone where the other example lacks the relation
+    #: (not in Alg. 3-7; literal: false)
+    keep_relations: bool = True
+    ties: TiesField = Ties.seeded
+    raised_reach: RaisedReachField = RaisedReach.gaze_cell
+    vision_order: VisionOrderField = VisionOrder.grid
+    spot_survey: SpotSurveyField = SpotSurvey.seen_in_field
+
+
 class ThesisRef(StrictModel):
     """Which thesis table to print next to ours."""
 
@@ -367,6 +438,11 @@ class Trigger(OneOf):
     holds_above: HoldsAbove | None = None
     excitation_below: float | None = None
     step: Annotated[int, Field(ge=0)] | None = None
+    #: reactions (issue 22): the robot turned to another schema after repeating one (it is
+    #: bored with it, §3.4.1); the robot has tried every action it had not tried here yet
+    #: (its first decision that is not 'untried' after some that were, §5.4.3)
+    turned_away: Literal[True] | None = None
+    tried_everything: Literal[True] | None = None
 
 
 # --------------------------------------------------------------------------- responses
@@ -608,8 +684,18 @@ class Curriculum(StrictModel):
     seed: Annotated[int, Field(ge=0)] = 0
     robot: Robot
     agent: Agent = Field(default_factory=Agent)
+    #: the non-thesis decisions as switches (docs/ALGORITHMS.md)
+    mechanism: Mechanism = Field(default_factory=Mechanism)
     thesis: ThesisRef | None = None
     stages: list[Stage] = Field(min_length=1)
+
+    @model_serializer(mode="wrap")
+    def _mechanism_when_set(self, handler: Any) -> Any:
+        # at the defaults the section is left out, so hashes and logs stay as before it existed
+        out = handler(self)
+        if isinstance(out, dict) and self.mechanism == Mechanism():
+            out.pop("mechanism", None)
+        return out
 
     def stage(self, name: str) -> Stage:
         """The stage called ``name``."""

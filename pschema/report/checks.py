@@ -238,7 +238,7 @@ def check_exp08_verbs(run: Run) -> None:
     assert word_ratio(mem, touch, "touch") == 1.0
     for stage in ("learning the verb touch", "the verb at a new place"):
         (cue,) = [m for m in run.messages("/caregiver/event") if m["stage"] == stage
-                  and m["trigger"] == "excitation_below"]
+                  and m["trigger"] == "turned_away"]
         exc = {m["step"]: m for m in run.messages("/agent/excitation")}
         heard = exc[cue["step"] + 1]
         assert heard["words"] == ["touch"], stage

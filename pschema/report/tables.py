@@ -68,13 +68,14 @@ class Sweep:
     facts: dict[int, dict[str, Any]] = field(default_factory=dict)
 
 
-def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]]) -> list[JobSpec]:
+def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]],
+              ablations: Sequence[str] = ()) -> list[JobSpec]:
     """State-perception jobs for seeds 0..n-1 of each curriculum (all validated first)."""
     from pschema.run.sweep import plan_sweep
 
     specs = []
     for key, (path, n) in keys.items():
-        for s in plan_sweep(path, seeds=n, perception="state").specs:
+        for s in plan_sweep(path, seeds=n, perception="state", ablations=ablations).specs:
             specs.append(JobSpec(f"{key}/seed-{s.seed}", key, s.config_yaml, s.source, s.seed,
                                  s.perception, str(out / key)))
     return specs
@@ -97,7 +98,7 @@ def analyse(key: str, run_dir: Path) -> dict[str, Any]:
 def run_all(
     seeds: int = 20, seeds_long: int = 3, *, executor: str = "process", jobs: int | None = None,
     keys: Sequence[str] | None = None, runs_dir: Path | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[[str], None] | None = None, ablations: Sequence[str] = (),
 ) -> dict[str, Sweep]:
     """Run every table's and experiment's curriculum over its seeds; analyse each run."""
     todo = {k: (p, seeds_long if k in LONG else seeds) for k, p in CURRICULA.items()}
@@ -107,7 +108,7 @@ def run_all(
     tmp = None if runs_dir is not None else tempfile.mkdtemp(prefix="pschema-tables-")
     out = runs_dir if runs_dir is not None else Path(str(tmp))
     try:
-        specs = plan_jobs(out, todo)
+        specs = plan_jobs(out, todo, ablations)
         # the longest jobs first, so a pool is not left waiting on one at the end
         specs.sort(key=lambda s: s.variant not in LONG)
         sweeps = {k: Sweep(k, list(range(n))) for k, (_, n) in todo.items()}
@@ -491,6 +492,78 @@ def versions() -> dict[str, Any]:
     }
 
 
+# ---------------------------------------------------------------------------- thesis_literal
+
+
+LITERAL_NOTE = ("Thesis-literal column: the same curriculum with every non-thesis decision "
+                "turned to its literal reading (`curricula/ablations/thesis_literal.yaml`, "
+                "docs/ALGORITHMS.md \"Switches\"); mean ± sd over the same seeds.")
+
+
+def _stage_values(sw: Sweep, metric: str) -> dict[str, list[float]]:
+    out: dict[str, list[float]] = {}
+    for _, f in sorted(_completed(sw).items()):
+        for r in f["rows"]:
+            if isinstance(r.get(metric), (int, float)):
+                out.setdefault(r["stage"], []).append(float(r[metric]))
+    return out
+
+
+def literal_section(ours: Sweep, literal: Sweep, thesis_rows: Sequence[dict[str, Any]] = ()) -> str:
+    """Per stage: ours and thesis_literal (schemas, generalised, actions), and the thesis."""
+    trow = {r["stage"]: r for r in thesis_rows}
+    cols = ["stage"] + [f"{m} {v}" for m in METRICS for v in ("ours", "thesis_literal")]
+    cols.append("thesis (schemas / generalised)")
+    o = {m: _stage_values(ours, m) for m in METRICS}
+    li = {m: _stage_values(literal, m) for m in METRICS}
+    stages = list(dict.fromkeys([*o["schemas"], *li["schemas"]]))
+    rows = []
+    for st in stages:
+        row: list[Any] = [st]
+        for m in METRICS:
+            row += [dist(o[m].get(st, [])) if o[m].get(st) else "-",
+                    dist(li[m].get(st, [])) if li[m].get(st) else "-"]
+        t = trow.get(st, {})
+        row.append(f"{t.get('schemas', '-')} / {t.get('generalised', '-')}" if t else "-")
+        rows.append(row)
+    failed = _failed_note(literal)
+    return (f"\n## thesis_literal\n\n{LITERAL_NOTE}\n\n" + _md(cols, rows)
+            + (f"\n{failed}\n" if failed else ""))
+
+
+def _passes(sw: Sweep) -> str:
+    runs = _completed(sw)
+    ok = sum(1 for f in runs.values() if f.get("check") is None)
+    return f"{ok}/{len(sw.seeds)}"
+
+
+def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out: Path) -> None:
+    """Append each table's thesis_literal column (and the experiments' passes) to results/."""
+    thesis = load_thesis_results()
+    for table, key in (("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")):
+        f = out / f"{table}.md"
+        if key in ours and key in literal and f.exists():
+            f.write_text(f.read_text() + literal_section(ours[key], literal[key],
+                                                         thesis[table]["rows"]))
+    for table in ("table_5_1", "table_5_2"):
+        f = out / f"{table}.md"
+        if not f.exists():
+            continue
+        text = f"\n## thesis_literal\n\n{LITERAL_NOTE}\n"
+        for n in (1, 2, 3):
+            k = f"scenario_{n}"
+            if k in ours and k in literal:
+                text += f"\n### Scenario {n}\n" + literal_section(ours[k], literal[k]).split(
+                    LITERAL_NOTE, 1)[1]
+        f.write_text(f.read_text() + text)
+    exps = [k for k in ours if k in checks.CHECKS and k in literal]
+    f = out / "experiments.md"
+    if exps and f.exists():
+        rows = [[k, _passes(ours[k]), _passes(literal[k])] for k in sorted(exps)]
+        f.write_text(f.read_text() + f"\n## thesis_literal\n\n{LITERAL_NOTE}\n\n"
+                     + _md(["experiment", "passes (ours)", "passes (thesis_literal)"], rows))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.tables", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -515,6 +588,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.smc import write_smc
 
     write_smc(a.out, range(a.seeds))
+    # every table's thesis-literal column (curricula/ablations/thesis_literal.yaml)
+    literal = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs,
+                      ablations=["thesis_literal"],
+                      progress=lambda line: print(line, file=sys.stderr))
+    write_thesis_literal(sweeps, literal, a.out)
+    # robustness of each outcome to perturbations (pschema/report/perturb.py)
+    from pschema.report.perturb import write_perturbations
+
+    write_perturbations(a.out, executor=a.executor, jobs=a.jobs)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0
 

@@ -146,6 +146,11 @@ class Babbler:
             # a field is centred where the finger is first seen outside every field (§4.1.2),
             # so the order the configurations are seen in lays the fields out.
             self._order = list(range(len(actions)))
+            if r.cur.mechanism.vision_order.value == "babble":
+                # switch: appendix A.1 lifts vision while babbling goes on: a random order
+                # (its own stream of the run seed, so the caregiver's draws are unchanged)
+                perm = np.random.default_rng([r.seed, 0x7669]).permutation(len(actions))
+                self._order = [int(i) for i in perm]
             self._mapped = set()
         todo = [i for i in self._order if actions[i] not in self._mapped
                 and (allowed is None or actions[i].name in allowed)]

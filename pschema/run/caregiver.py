@@ -32,7 +32,8 @@ from pschema.errors import UsageError
 #: triggers about what the robot just did: its responses happen during the step
 ROBOT_TRIGGERS = {"after_action", "robot_touches", "robot_points_at_unreachable"}
 #: triggers about time or the state the step left: their responses happen between steps
-TIME_TRIGGERS = {"every", "step", "excitation_below", "holds_above"}
+TIME_TRIGGERS = {"every", "step", "excitation_below", "holds_above", "turned_away",
+                 "tried_everything"}
 
 
 @dataclass
@@ -44,6 +45,10 @@ class StepInfo:
     schema_kind: str = "other"
     new_schema: bool = False
     excitation: float | None = None
+    #: the schema the step executed (learnt about) and why it was chosen (untried, excitation,
+    #: bored, chain, goal): what the reaction triggers look at
+    schema_id: int | None = None
+    reason: str | None = None
 
 
 @dataclass
@@ -82,6 +87,29 @@ class Caregiver:
         self._interfere: tuple[int, Any] | None = None
         self._during_acts: list[Act] = []  # interference carried out mid-motion, to report
         self.placements = 0
+        # what the reaction triggers remember of the steps before (turned_away, tried_everything)
+        self._last_schema: int | None = None
+        self._run = 0  # how many steps in a row the last schema ran
+        self._turned = False
+        self._last_reason: str | None = None
+        self._explored = False
+
+    def _observe(self, info: StepInfo) -> None:
+        """Once per step, before the time triggers: did the robot turn away from a schema it
+        had repeated (boredom, §3.4.1: "the robot becomes 'bored' with them"), or finish
+        trying the actions it had never tried here (§5.4.3)?"""
+        sid = info.schema_id
+        self._turned = (sid is not None and self._last_schema is not None
+                        and sid != self._last_schema and self._run >= 2)
+        if sid is not None and sid == self._last_schema:
+            self._run += 1
+        else:
+            self._run = 1 if sid is not None else 0
+        self._last_schema = sid
+        self._explored = (info.reason is not None and info.reason != "untried"
+                          and self._last_reason == "untried")
+        if info.reason is not None:
+            self._last_reason = info.reason
 
     def stop_stage(self) -> bool:
         """Asked before each step: has the caregiver ended the stage (a person's ``next``)?"""
@@ -124,6 +152,10 @@ class Caregiver:
             return info.excitation is not None and info.excitation < spec
         if kind == "holds_above":
             return self.body.held() == spec.held and self._above(spec.held, spec.over)
+        if kind == "turned_away":
+            return self._turned
+        if kind == "tried_everything":
+            return self._explored
         return False
 
     def _touched(self) -> set[str]:
@@ -198,6 +230,7 @@ class Caregiver:
 
     def between(self, info: StepInfo) -> list[Act]:
         """After the step was perceived and learnt from (``info.new_schema`` is known)."""
+        self._observe(info)
         return self._fire(
             lambda r, i: (
                 r.when.kind in ROBOT_TRIGGERS

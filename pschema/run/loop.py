@@ -67,6 +67,7 @@ class RunState:
 
 def memory_config(cur: Curriculum) -> MemoryConfig:
     a = cur.agent
+    m = cur.mechanism  # the non-thesis decisions' switches (docs/ALGORITHMS.md)
     return MemoryConfig(
         association_weight=a.association_weight,
         generalisation=a.generalisation,
@@ -74,7 +75,22 @@ def memory_config(cur: Curriculum) -> MemoryConfig:
         removal_threshold=a.removal_threshold,
         conditional_parameters=a.conditional_parameters,
         working_memory=a.working_memory,
+        self_excites=m.self_excites,
+        lift_booleans=m.lift_booleans,
+        held_is_body=m.held_is_body,
+        activations_per_instance=m.activations.value == "novel_per_instance",
+        keep_relations=m.keep_relations,
     )
+
+
+def apply_body_switches(cur: Curriculum, body: Embodiment) -> None:
+    """The mechanism switches that live in the body: set on bodies that have them."""
+    m = cur.mechanism
+    if hasattr(body, "raised_reach"):
+        body.raised_reach = m.raised_reach.value
+    if hasattr(body, "spot_survey") and body.spot_survey != m.spot_survey.value:
+        body.spot_survey = m.spot_survey.value
+        body.resurvey()
 
 
 def schema_kind(body: Embodiment, held_before: str | None, action: Action) -> str:
@@ -123,7 +139,9 @@ class Runner:
             memory = SchemaMemory(body.ontology, memory_config(cur))
         self.memory = memory
         planner = cur.agent.planner
-        self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
+        self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions,
+                           ties=cur.mechanism.ties.value, tie_seed=seed)
+        apply_body_switches(cur, body)
         self.sink = sink or NullSink()
         #: without a recorder no message is even built (so benchmarks measure the real cost)
         self.recording = not isinstance(self.sink, NullSink)
@@ -332,6 +350,9 @@ class Runner:
         events = self.memory.learn(before, after, inst, prims[-1])
         created = any(e.kind in ("created", "generalised") for e in events)
         info.new_schema = created
+        info.schema_id = inst.schema.id if inst is not None else (
+            events[0].schema_id if events else None)
+        info.reason = reason or decision.reason
         self._emit("/agent/action", ev.ActionMsg(
             step=self.state.step, stage=self.state.stage,
             action=ev.ActionModel(**prims[-1].to_json()),
