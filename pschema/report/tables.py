@@ -92,6 +92,10 @@ def analyse(key: str, run_dir: Path) -> dict[str, Any]:
         facts["placements"] = placements_needed(run)
     if key in checks.CHECKS:
         facts["check"] = checks.outcome(checks.CHECKS[key], run)
+    if key in checks.READINGS:
+        facts["readings"] = {n: checks.outcome(f, run) for n, f in checks.READINGS[key].items()}
+    if key == "exp11_sentences":
+        facts["sentences"] = checks.sentence_acts(run)
     return facts
 
 
@@ -420,7 +424,8 @@ def experiments_table(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
         ok = len(sw.seeds) - len(fails)
         doc = (checks.CHECKS[key].__doc__ or "").strip() or _first_comment(checks.CHECKS[key])
         first = next(iter(fails.items()), None)
-        rows.append([key, doc, f"{ok}/{len(sw.seeds)}",
+        label = f"{key} (demonstration)" if key in checks.DEMONSTRATIONS else key
+        rows.append([label, doc, f"{ok}/{len(sw.seeds)}",
                      "-" if first is None else f"seed {first[0]}: {first[1]}"
                      + (f" (+{len(fails) - 1} more)" if len(fails) > 1 else "")])
         summary[key] = ok
@@ -564,6 +569,34 @@ def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out:
                      + _md(["experiment", "passes (ours)", "passes (thesis_literal)"], rows))
 
 
+def readings_and_control(ours: dict[str, Sweep], no_words: dict[str, Sweep], out: Path) -> None:
+    """Append to results/experiments.md: both readings of Fig. 5.39, and Exp. 11 judged
+    against its no-words control with :data:`checks.EXP11_MARGIN`."""
+    f = out / "experiments.md"
+    if not f.exists():
+        return
+    text = ""
+    for key in checks.READINGS:
+        if key not in ours:
+            continue
+        runs = _completed(ours[key])
+        rows = [[name, f"{sum(1 for r in runs.values() if r['readings'][name] is None)}"
+                 f"/{len(ours[key].seeds)}"] for name in checks.READINGS[key]]
+        text += f"\n## {key}: both readings\n\n" + _md(["reading", "seeds passing"], rows)
+    key = "exp11_sentences"
+    if key in ours and key in no_words:
+        w = [r["sentences"] for r in _completed(ours[key]).values()]
+        c = [r["sentences"] for r in _completed(no_words[key]).values()]
+        res = checks.exp11_against_control(w, c)
+        rows = [[k, f"{v['words']:.2f}", f"{v['no_words']:.2f}", f"{v['margin']:+.2f}",
+                 "yes" if v["pass"] else "no"] for k, v in res.items()]
+        text += (f"\n## Exp. 11 against its no-words control (margin {checks.EXP11_MARGIN})\n\n"
+                 + _md(["sentence", "share acting on the named object", "no_words",
+                        "difference", "words matter"], rows))
+    if text:
+        f.write_text(f.read_text() + text)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.tables", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -593,6 +626,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                       ablations=["thesis_literal"],
                       progress=lambda line: print(line, file=sys.stderr))
     write_thesis_literal(sweeps, literal, a.out)
+    control = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs,
+                      keys=["exp11_sentences"], ablations=["no_words"])
+    readings_and_control(sweeps, control, a.out)
     # robustness of each outcome to perturbations (pschema/report/perturb.py)
     from pschema.report.perturb import write_perturbations
 

@@ -45,15 +45,21 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str, int], Run]:
     return get
 
 
-#: a known miss per curriculum is allowed (the bar of the reproduction work is 18 of 20 seeds);
-#: every seed's outcome is reported by ``make tables`` in results/experiments.md
-MIN_PASSING = {len(SEEDS): len(SEEDS) - 1, 2: 2}
+#: experiments that miss the thesis, each with its cause (also shown in results/experiments.md
+#: and docs/REPRODUCTION.md): a strict xfail, so the test fails the day they pass
+MISSES = {
+    "exp09_noisy_verbs": "Fig. 5.31: on hearing 'this is grasp' while touching, the touch of a "
+                         "new place is as exciting as the grasp (activations are counted per "
+                         "instantiation), so the robot touches again",
+}
 
 
 def _params() -> list[Any]:
     out = []
     for n in NAMES:
         marks = [pytest.mark.reproduction] if n in SLOW else []
+        if n in MISSES:
+            marks.append(pytest.mark.xfail(strict=True, reason=MISSES[n]))
         out.append(pytest.param(n, marks=marks, id=n))
     return out
 
@@ -79,4 +85,4 @@ def test_experiment_runs_and_shows_the_thesis_behaviour_on_several_seeds(
         why = outcome(CHECKS[name], run)
         if why is not None:
             misses[seed] = why
-    assert len(seeds) - len(misses) >= MIN_PASSING[len(seeds)], misses
+    assert misses == {}  # no floor: every seed tested shows the behaviour

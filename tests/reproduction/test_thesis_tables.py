@@ -85,19 +85,13 @@ def test_generalised_schemas_take_the_thesis_figures_forms_on_9_of_10_seeds(writ
     assert low == {}
 
 
-#: experiments below the bar, each explained in docs/REPRODUCTION.md; a count here may only rise
-KNOWN_MISSES = {
-    # the words' contributions hold on 19/20 (results/fig_5_31.md); the robot acting on each of
-    # the three sentences in turn does not ('this is grasp' when touching: it touches again)
-    "exp09_noisy_verbs": 9,
-}
-
-
 def test_every_experiment_shows_its_thesis_behaviour_on_18_of_20_seeds(written):
+    # no floor per experiment: a miss (Exp. 9, its cause in docs/REPRODUCTION.md) fails this
+    # test and shows in results/experiments.md
     _, summary = written
     exps = summary["experiments"]
     assert len(exps) >= 13
-    low = {k: v for k, v in exps.items() if v < KNOWN_MISSES.get(k, 18)}
+    low = {k: v for k, v in exps.items() if v < 18}
     assert low == {}
 
 
