@@ -30,9 +30,10 @@ stages:
       - when: {after_action: {schema: grasping}}
         do: {say: {words: grasp, noise: {words: [this, is], probability: 0.75}}}
       # §5.10: "similar sentences are then also used in other contexts, such as ... 'this is
-      # drop'": said as the robot releases, like the other two (a reaction, not a clock)
-      - when: {after_action: {kind: release}}
-        do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}}}
+      # drop'": a reaction to the robot holding the object (not a clock), heard before its
+      # next decision; the robot releases, hearing it (as 'this is drop' in the last stage)
+      - when: {after_action: {schema: grasping}}
+        do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}, timing: between}}
       # a released object falls where it is; put it somewhere new to play with again
       - when: {after_action: {kind: release}}
         do: {move: {object: red, at: random_unused, region: reachable}}

@@ -547,6 +547,17 @@ class Rule(StrictModel):
     do: Response
     times: Annotated[int, Field(ge=1)] | None = None
     probability: Probability = 1.0
+    #: let the trigger hold this many times before the rule first fires ("one trigger later",
+    #: pschema/report/perturb.py)
+    skip: Annotated[int, Field(ge=1)] | None = None
+
+    @model_serializer(mode="wrap")
+    def _skip_when_set(self, handler: Any) -> Any:
+        # without ``skip`` a rule serialises (and hashes) as before the field existed
+        out = handler(self)
+        if isinstance(out, dict) and self.skip is None:
+            out.pop("skip", None)
+        return out
 
 
 # --------------------------------------------------------------------------- stages

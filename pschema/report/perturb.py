@@ -5,7 +5,8 @@ Each perturbation is a rewrite of a resolved curriculum — another babbling bod
 (``robot.params.smc_seed``), the point and grasp stages swapped, the blocks' colours renamed
 (``red`` -> ``purple``, ``green`` -> ``orange``), the words renamed (``touch`` -> ``poke``,
 ``red`` -> ``rouge``...), the stacking cue said one trigger earlier (when the second block is
-put down instead of when one is held over the other) — run on a few seeds with state
+put down instead of when one is held over the other) or later (the second time one is held over
+the other) — run on a few seeds with state
 perception. For each, ``results/perturbations.md`` says how many seeds keep each outcome:
 the thesis check of the experiment (:mod:`pschema.report.checks`) or, for the iCub
 progression, "a stack forms" and "the per-stage pattern of Table 5.4" (schemas rise in every
@@ -153,6 +154,16 @@ def drop_cue_earlier(cfg: Config) -> Config:
     return cfg
 
 
+def drop_cue_later(cfg: Config) -> Config:
+    """'drop' the second time one block is held over the other (one trigger later)."""
+    cfg = copy.deepcopy(cfg)
+    for st in cfg["stages"]:
+        for r in st.get("caregiver") or []:
+            if r["when"].get("holds_above") and r["do"].get("say", {}).get("words") == "drop":
+                r["skip"] = 1
+    return cfg
+
+
 @dataclass
 class Perturbation:
     name: str
@@ -184,6 +195,8 @@ def perturbations() -> list[Perturbation]:
         Perturbation("Exp. 12, unperturbed", exp12, lambda c: c,
                      {"Exp. 12 check": check_of("exp12_stacking")}),
         Perturbation("Exp. 12, 'drop' one trigger earlier", exp12, drop_cue_earlier,
+                     {"Exp. 12 check": check_of("exp12_stacking")}),
+        Perturbation("Exp. 12, 'drop' one trigger later", exp12, drop_cue_later,
                      {"Exp. 12 check": check_of("exp12_stacking")}),
     ]
 
@@ -259,7 +272,7 @@ def render(results: list[tuple[Perturbation, dict[str, dict[int, str | None]]]],
             miss = "; ".join(f"seed {s}: {v}" for s, v in sorted(per.items()) if v is not None)
             lines.append(f"| {p.name} | {k} | {ok}/{len(per)} | {miss.replace('|', '/') or '-'} |")
     lines.append("\nNot perturbed here (yet): placement offsets (continuous places are issue 22 "
-                 "part A), a cue one trigger later.\n")
+                 "part A).\n")
     return "\n".join(lines) + "\n"
 
 

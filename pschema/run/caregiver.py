@@ -93,6 +93,7 @@ class Caregiver:
         self._turned = False
         self._last_reason: str | None = None
         self._explored = False
+        self._held_times: dict[int, int] = {}  # rule -> occurrences let pass (``skip``)
 
     def _observe(self, info: StepInfo) -> None:
         """Once per step, before the time triggers: did the robot turn away from a schema it
@@ -269,7 +270,12 @@ class Caregiver:
     def _fire(self, cond: Any, info: StepInfo, phase: str) -> list[Act]:
         acts = []
         for i, rule in enumerate(self.rules):
-            if not cond(rule, info) or not self._may_fire(i, rule):
+            if not cond(rule, info):
+                continue
+            if rule.skip is not None and self._held_times.get(i, 0) < rule.skip:
+                self._held_times[i] = self._held_times.get(i, 0) + 1
+                continue  # ``skip``: this occurrence of the trigger is let pass
+            if not self._may_fire(i, rule):
                 continue
             act = self._respond(i, rule, phase)
             if act is not None:

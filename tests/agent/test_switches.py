@@ -158,3 +158,14 @@ def test_tried_everything_fires_on_the_first_decision_after_the_untried_ones():
         c._observe(StepInfo(1, schema_id=1, reason=reason))
         seen.append(c._explored)
     assert seen == [False, False, True, False, False, True]
+
+
+def test_skip_lets_the_trigger_pass_that_many_times_and_leaves_the_rule_serialised_as_before():
+    from pschema.curriculum.models import Rule, Stage
+
+    rule = {"when": {"every": 1}, "do": {"say": {"words": "drop"}}, "times": 1}
+    assert "skip" not in Rule.model_validate(rule).model_dump()
+    stage = Stage(name="s", caregiver=[{**rule, "skip": 1}])
+    c = Caregiver(_Body(), stage, None, set())  # type: ignore[arg-type]
+    fired = [bool(c.between(StepInfo(n))) for n in (1, 2, 3)]
+    assert fired == [False, True, False]
