@@ -176,24 +176,17 @@ def perturbations() -> list[Perturbation]:
     exp11 = EXP_DIR / "exp11_sentences.yaml"
     exp8 = EXP_DIR / "exp08_verbs.yaml"
     exp12 = EXP_DIR / "exp12_stacking.yaml"
-    same = {"exp11": {"Exp. 11 check": check_of("exp11_sentences")}}
     return [
-        Perturbation("iCub progression, unperturbed", ICUB, lambda c: c, ICUB_OUTCOMES),
         *(Perturbation(f"iCub progression, babbling seed {k}", ICUB, set_param("smc_seed", k),
                        ICUB_OUTCOMES) for k in (1, 2)),
         Perturbation("iCub progression, point and grasp stages swapped", ICUB,
                      swap_stages("learning to point", "learning to grasp"), ICUB_OUTCOMES),
-        Perturbation("Exp. 11, unperturbed", exp11, lambda c: c, same["exp11"]),
         Perturbation("Exp. 11, colours renamed (red -> purple, green -> orange)", exp11,
                      rename_colours({"red": "purple", "green": "orange"}),
                      {"Exp. 11 check (renamed)": _renamed_exp11}),
-        Perturbation("Exp. 8, unperturbed", exp8, lambda c: c,
-                     {"Exp. 8 check": check_of("exp08_verbs")}),
         Perturbation("Exp. 8, word renamed (touch -> poke)", exp8,
                      rename_words({"touch": "poke"}),
                      {"Exp. 8 check (renamed)": _renamed_exp8}),
-        Perturbation("Exp. 12, unperturbed", exp12, lambda c: c,
-                     {"Exp. 12 check": check_of("exp12_stacking")}),
         Perturbation("Exp. 12, 'drop' one trigger earlier", exp12, drop_cue_earlier,
                      {"Exp. 12 check": check_of("exp12_stacking")}),
         Perturbation("Exp. 12, 'drop' one trigger later", exp12, drop_cue_later,
@@ -263,7 +256,8 @@ def render(results: list[tuple[Perturbation, dict[str, dict[int, str | None]]]],
     lines = ["# Perturbations: how many seeds keep each outcome\n",
              f"Run seeds {', '.join(map(str, seeds))} per perturbation, state perception "
              "(`python -m pschema.report.perturb`, pschema/report/perturb.py). Few seeds: a "
-             "loss here is a warning, not a rate.\n",
+             "loss here is a warning, not a rate. The unperturbed outcomes over 20 seeds are in "
+             "results/table_5_4.md and results/experiments.md.\n",
              "| perturbation | outcome | seeds keeping it | misses |",
              "|---|---|---|---|"]
     for p, res in results:

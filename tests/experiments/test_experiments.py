@@ -48,9 +48,15 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str, int], Run]:
 #: experiments that miss the thesis, each with its cause (also shown in results/experiments.md
 #: and docs/REPRODUCTION.md): a strict xfail, so the test fails the day they pass
 MISSES = {
-    "exp09_noisy_verbs": "Fig. 5.31: on hearing 'this is grasp' while touching, the touch of a "
-                         "new place is as exciting as the grasp (activations are counted per "
-                         "instantiation), so the robot touches again",
+    # docs/REPRODUCTION.md: the far places and the arrival share a gaze coordinate
+    "exp02_point_icub": "seed 3: both far places and the arrival place share x = -24, so the "
+                        "arrival's x is lifted (a coincidence the data cannot tell from a "
+                        "relation on the 8-degree gaze grid)",
+    # docs/ALGORITHMS.md "Switches", ties: the stack came from a tie won by the lower id
+    "exp12_stacking": "on hearing 'drop' over the other block, releasing and touching tie "
+                      "exactly (0.8 = omega vs 0.8 from the red block at a new place); with "
+                      "seeded tie-breaking the robot touches on about half the seeds and then "
+                      "chains to the same touch until max_steps",
 }
 
 
