@@ -59,13 +59,16 @@ class Agent:
     use_chains: bool = True
     #: how a tie for the highest excitation is broken (the thesis does not say, §3.4): "first"
     #: keeps the first schema in memory order (a scan's maximum), "seeded" draws among the
-    #: tied candidates from ``tie_seed`` (its own stream: no other draw changes)
+    #: tied candidates from ``tie_seed`` (its own stream: no other draw changes),
+    #: "seeded_bindings" draws only among the tied bindings of the selected schema (which
+    #: object), the older schema winning a tie between schemas
     ties: str = "first"
     tie_seed: int = 0
 
     def __post_init__(self) -> None:
-        if self.ties not in ("first", "seeded"):
-            raise ValueError(f"ties must be 'first' or 'seeded', not {self.ties!r}")
+        if self.ties not in ("first", "seeded", "seeded_bindings"):
+            raise ValueError(f"ties must be 'first', 'seeded' or 'seeded_bindings', "
+                             f"not {self.ties!r}")
         self.planner = Planner(
             self.memory, max_depth=self.max_depth, max_expansions=self.max_expansions
         )
@@ -75,6 +78,9 @@ class Agent:
         """Seeded tie-breaking: the selection is drawn among the equally excited candidates
         (so a tie between two blocks does not go to the alphabetically first colour)."""
         tied = ex.tied()
+        if self.ties == "seeded_bindings":
+            sid = ex.selected.schema_id  # type: ignore[union-attr]
+            tied = [c for c in tied if c.schema_id == sid]
         if len(tied) > 1:
             ex.selected = tied[int(self._tie_rng.integers(len(tied)))]
 
@@ -101,7 +107,7 @@ class Agent:
             if (actions is None or a.name in actions) and not self.memory.tried_in(a, cond):
                 return Decision(None, a, None, "untried")
         ex = self.excite(world, actions)
-        if ex.selected is not None and self.ties == "seeded":
+        if ex.selected is not None and self.ties != "first":
             self._break_tie(ex)
         if ex.selected is not None:
             return Decision(self.memory.instance_of(ex.selected), None, ex, "excitation")

@@ -322,7 +322,10 @@ class Activations(StrEnum):
 class Ties(StrEnum):
     """How a tie for the highest excitation is broken (the thesis says nothing)."""
 
-    seeded = "seeded"  # ours: a draw from the run seed (its own stream)
+    #: ours: which binding of one schema (which object) is drawn from the run seed; between
+    #: schemas the older one (memory order) wins
+    seeded_bindings = "seeded_bindings"
+    seeded = "seeded"  # every tie drawn from the run seed (its own stream)
     first = "first"  # the first schema in memory order, the first binding (a scan's max)
 
 
@@ -374,7 +377,7 @@ class Mechanism(StrictModel):
     #: post-condition replacements undone where the other example lacks the relation
     #: (not in Alg. 3-7; literal: false)
     keep_relations: bool = True
-    ties: TiesField = Ties.seeded
+    ties: TiesField = Ties.seeded_bindings
     raised_reach: RaisedReachField = RaisedReach.gaze_cell
     vision_order: VisionOrderField = VisionOrder.grid
     spot_survey: SpotSurveyField = SpotSurvey.seen_in_field

@@ -169,3 +169,23 @@ def test_skip_lets_the_trigger_pass_that_many_times_and_leaves_the_rule_serialis
     c = Caregiver(_Body(), stage, None, set())  # type: ignore[arg-type]
     fired = [bool(c.between(StepInfo(n))) for n in (1, 2, 3)]
     assert fired == [False, True, False]
+
+
+def test_seeded_bindings_draws_which_object_but_not_between_schemas():
+    m, world = _tied_memory()  # two schemas tie: the older one wins
+    assert {Agent(m, ties="seeded_bindings", tie_seed=s).decide(world, []).schema_id
+            for s in range(8)} == {0}
+    spots = [(35.0, -66.0), (10.0, 20.0), (-5.0, 40.0), (20.0, 30.0)]
+    agent, here = icub_memory(spots)
+    m = agent.memory
+    _, here = touch_at(m, here, iobj(1, 35.0, -66.0, "red"), 35.0, -66.0)
+    _, here = touch_at(m, here, iobj(3, 10.0, 20.0, "green"), 10.0, 20.0)
+    (g,) = _touching(m)
+    two = WorldState([here, iobj(2, -5.0, 40.0, "blue"), iobj(4, 20.0, 30.0, "orange")])
+    tied = m.excite(two).tied()
+    assert {c.schema_id for c in tied} == {g.id} and len(tied) == 2
+    objs = {dict(Agent(m, ties="seeded_bindings", tie_seed=s).decide(two, []).instance.binding)["$a"]
+            for s in range(8)}
+    assert objs == {2, 4}
+    firsts = {dict(Agent(m, ties="first").decide(two, []).instance.binding)["$a"] for _ in range(3)}
+    assert len(firsts) == 1
