@@ -308,11 +308,12 @@ def check_exp11_sentences(run: Run) -> None:
         assert len(touched) == 1 and touched <= oids, words
 
 
-def sentence_acts(run: Run) -> dict[str, bool]:
-    """Exp. 11 per sentence: did the first act on hearing it touch (only) a named object?"""
+def sentence_acts(run: Run, red: int = RED, green: int = GREEN) -> dict[str, bool]:
+    """Exp. 11 per sentence: did the first act on hearing it touch (only) a named object?
+    (``red``/``green``: the ids of the blocks the words name.)"""
     out = {}
-    for words, oids in (("touch red", {RED}), ("touch green", {GREEN}),
-                        ("touch", {RED, GREEN})):
+    for words, oids in (("touch red", {red}), ("touch green", {green}),
+                        ("touch", {red, green})):
         acts = [m for m in run.messages("/agent/action") if m["stage"] == f"hearing '{words}'"]
         ok = bool(acts) and acts[0]["schema_kind"] == "touching"
         if ok:

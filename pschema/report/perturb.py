@@ -195,12 +195,13 @@ def perturbations() -> list[Perturbation]:
 
 
 def _renamed_exp11(run: checks.Run) -> str | None:
-    # the blocks keep their ids (red = 2, green = 3 in the body's list order): the check is
-    # about which block is touched, by id
-    ids = run.summary.get("object_ids") or {}
-    if ids and ("purple" not in ids or "orange" not in ids):
-        return "renamed blocks missing"
-    return checks.outcome(checks.CHECKS["exp11_sentences"], run)
+    # the words still say 'red' and 'green'; they now name the purple and orange blocks
+    from pschema.body.scene import BLOCK_COLOURS
+
+    ids = {c: BLOCK_COLOURS.index(c) + 1 for c in ("purple", "orange")}
+    acts = checks.sentence_acts(run, red=ids["purple"], green=ids["orange"])
+    missed = [w for w, ok in acts.items() if not ok]
+    return None if not missed else "missed: " + ", ".join(missed)
 
 
 def _renamed_exp8(run: checks.Run) -> str | None:

@@ -52,11 +52,6 @@ MISSES = {
     "exp02_point_icub": "seed 3: both far places and the arrival place share x = -24, so the "
                         "arrival's x is lifted (a coincidence the data cannot tell from a "
                         "relation on the 8-degree gaze grid)",
-    # docs/ALGORITHMS.md "Switches", ties: the stack came from a tie won by the lower id
-    "exp12_stacking": "on hearing 'drop' over the other block, releasing and touching tie "
-                      "exactly (0.8 = omega vs 0.8 from the red block at a new place); with "
-                      "seeded tie-breaking the robot touches on about half the seeds and then "
-                      "chains to the same touch until max_steps",
 }
 
 
