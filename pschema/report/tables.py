@@ -76,6 +76,8 @@ def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]],
     specs = []
     for key, (path, n) in keys.items():
         for s in plan_sweep(path, seeds=n, perception="state", ablations=ablations).specs:
+            if ablations and s.variant == "base":
+                continue  # with ablations, only the ablated variant (the base is run apart)
             specs.append(JobSpec(f"{key}/seed-{s.seed}", key, s.config_yaml, s.source, s.seed,
                                  s.perception, str(out / key)))
     return specs
