@@ -7,8 +7,8 @@ schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``per
 
 from __future__ import annotations
 
-from collections.abc import Collection, Iterable, Mapping, Sequence
 import dataclasses
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 

@@ -71,7 +71,8 @@ def check_of(name: str) -> Callable[[checks.Run], str | None]:
     return lambda run: checks.outcome(checks.CHECKS[name], run)
 
 
-ICUB_OUTCOMES = {"stack forms": stacked, "Table 5.4 pattern": icub_pattern}
+ICUB_OUTCOMES: dict[str, Callable[[checks.Run], str | None]] = {
+    "stack forms": stacked, "Table 5.4 pattern": icub_pattern}
 
 
 # ---------------------------------------------------------------------------- rewrites

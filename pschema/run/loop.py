@@ -90,7 +90,7 @@ def apply_body_switches(cur: Curriculum, body: Embodiment) -> None:
         body.raised_reach = m.raised_reach.value
     if hasattr(body, "spot_survey") and body.spot_survey != m.spot_survey.value:
         body.spot_survey = m.spot_survey.value
-        body.resurvey()
+        body.resurvey()  # type: ignore[attr-defined]
 
 
 def schema_kind(body: Embodiment, held_before: str | None, action: Action) -> str:
