@@ -21,8 +21,7 @@ stages:
     caregiver:
       - when: {stage_start: true}
         do: {place: {object: blue, at: random_unused, region: reachable}}
-      # a reaction: once the robot has tried every movement with the block here
-      - when: {tried_everything: true}
+      - when: {every: 196}
         do: {move: {object: blue, at: random_unused, region: reachable}}
     end:
       caregiver_exhausted: true   # the block has been in every reachable field
