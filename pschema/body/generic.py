@@ -21,12 +21,19 @@ import numpy as np
 
 from pschema.agent.observation import Action, Observation, Ontology, WorldState
 from pschema.body.base import MujocoEmbodiment
-from pschema.body.camera import Camera, find_blobs
+from pschema.body.camera import Camera, layered_blobs, robust_lookup
 from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
-from pschema.body.spec import Grid, RobotSpec, SceneDir, resolve_value, spec_error
+from pschema.body.spec import (
+    Grid,
+    RobotSpec,
+    SceneDir,
+    check_joint_ranges,
+    resolve_value,
+    spec_error,
+)
 from pschema.errors import EmbodimentError, UnknownNameError, suggest
 
 OTHER_COLOUR = "cyan"
@@ -77,6 +84,7 @@ class SpecEmbodiment(MujocoEmbodiment):
         self._object_fields = bool(self.v(self.perc.fields.object_fields))
         self._touch_by_object = self.bodyspec.touch.report == "object"
         self.joint_names = self._driven()
+        check_joint_ranges(spec, scene.spec_file, self.model, self.params, self._slide)
         self.qadr = np.array([self.model.joint(j).qposadr[0] for j in self.joint_names])
         self.vadr = np.array([self.model.joint(j).dofadr[0] for j in self.joint_names])
         mujoco.mj_kinematics(self.model, self.data)
@@ -318,7 +326,9 @@ class SpecEmbodiment(MujocoEmbodiment):
             self.physics.set_object(probe, xyz)
             mujoco.mj_kinematics(self.model, self.data)
             uv = self.camera.project(self.data, np.asarray(xyz))[0]
-            if self.spot_survey == "seen_in_field" and fields.lookup((float(uv[0]), float(uv[1]))) != field:
+            # seen in the field in both perception modes: its blob may be up to
+            # BLOB_TOLERANCE_PX from the projected centre (issue 30)
+            if self.spot_survey == "seen_in_field" and robust_lookup(fields.lookup, uv) != field:
                 continue
             if self.physics.touching(self.effector_geom, [probe], self.within):
                 return xyz
@@ -482,8 +492,8 @@ class SpecEmbodiment(MujocoEmbodiment):
         names = self.present_objects()
         eff = self.effector_id
         if self.perception == "rendered":
-            img = self.renderer(*self.image_size).render(self.data, self.camera.id)
-            blobs = find_blobs(img, [*names, self.blob, OTHER_COLOUR])
+            blobs = layered_blobs(self.renderer(*self.image_size), self.camera, self.data,
+                                  {n: self.physics.geom[n] for n in names}, [self.blob, OTHER_COLOUR])
             out = {n: blobs[n] for n in names if n in blobs}
             if self.blob in blobs:
                 out[eff] = blobs[self.blob]

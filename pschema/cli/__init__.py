@@ -10,6 +10,28 @@ import typer
 from pschema import __version__
 from pschema.errors import SIGINT_SEEN, PschemaError
 
+
+def _flags_without_type() -> None:
+    """typer 0.29 labels every flag ``<bool>`` in ``--help`` (``--version <bool>``) as if it
+    took a value; a flag takes none, so its help shows none."""
+    from typer import core
+
+    option = getattr(core, "TyperOption", None)
+    shown = getattr(option, "display_type_rich", None)
+    if option is None or shown is None or getattr(shown, "_pschema", False):
+        return
+
+    def display_type_rich(self, ctx):  # type: ignore[no-untyped-def]
+        if getattr(self, "is_flag", False) and self.metavar is None:
+            return None
+        return shown(self, ctx)
+
+    display_type_rich._pschema = True  # type: ignore[attr-defined]
+    option.display_type_rich = display_type_rich
+
+
+_flags_without_type()
+
 app = typer.Typer(
     name="pschema",
     help=(
@@ -66,6 +88,7 @@ def main(argv: list[str] | None = None) -> None:
     _watch_sigint()
     try:
         _register()
+        argv = optional_values(sys.argv[1:] if argv is None else list(argv))
         rv = app(args=argv, standalone_mode=False, prog_name="pschema")
         # non-standalone typer returns the exit code of typer.Exit (130 for Ctrl-C)
         if isinstance(rv, int) and not isinstance(rv, bool) and rv:
@@ -105,6 +128,35 @@ def main(argv: list[str] | None = None) -> None:
 
 
 _SIGINT_SEEN = SIGINT_SEEN
+
+#: Options whose value may be left out (click has no optional option values that cannot eat
+#: the next argument): option -> the value it means alone.
+OPTIONAL_VALUES = {"--realtime": "1"}
+
+
+def optional_values(argv: list[str]) -> list[str]:
+    """``--realtime`` alone means ``--realtime 1``: given without a number after it (at the
+    end, before another option or before the curriculum), its value is put in."""
+    out: list[str] = []
+    for i, arg in enumerate(argv):
+        if arg == "--":
+            out += argv[i:]
+            break
+        if arg in OPTIONAL_VALUES:
+            nxt = argv[i + 1] if i + 1 < len(argv) else None
+            if nxt is None or not _is_number(nxt):
+                out.append(f"{arg}={OPTIONAL_VALUES[arg]}")
+                continue
+        out.append(arg)
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _watch_sigint() -> None:

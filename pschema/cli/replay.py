@@ -187,7 +187,18 @@ def _show_memory(log: LogData, step: int, fmt: Format) -> None:
     console = _console()
     for s in memory.values():
         console.print(_schema_table(s))
-    print(f"{len(memory)} schemas after step {step}", file=sys.stderr)
+    print(schema_count_line(memory, step), file=sys.stderr)
+
+
+def schema_count_line(memory: dict[int, Any], step: int) -> str:
+    """``N schemas after step S``, and how that N is the run table's schemas + generalised
+    (the table counts them apart, as the thesis's Tables 5.3/5.4 do)."""
+    gen = sum(1 for s in memory.values() if s.get("kind") == "generalised")
+    line = f"{len(memory)} schemas after step {step}"
+    if gen:
+        line += (f" ({gen} generalised; the run's table counts them apart: schemas "
+                 f"{len(memory) - gen}, generalised {gen})")
+    return line
 
 
 def _steps_in(log: LogData, rng: StepRange | None) -> set[int] | None:
@@ -237,6 +248,7 @@ def replay(
             "--verify", help="Re-run the attached curriculum with the recorded seed and compare."
         ),
     ] = False,
+    force: Annotated[bool, typer.Option("--force", help="-o: overwrite an existing file.")] = False,
 ) -> None:
     """Replay a run's log: a per-step timeline, the schema memory at a step, plots, or a reproduction check.
 
@@ -271,8 +283,10 @@ def replay(
         raise UsageError("--plot needs -o FILE.png")
     if output is not None and plot is None:
         raise UsageError("-o is only used with --plot")
+    if force and output is None:
+        raise UsageError("--force is only used with -o (it overwrites an existing plot file)")
     if output is not None:
-        check_plot_path(output)
+        check_plot_path(output, force)
     if at is not None and at < 0:
         raise UsageError(f"--at {at}: a step is 0 or more (0: before the first step)")
     rng = None
@@ -296,7 +310,8 @@ def replay(
     elif plot is not None:
         wanted = ("/agent/excitation", "/agent/action", "/curriculum/stage")
     elif not (topics or verify) and fmt is Format.table:
-        wanted = TIMELINE_TOPICS
+        # the stage ends give the run's steps; the answers are listed after the timeline
+        wanted = (*TIMELINE_TOPICS, "/curriculum/stage", "/agent/answer")
     log = read_log(log_path, topics=wanted)
 
     if topics:
@@ -310,8 +325,8 @@ def replay(
         draw = {Plot.excitation: plot_excitation, Plot.words: plot_words,
                 Plot.maps: plot_maps}[plot]
         n = draw(log, output, _steps_in(log, rng))
-        print(f"wrote {output} ({n} {'map events' if plot is Plot.maps else 'steps'})",
-              file=sys.stderr)
+        what = "map event" if plot is Plot.maps else "step"
+        print(f"wrote {output} ({n} {what}{'' if n == 1 else 's'})", file=sys.stderr)
     elif verify:
         from pschema.log.verify import verify as run_verify
 
@@ -332,34 +347,82 @@ def replay(
         epoch = log.epoch_ns
         _echo_ndjson(entry_json(e, d, epoch) for e, d in iter_entries(log, rng))
     else:
-        from pschema.log.timeline import timeline
+        from pschema.log.timeline import timeline, timeline_footer
 
         rows = timeline(log, rng)
         sys.stdout.write("\n".join(_timeline_lines(rows)) + "\n")
-        print(f"{len(rows)} steps, {len(log.entries)} messages read", file=sys.stderr)
+        answers = _answer_lines(log, rng)
+        if answers:
+            sys.stdout.write("\n".join(answers) + "\n")
+        print(timeline_footer(log, rows, rng is not None), file=sys.stderr)
 
     if log.truncated:
-        raise TruncatedLogError(
-            f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
-            f"{log.recovered} messages; the rest is lost"
-        )
+        raise TruncatedLogError(truncated_line(log))
+
+
+def truncated_line(log: Any) -> str:
+    """What a truncated log is and what to do about it (one line)."""
+    from pschema.run.rundir import read_manifest
+
+    man = read_manifest(Path(log.path).parent) if Path(log.path).name.startswith("log.mcap") \
+        else None
+    if man is None:
+        return (f"{log.path}: truncated log (the run stopped mid-chunk): recovered "
+                f"{log.recovered} messages; the rest is lost")
+    status = man["status"]
+    why = {"CRASHED": f"the run CRASHED: process {man.get('pid')} on {man.get('host')} is gone",
+           "RUNNING": "the run is still going"}.get(status, f"the run is {status}")
+    hint = ""
+    if status == "CRASHED":
+        hint = f"; continue it with: pschema run --resume {Path(log.path).parent}"
+    return (f"{log.path}: truncated log ({why}): recovered {log.recovered} messages up to "
+            f"step {_last_step(log)}{hint}")
+
+
+def _last_step(log: Any) -> int:
+    import json as _json
+
+    for e in reversed(log.entries):
+        try:
+            step = _json.loads(e.data).get("step")
+        except ValueError:
+            continue
+        if isinstance(step, int):
+            return step
+    return 0
+
+
+def _answer_lines(log: Any, rng: Any) -> list[str]:
+    """The robot's answers to questions (``/agent/answer``, §6.2.4), one line each."""
+    from pschema.log.timeline import iter_entries
+
+    out = []
+    for e, m in iter_entries(log, rng):
+        if e.topic != "/agent/answer":
+            continue
+        said = m.get("answer") or "don't know"
+        lang = f" [{m['answer_lang']}]" if m.get("answer") and m.get("answer_lang") else ""
+        out.append(f"  step {m['step']:>5}  {m['stage']}: {m['text']}  robot: {said}{lang} "
+                   f"({float(m.get('score') or 0.0):.2f})")
+    return ["", "answers (/agent/answer):", *out] if out else []
 
 
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def check_plot_path(output: Path) -> None:
-    """A plot file name matplotlib can write, in a folder that exists."""
+def check_plot_path(output: Path, force: bool = False) -> None:
+    """A plot file name matplotlib can write, in a writable folder that exists; an existing
+    file only with ``--force`` (the rule of every command that writes a named file)."""
+    from pschema.run.rundir import check_out_file
+
+    if output.is_dir():
+        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
     if output.suffix.lower() not in PLOT_SUFFIXES:
         raise UsageError(
             f"-o {output}: a plot is written as {', '.join(PLOT_SUFFIXES)}, not "
             f"{output.suffix or 'a name without suffix'!r}; e.g. -o {output.with_suffix('.png')}"
         )
-    if output.is_dir():
-        raise UsageError(f"-o {output}: is a folder; give a file name such as {output / 'plot.png'}")
-    parent = output.parent
-    if not parent.is_dir():
-        raise UsageError(f"-o {output}: folder {parent} does not exist; create it first")
+    check_out_file(output, "-o", force=force, example="plot.png")
 
 
 def register(app: typer.Typer) -> None:

@@ -19,18 +19,23 @@ Example:
 
 Watch it in Foxglove while it runs (open ws://127.0.0.1:8765), at real-time speed:
 
-    pschema run exp01_touch --live --realtime 1
+    pschema run exp01_touch --live --realtime
 
 Be the caregiver yourself (a prompt between the robot's steps; docs/LIVE.md):
 
     pschema run curricula/stages/... --caregiver interactive --perception state
+
+Continue a run that crashed or was interrupted, in its own directory (its seed and options; the run is re-executed from its start, each message checked against the recorded log, and goes on):
+
+    pschema run --resume runs/icub_stacking/20260101T120000Z-1a2b3c4d
 """
 
 
 def register(app: typer.Typer) -> None:
     @app.command("run", help=HELP, no_args_is_help=True)
     def run_cmd(
-        file: Annotated[Path, typer.Argument(help="Curriculum YAML file.")],
+        file: Annotated[Path | None, typer.Argument(help="Curriculum YAML file.",
+                                                    show_default=False)] = None,
         seed: Annotated[int | None, typer.Option(help="Seed (default: the curriculum's).")] = None,
         set_: Annotated[list[str], typer.Option("--set", help="Override: dotted.key=value.")] = [],  # noqa: B006
         ablate: Annotated[list[str], typer.Option(help="Ablation name or file (repeatable).")] = [],  # noqa: B006
@@ -47,8 +52,8 @@ def register(app: typer.Typer) -> None:
         host: Annotated[str, typer.Option(help="--live: interface to bind.")] = "127.0.0.1",
         port: Annotated[int, typer.Option(help="--live: port (0: any free one).")] = 8765,
         realtime: Annotated[float | None, typer.Option(
-            metavar="FACTOR",
-            help="Pace the run: simulated time at FACTOR x wall-clock time (1: real time).")] = None,
+            metavar="[FACTOR]",
+            help="Pace the run: simulated time at FACTOR x wall-clock time (alone: 1, real time).")] = None,
         wait: Annotated[bool, typer.Option(
             help="--live: start stepping once a client has subscribed.")] = False,
         caregiver: Annotated[str | None, typer.Option(
@@ -56,10 +61,45 @@ def register(app: typer.Typer) -> None:
         )] = None,
         scenes: Annotated[list[Path], typer.Option(
             "--scenes", metavar="DIR", help="Also look for scenes (<name>/scene.xml + robot.yaml) here.")] = [],  # noqa: B006
+        resume: Annotated[Path | None, typer.Option(
+            "--resume", metavar="RUN_DIR",
+            help="Continue a crashed or interrupted run in its directory (no FILE).")] = None,
     ) -> None:
         from pschema.body.spec import use_scene_dirs
 
         use_scene_dirs(scenes)
+        if resume is not None:
+            given = [n for n, on in (
+                ("FILE", file is not None), ("--seed", seed is not None), ("--set", set_),
+                ("--ablate", ablate), ("--perception", perception is not None),
+                ("--from-memory", from_memory is not None), ("--record-images", record_images),
+                ("--print-config", print_config), ("--live", live),
+                ("--realtime", realtime is not None), ("--caregiver", caregiver is not None),
+                ("--out", out != Path("runs"))) if on]
+            if given:
+                from pschema.errors import UsageError
+
+                raise UsageError(f"--resume continues a run with its own curriculum and "
+                                 f"options: drop {', '.join(given)}")
+            if fmt not in FORMATS:
+                from pschema.errors import UnknownNameError
+
+                raise UnknownNameError("format", fmt, FORMATS)
+            from pschema.run.api import execute as _execute
+            from pschema.run.api import prepare_resume
+
+            job, res = prepare_resume(resume)
+            show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+
+            def run_resumed(job, out, progress=None, on_record=None):  # type: ignore[no-untyped-def]
+                return _execute(job, out, progress=progress, on_record=on_record, resume=res)
+
+            _print_summary(_run_with_progress(job, resume.parent, show, run_resumed), fmt)
+            return
+        if file is None:
+            from pschema.errors import UsageError
+
+            raise UsageError("give a curriculum FILE (or --resume RUN_DIR); see pschema run --help")
         from pschema.curriculum import resolved_yaml
         from pschema.errors import UsageError
         from pschema.run.api import execute, prepare
@@ -91,23 +131,49 @@ def register(app: typer.Typer) -> None:
             typer.echo(resolved_yaml(job.curriculum), nl=False)
             return
         interactive = any(getattr(s, "interactive", False) for s in job.curriculum.stages)
-        if interactive or live or realtime is not None:
-            from pschema.live.session import run_live
+        try:
+            if interactive or live or realtime is not None:
+                from pschema.live.session import run_live
 
-            result = run_live(job, out, live=live, host=host, port=port, realtime=realtime,
-                              wait=wait, interactive=interactive, quiet=quiet)
-        else:
-            show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
-            result = _run_with_progress(job, out, show, execute)
+                result = run_live(job, out, live=live, host=host, port=port,
+                                  realtime=realtime, wait=wait, interactive=interactive,
+                                  quiet=quiet)
+            else:
+                show = not quiet and not os.environ.get("CI") and sys.stderr.isatty()
+                result = _run_with_progress(job, out, show, execute)
+        except KeyboardInterrupt as exc:
+            # Ctrl-C: the table of what was done (stages so far), then exit 130
+            stopped = getattr(exc, "run_result", None)
+            if stopped is not None:
+                _print_summary(stopped, fmt)
+            raise
         _print_summary(result, fmt)
 
 
 def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
+    """A plain run (a progress bar on a terminal); on Ctrl-C the KeyboardInterrupt carries
+    the stopped run's result (``run_result``) for the table."""
+    run_dirs: list[Path] = []
+
+    def attach(recorder) -> None:  # type: ignore[no-untyped-def]
+        run_dirs.append(Path(recorder.path).parent)
+
+    try:
+        return _execute_with_progress(job, out, show, execute, attach)
+    except KeyboardInterrupt as exc:
+        from pschema.live.session import stopped_result
+
+        if run_dirs:
+            exc.run_result = stopped_result(run_dirs[0])  # type: ignore[attr-defined]
+        raise
+
+
+def _execute_with_progress(job, out, show, execute, attach):  # type: ignore[no-untyped-def]
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     if not show:
-        return execute(job, out)
+        return execute(job, out, on_record=attach)
     console = Console(stderr=True)
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=console, transient=False) as prog:
@@ -120,7 +186,7 @@ def _run_with_progress(job, out, show, execute):  # type: ignore[no-untyped-def]
                 tasks[stage] = prog.add_task(stage, total=budget)
             prog.update(tasks[stage], completed=step)
 
-        result = execute(job, out, progress=progress)
+        result = execute(job, out, progress=progress, on_record=attach)
         for t in tasks.values():
             prog.update(t, total=prog.tasks[t].completed)  # type: ignore[index]
         return result

@@ -91,6 +91,9 @@ class TerminalPerson:
                  console: Console | None = None, top: int = 3) -> None:
         self.view = view
         self.quit = False
+        #: how the person ended the run: "quit" (the command), "eof" (Ctrl-D); None: not
+        #: (Ctrl-C, or the run went on to its end)
+        self.ended_by: str | None = None
         self.stdin = stdin or sys.stdin
         self.console = console or Console(highlight=False)
         self.top = top
@@ -109,6 +112,7 @@ class TerminalPerson:
         while True:
             line = self._read(care, stage_step)
             if line is None:
+                self.ended_by = "eof"
                 return None
             word = line.strip().split()[0].lower() if line.strip() else ""
             if word == "help":
@@ -116,6 +120,7 @@ class TerminalPerson:
             elif word == "show":
                 self.show(care, stage_step)
             elif word == "quit":
+                self.ended_by = "quit"
                 return None
             else:
                 return line
@@ -145,6 +150,11 @@ class TerminalPerson:
             what = " ".join(str(x) for x in (d.get("object"), d.get("location"),
                                               " ".join(d.get("words") or [])) if x)
             who = "you" if e.get("trigger") == "person" else f"rule {e.get('rule')}"
+            if e.get("response") == "ask":  # a question and the robot's answer (§6.2.4)
+                said = d.get("answer") or "don't know"
+                c.print(f"caregiver ({who}): {d.get('text')}  robot: {said} "
+                        f"({float(d.get('score') or 0):.2f})")
+                continue
             c.print(f"caregiver ({who}): {e.get('response')} {what}".rstrip())
         ex = v.excitation
         if stage_step > 0 and ex is not None and ex.get("candidates"):
@@ -222,6 +232,8 @@ class _Completer(_completer_base()):  # type: ignore[misc]
                 options = _TARGETS + _REGIONS + locs
             elif verb == "goal":
                 options = ["touch", "holding", "stacked", "visual", "and", *care.objects]
+            elif verb == "ask":
+                options = ["doing", "in", *care.objects, *sorted(self.view.words)]
             else:
                 options = []
         for o in options:

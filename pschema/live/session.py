@@ -10,10 +10,47 @@ from pschema.curriculum.models import Curriculum
 from pschema.run.api import Job, RunResult, execute
 
 
+def stopped_result(run_dir: Path) -> RunResult | None:
+    """The result of a run that stopped early (Ctrl-C, a person's ``quit``), from what its
+    run directory recorded (``summary.json``, ``manifest.json``); None if it has no summary."""
+    import json
+
+    try:
+        summary = json.loads((run_dir / "summary.json").read_text())
+        manifest = json.loads((run_dir / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return RunResult(run_dir, str(summary.get("status", manifest.get("status", "INTERRUPTED"))),
+                     list(summary.get("stages", [])), float(manifest.get("seconds") or 0.0))
+
+
 def make_interactive(cur: Curriculum) -> Curriculum:
     """``--caregiver interactive``: every stage gets a person besides its scripted rules."""
     stages = [s.model_copy(update={"interactive": True}) for s in cur.stages]
     return cur.model_copy(update={"stages": stages})
+
+
+def image_channels(job: Job) -> list[tuple[str, str, bytes]]:
+    """(topic, schema name, schema) of the channels ``--record-images`` writes: one
+    ``/camera/<name>`` per perception camera of the robot spec (the stereo one too) and
+    ``/scene``, known before the first frame so a client hears of them all at once."""
+    from pschema.body.spec import spec_of
+    from pschema.log.topics import (
+        CAMERA_PREFIX,
+        COMPRESSED_IMAGE_SCHEMA,
+        IMAGE_SCHEMA_NAME,
+        SCENE_SCHEMA_NAME,
+        SCENE_TOPIC,
+        SCENE_UPDATE_SCHEMA,
+        foxglove_schema_bytes,
+    )
+
+    perc = spec_of(job.curriculum.robot.scene).perception
+    cams = [] if perc is None else [perc.camera] + (
+        [perc.stereo.camera] if perc.stereo is not None else [])
+    image = foxglove_schema_bytes(COMPRESSED_IMAGE_SCHEMA)
+    out = [(CAMERA_PREFIX + c, IMAGE_SCHEMA_NAME, image) for c in cams]
+    return [*out, (SCENE_TOPIC, SCENE_SCHEMA_NAME, foxglove_schema_bytes(SCENE_UPDATE_SCHEMA))]
 
 
 def run_live(
@@ -37,6 +74,7 @@ def run_live(
     from pschema.live.server import LiveServer, Pacer
 
     err = Console(stderr=True, highlight=False)
+    run_dirs: list[Path] = []
     server = LiveServer(host, port) if live else None
     view = RunView()
     if interactive and person is None:
@@ -50,10 +88,17 @@ def run_live(
 
             for topic, model in TOPICS.items():
                 server.advertise(topic, schema_name(model), model_schema_bytes(model))
+            if job.record_images:
+                for topic, name, schema in image_channels(job):
+                    server.advertise(topic, name, schema)
+            from pschema.live.server import LAYOUT
+
             print(f"live: serving {server.url} (in Foxglove: Open connection, Foxglove "
-                  "WebSocket)", file=sys.stderr, flush=True)
+                  f"WebSocket; layout: Layouts, Import from file, {LAYOUT})", file=sys.stderr,
+                  flush=True)
 
         def attach(recorder: Any) -> None:
+            run_dirs.append(Path(recorder.path).parent)
             if server is not None:
                 for _cid, (topic, name, schema) in sorted(recorder.channel_info.items()):
                     server.advertise(topic, name, schema)
@@ -71,7 +116,15 @@ def run_live(
             if not quiet and not interactive and sys.stderr.isatty():
                 err.print(f"\r{stage}: step {step}/{budget}", end="")
 
-        return execute(job, out, person=person, on_record=attach, progress=progress)
+        try:
+            return execute(job, out, person=person, on_record=attach, progress=progress)
+        except KeyboardInterrupt as exc:
+            result = stopped_result(run_dirs[0]) if run_dirs else None
+            if result is not None and getattr(person, "ended_by", None) in ("quit", "eof"):
+                return result  # the person ended the run: its table, exit 0
+            if result is not None:
+                exc.run_result = result  # type: ignore[attr-defined]  # Ctrl-C: the table, 130
+            raise
     finally:
         if server is not None:
             server.close()

@@ -24,6 +24,7 @@ import contextlib
 import json
 import os
 import signal
+import sys
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -35,6 +36,9 @@ from typing import Any
 from pschema.errors import UsageError
 
 EXECUTORS: tuple[str, ...] = ("serial", "process", "ray")
+
+#: times a job is run again after its process-pool worker was killed (SIGKILL, OOM)
+MAX_WORKER_RETRIES = 2
 
 Progress = Callable[["JobOutcome", int, int], None]
 
@@ -95,15 +99,28 @@ def run_job(spec: JobSpec) -> JobOutcome:
     if _STOP:
         return _cancelled(spec)
     os.environ.setdefault("MUJOCO_GL", "egl")
+    from pschema.errors import SIGINT_SEEN
+
     worker = f"{os.uname().nodename}:{os.getpid()}"
     t0 = time.perf_counter()
     out = Path(spec.out_dir)
+    seen = len(SIGINT_SEEN)
     try:
         # validated with its scene by plan_sweep before any job started
-        job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception,
-                           check_scene=False)
-        job.source = spec.source
-        res = execute(job, out)
+        done = _completed(spec, out, worker)
+        if done is not None:  # a resumed sweep: this job finished before
+            return done
+        resume = _resumable(out, spec)
+        if resume is not None:  # its run crashed (a killed worker) or was interrupted
+            from pschema.run.api import prepare_resume
+
+            job, state = prepare_resume(resume)
+            res = execute(job, out, resume=state)
+        else:
+            job = prepare_yaml(spec.config_yaml, seed=spec.seed, perception=spec.perception,
+                               check_scene=False)
+            job.source = spec.source
+            res = execute(job, out)
         if res.stop_requested:
             _STOP = True
         return JobOutcome(spec.key, spec.variant, spec.seed, res.status, str(res.run_dir),
@@ -112,12 +129,42 @@ def run_job(spec: JobSpec) -> JobOutcome:
         _STOP = True
         return _from_disk(spec, out, round(time.perf_counter() - t0, 3), worker)
     except Exception as exc:  # a failed job is a result, not the end of the sweep
+        if len(SIGINT_SEEN) > seen:
+            # a Ctrl-C during this job that a C extension turned into another error (pydantic
+            # validating the job's curriculum): an interrupt, not a failure
+            _STOP = True
+            return _from_disk(spec, out, round(time.perf_counter() - t0, 3), worker)
         cause = exc.__cause__ if isinstance(exc, RunFailed) and exc.__cause__ else exc
         msg = f"{type(cause).__name__}: {cause}".splitlines()[0]
         if os.environ.get("PSCHEMA_FULL_ERROR") == "1":
             msg += "\n" + traceback.format_exc()
-        return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out),
-                          _partial_rows(out), round(time.perf_counter() - t0, 3), msg, worker)
+        return JobOutcome(spec.key, spec.variant, spec.seed, "FAILED", _latest_run_dir(out, spec),
+                          _partial_rows(out, spec), round(time.perf_counter() - t0, 3), msg,
+                          worker)
+
+
+def _completed(spec: JobSpec, out: Path, worker: str) -> JobOutcome | None:
+    """The outcome of a job whose run in ``out`` already COMPLETED (None if none did)."""
+    from pschema.run.rundir import read_manifest
+
+    d = _latest_run_dir(out, spec)
+    man = read_manifest(Path(d)) if d is not None else None
+    if man is None or man["status"] != "COMPLETED":
+        return None
+    return JobOutcome(spec.key, spec.variant, spec.seed, "COMPLETED", d, _partial_rows(out, spec),
+                      float(man.get("seconds") or 0.0), worker=worker)
+
+
+def _resumable(out: Path, spec: JobSpec) -> Path | None:
+    """The job's last run, if it CRASHED (its worker was killed) or was INTERRUPTED: it is
+    continued (``pschema run --resume``) rather than started again."""
+    from pschema.run.rundir import read_manifest
+
+    d = _latest_run_dir(out, spec)
+    man = read_manifest(Path(d)) if d is not None else None
+    if man is not None and man["status"] in ("CRASHED", "INTERRUPTED"):
+        return Path(d)  # type: ignore[arg-type]
+    return None
 
 
 def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
@@ -126,13 +173,13 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
     has none: it never started). ``wait``: seconds to wait for a RUNNING manifest to close."""
     deadline = time.monotonic() + wait
     while True:
-        d = _latest_run_dir(out)
+        d = _latest_run_dir(out, spec)
         status = "CANCELLED"
         if d is not None:
-            try:
-                status = str(json.loads((Path(d) / "manifest.json").read_text())["status"])
-            except (OSError, ValueError, KeyError):
-                status = "RUNNING"
+            from pschema.run.rundir import read_manifest
+
+            man = read_manifest(Path(d))  # a worker killed outright: CRASHED, not RUNNING
+            status = str(man["status"]) if man is not None else "RUNNING"
         if status != "RUNNING" or time.monotonic() >= deadline:
             break
         time.sleep(0.1)
@@ -140,20 +187,34 @@ def _from_disk(spec: JobSpec, out: Path, seconds: float = 0.0, worker: str = "",
         return _cancelled(spec)
     if status == "RUNNING":  # the worker died before closing its run: say so
         status = "INTERRUPTED"
-    error = None if status == "COMPLETED" else "interrupted (Ctrl-C / SIGINT)"
-    return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out),
+    error = None if status == "COMPLETED" else (
+        "crashed (its process was killed)" if status == "CRASHED"
+        else "interrupted (Ctrl-C / SIGINT)")
+    return JobOutcome(spec.key, spec.variant, spec.seed, status, d, _partial_rows(out, spec),
                       seconds, error, worker)
 
 
-def _latest_run_dir(out: Path) -> str | None:
+def _latest_run_dir(out: Path, spec: JobSpec | None = None) -> str | None:
+    """The newest run directory under ``out`` — of ``spec``'s job when given: the same seed and
+    perception (the jobs of a sweep may share ``out``: ``make tables`` runs every seed of a
+    curriculum into one folder, so a run of another seed is never this job's)."""
     dirs = sorted(p.parent for p in out.glob("*/*/manifest.json"))
+    if spec is not None:
+        dirs = [d for d in dirs if _run_of(d, spec)]
     return str(dirs[-1]) if dirs else None
 
 
-def _partial_rows(out: Path) -> list[dict[str, Any]]:
-    import json
+def _run_of(run_dir: Path, spec: JobSpec) -> bool:
+    try:
+        man = json.loads((run_dir / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return man.get("seed") == spec.seed and man.get("perception") in (None, spec.perception)
 
-    d = _latest_run_dir(out)
+
+def _partial_rows(out: Path, spec: JobSpec | None = None) -> list[dict[str, Any]]:
+
+    d = _latest_run_dir(out, spec)
     if d is None or not (Path(d) / "summary.json").exists():
         return []
     try:
@@ -249,12 +310,37 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
         if progress:
             progress(res, len(results), len(specs))
 
+    from concurrent.futures.process import BrokenProcessPool
+
+    tries: dict[str, int] = {}
+    retry: list[JobSpec] = []
+
+    def collect_or_retry(fut: Future[JobOutcome], spec: JobSpec) -> None:
+        # a worker killed outright (SIGKILL, the OOM killer) breaks the whole pool: each job
+        # it took down is run again on a new pool, continuing its crashed run (up to
+        # MAX_WORKER_RETRIES times); any other worker death is that job's failure
+        exc = None if fut.cancelled() else fut.exception()
+        if isinstance(exc, BrokenProcessPool) and tries.get(spec.key, 0) < MAX_WORKER_RETRIES:
+            tries[spec.key] = tries.get(spec.key, 0) + 1
+            retry.append(spec)
+            return
+        collect(fut, spec)
+
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
     futs: dict[Future[JobOutcome], JobSpec] = {}
+    todo = list(specs)
     try:
-        futs = {pool.submit(run_job, s): s for s in specs}
-        for fut in _as_completed(futs):
-            collect(fut, futs[fut])
+        while todo:
+            futs = {pool.submit(run_job, s): s for s in todo}
+            for fut in _as_completed(futs):
+                collect_or_retry(fut, futs[fut])
+            todo, retry = retry, []
+            if todo:
+                pool.shutdown(wait=True, cancel_futures=True)
+                print(f"a sweep worker died: {len(todo)} job(s) run again "
+                      f"({', '.join(s.key for s in todo)})", file=sys.stderr)
+                pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx,
+                                           initializer=_worker_init)
     except KeyboardInterrupt:
         for fut in futs:
             fut.cancel()  # queued: never started
@@ -312,7 +398,10 @@ def _ray(
             progress(res, len(results), len(specs))
 
     try:
-        remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
+        # Ray's own retry: a task whose worker process died is run again (run_job then
+        # continues the run it left CRASHED); exceptions are results, never retried
+        remote = ray.remote(num_cpus=1, max_retries=MAX_WORKER_RETRIES,
+                            retry_exceptions=False)(run_job)
         refs = {remote.remote(s): s for s in specs}
         pending = list(refs)
         try:
@@ -473,6 +562,12 @@ def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
         ray.init(address=address, log_to_driver=False, **kw, **quiet)
     except (ConnectionError, TimeoutError, OSError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        if "token" in first.lower():  # Ray >= 2.52: the head wants a token this driver lacks
+            raise UsageError(
+                f"cannot join the Ray cluster at {address}: it uses token authentication and "
+                "this machine has not its token: copy the head's ~/.ray/auth_token here or set "
+                "$RAY_AUTH_TOKEN (a head started with RAY_AUTH_MODE=disabled: set "
+                "RAY_AUTH_MODE=disabled here too; docs/SCALING.md)") from None
         raise UsageError(_unreachable(address, first) + "; a cluster with token authentication "
                          "needs its token here: $RAY_AUTH_TOKEN or ~/.ray/auth_token") from None
 

@@ -5,6 +5,12 @@
 RUNNING while the run goes and COMPLETED / FAILED / INTERRUPTED at the end, with the reason,
 the seed, argv, git commit and dirty flag, package versions and start/stop times
 (docs/ARCHITECTURE.md §8).
+
+A process killed outright (SIGKILL, OOM killer, a lost machine) cannot rewrite its manifest; it
+is recognised afterwards by :func:`manifest_status`: the manifest records the host, the pid and
+that process's start time, and a heartbeat rewritten every few seconds while the run goes. A
+RUNNING manifest whose process is gone (same host) or whose heartbeat is stale (another host)
+is CRASHED, never RUNNING.
 """
 
 from __future__ import annotations
@@ -12,8 +18,10 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
+import socket
 import subprocess
 import sys
+import time
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -42,21 +50,94 @@ def utc_stamp() -> str:
     return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
 
 
+#: virtual file systems: nothing a run writes belongs there
+_VIRTUAL = ("/proc", "/sys", "/dev")
+
+
+def _virtual(path: Path) -> str | None:
+    real = Path(os.path.realpath(Path(path).absolute()))
+    for root in _VIRTUAL:
+        if real == Path(root) or Path(root) in real.parents:
+            return root
+    return None
+
+
+def _not_writable(folder: Path) -> str | None:
+    """Why nothing can be written in ``folder`` (None: it can). Tried, not guessed from the
+    mode bits (root ignores them; a read-only mount does not): an unnamed temporary file
+    (``O_TMPFILE`` where the file system has it), so nothing is left behind."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
 def check_out_root(root: Path, option: str = "--out") -> None:
     """The root of run/sweep directories: a folder, or a new one in a folder that exists
-    (a typo in a path should not silently create a tree of folders)."""
+    (a typo in a path should not silently create a tree of folders), where files can be
+    written; checked before any work, nothing is created.
+
+    Raises:
+        UsageError: (exit 2) one line saying what is wrong with the path.
+    """
     from pschema.errors import UsageError
 
     root = Path(root)
+    virtual = _virtual(root)
+    if virtual is not None:
+        raise UsageError(f"{option} {root}: is under {virtual} (not a folder on disk); give "
+                         "a folder such as runs")
     if root.exists() and not root.is_dir():
-        raise UsageError(f"{option} {root}: is a file, not a folder")
-    if not root.exists() and not root.absolute().parent.is_dir():
-        raise UsageError(
-            f"{option} {root}: folder {root.parent} does not exist; create it "
-            "first (only the last folder of the path is created)"
-        )
-    if root.exists() and not os.access(root, os.W_OK):
-        raise UsageError(f"{option} {root}: folder is not writable")
+        kind = "a file" if root.is_file() else "not a regular file"
+        raise UsageError(f"{option} {root}: is {kind}, not a folder")
+    folder = root
+    if not root.exists():
+        if root.is_symlink():
+            raise UsageError(f"{option} {root}: is a broken symbolic link")
+        folder = root.absolute().parent
+        if not folder.is_dir():
+            raise UsageError(
+                f"{option} {root}: folder {root.parent} does not exist; create it "
+                "first (only the last folder of the path is created)"
+            )
+    why = _not_writable(folder)
+    if why is not None:
+        raise UsageError(f"{option} {root}: folder {folder} is not writable ({why})")
+
+
+def check_out_file(path: Path, option: str, *, force: bool, example: str = "out.yaml") -> None:
+    """A named file a command writes (``-o FILE``): one rule for every command — a regular
+    file or a new name in a writable folder that exists, and an existing file only replaced
+    with ``--force``. Checked before any work; nothing is created.
+
+    Raises:
+        UsageError: (exit 2) one line saying what is wrong with the path.
+    """
+    from pschema.errors import UsageError
+
+    path = Path(path)
+    virtual = _virtual(path)
+    if virtual is not None:
+        raise UsageError(f"{option} {path}: is under {virtual} (not a file on disk)")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a folder; give a file name such as "
+                         f"{path / example}")
+    if path.exists() or path.is_symlink():
+        if not path.is_file():
+            raise UsageError(f"{option} {path}: exists and is not a regular file")
+        if not force:
+            raise UsageError(f"{option} {path}: exists; give --force to overwrite it")
+    folder = path.absolute().parent
+    if not folder.is_dir():
+        kind = "is not a folder" if folder.exists() else "does not exist; create it first"
+        raise UsageError(f"{option} {path}: folder {path.parent} {kind}")
+    why = _not_writable(folder)
+    if why is not None:
+        raise UsageError(f"{option} {path}: folder {path.parent} is not writable ({why})")
 
 
 def make_run_dir(root: Path, curriculum_id: str, config_hash: str) -> Path:
@@ -89,11 +170,76 @@ def versions() -> dict[str, str]:
     return out
 
 
+#: seconds between heartbeats of a running run's manifest ($PSCHEMA_HEARTBEAT_SECONDS)
+HEARTBEAT_SECONDS = 5.0
+#: a RUNNING manifest of another host whose heartbeat is older than this is CRASHED
+STALE_SECONDS = 120.0
+
+
+def process_start(pid: int) -> str | None:
+    """The start time of process ``pid`` (clock ticks since boot, ``/proc``), None if unknown:
+    with the pid it names one process, not a later one that reused the number."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    # the command name (field 2) may hold spaces and parentheses: split after the last ')'
+    fields = stat[stat.rfind(")") + 2:].split()
+    return fields[19] if len(fields) > 19 else None
+
+
+def _alive(pid: int, start: str | None) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass  # exists, owned by someone else
+    if start is not None:
+        now = process_start(pid)
+        if now is not None and now != start:
+            return False  # the pid was reused by another process
+    return True
+
+
+def manifest_status(data: dict[str, Any], now: float | None = None) -> str:
+    """The status a manifest stands for: its own, except that a RUNNING run whose process died
+    is ``CRASHED`` (same host: the pid with its start time is gone; another host: no heartbeat
+    for :data:`STALE_SECONDS`)."""
+    status = str(data.get("status", "UNKNOWN"))
+    if status != "RUNNING":
+        return status
+    host = data.get("host")
+    pid = data.get("pid")
+    if (host is None or host == socket.gethostname()) and isinstance(pid, int):
+        return "RUNNING" if _alive(pid, data.get("pid_start")) else "CRASHED"
+    beat = data.get("heartbeat_unix")
+    if isinstance(beat, (int, float)) and (now or time.time()) - beat > STALE_SECONDS:
+        return "CRASHED"
+    return "RUNNING"
+
+
+def read_manifest(run_dir: Path) -> dict[str, Any] | None:
+    """A run directory's manifest with ``status`` as :func:`manifest_status` sees it (the
+    recorded one kept as ``recorded_status``); None if there is none or it is unreadable."""
+    try:
+        data = json.loads((Path(run_dir) / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict):
+        return None
+    data["recorded_status"] = data.get("status")
+    data["status"] = manifest_status(data)
+    return data
+
+
 class Manifest:
-    """``manifest.json``: written at start (RUNNING) and rewritten at the end."""
+    """``manifest.json``: written at start (RUNNING), its heartbeat rewritten every
+    :data:`HEARTBEAT_SECONDS` while the run goes (:meth:`heartbeat`), rewritten at the end."""
 
     def __init__(self, run_dir: Path, **fields: Any) -> None:
         self.path = run_dir / "manifest.json"
+        pid = os.getpid()
         self.data: dict[str, Any] = {
             "status": "RUNNING",
             "started": utc_now(),
@@ -101,9 +247,23 @@ class Manifest:
             "argv": list(sys.argv),
             "git": git_info(),
             "versions": versions(),
-            "pid": os.getpid(),
+            "pid": pid,
+            "pid_start": process_start(pid),
+            "host": socket.gethostname(),
+            "heartbeat": utc_now(),
+            "heartbeat_unix": round(time.time(), 3),
             **fields,
         }
+        self._beat = time.monotonic()
+        self.write()
+
+    def heartbeat(self, **progress: Any) -> None:
+        """Say the run is alive (at most every :data:`HEARTBEAT_SECONDS`), with its progress."""
+        every = float(os.environ.get("PSCHEMA_HEARTBEAT_SECONDS", HEARTBEAT_SECONDS))
+        if time.monotonic() - self._beat < every:
+            return
+        self._beat = time.monotonic()
+        self.data.update(heartbeat=utc_now(), heartbeat_unix=round(time.time(), 3), **progress)
         self.write()
 
     def write(self) -> None:
