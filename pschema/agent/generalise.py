@@ -376,8 +376,10 @@ class _Search:
     pre-condition property names."""
 
     def __init__(self, new: Schema, target: tuple[Observation, ...] | None,
-                 pre_names: dict[int, frozenset[tuple[str, str]]]) -> None:
+                 pre_names: dict[int, frozenset[tuple[str, str]]],
+                 lift_booleans: bool = False) -> None:
         self.new = new
+        self.lift_booleans = lift_booleans  # switch (Alg. 6 literal: lift them too)
         self.pre_names = pre_names
         self.target = target
         self.concrete = new.predicted()
@@ -402,7 +404,7 @@ class _Search:
         if key in self._lifted:
             return self._lifted[key]
         out: tuple | None = None
-        variables = find_variables(self.new, other, self.target)
+        variables = find_variables(self.new, other, self.target, self.lift_booleans)
         if variables:
             pre = generalise_state(self.new.pre, variables)
             if any(o.generalised for o in pre):
@@ -441,7 +443,7 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     rejected: set[tuple] = set()
     threshold = memory.satisfaction_threshold()
     cache = memory.satisfies_cache
-    search = _Search(new, target, cache.pre_names)
+    search = _Search(new, target, cache.pre_names, memory.config.lift_booleans)
     made: list[Schema] = []
     for other in similar_set:
         if other is new:
@@ -450,7 +452,9 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         if lifted is None:
             continue
         pre, pre_set, action, post_g, plan, bindings = lifted
-        post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
+        post = post_g
+        if memory.config.keep_relations:  # switch: not in Alg. 3-7 (literal: off)
+            post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
         sig = (pre_set, action, frozenset(post))
         if sig in existing or sig in rejected:
             continue

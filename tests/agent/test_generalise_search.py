@@ -78,10 +78,13 @@ def _play(agent: Agent, world, monkeypatch) -> list:
 @settings(max_examples=10, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 10_000), n_fields=st.integers(3, 8), n_objects=st.integers(1, 3),
-       icub=st.booleans())
+       icub=st.booleans(), lift=st.booleans(), keep=st.booleans())
 def test_memoised_generalisation_equals_alg3_transcribed(
-    seed: int, n_fields: int, n_objects: int, icub: bool, monkeypatch: pytest.MonkeyPatch
+    seed: int, n_fields: int, n_objects: int, icub: bool, lift: bool, keep: bool,
+    monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    # the mechanism switches that change Alg. 6 (lift_booleans) and the post-conditions kept
+    # (keep_relations) must change both paths alike (docs/ALGORITHMS.md "Switches")
     rng = np.random.default_rng(seed)
     colours = ["blue", "red", "green"]
     world: ToyAdept | ToyICub
@@ -94,7 +97,7 @@ def test_memoised_generalisation_equals_alg3_transcribed(
         world = ToyAdept(fields, far={fields[-1]}, fetch_to=[fields[0]])
         place = lambda: fields[int(rng.integers(len(fields)))]  # noqa: E731
     agent = Agent(SchemaMemory(world.ontology() if hasattr(world, "ontology") else None,
-                               MemoryConfig()))
+                               MemoryConfig(lift_booleans=lift, keep_relations=keep)))
     made = 0
     for step in range(60):
         if step % 4 == 0 or rng.random() < 0.2:  # the caregiver places a block somewhere new

@@ -75,8 +75,11 @@ def test_keep_relations_off_leaves_alg5_replacements(monkeypatch):
     import pschema.agent.generalise as gen
 
     called = []
-    real = gen.keep_relations
+    # both Alg. 3 paths: the transcribed one (generalise_direct) and the memoised one
+    real, real_fast = gen.keep_relations, gen.keep_relations_fast
     monkeypatch.setattr(gen, "keep_relations", lambda *a: called.append(1) or real(*a))
+    monkeypatch.setattr(gen, "keep_relations_fast",
+                        lambda *a: called.append(1) or real_fast(*a))
     for keep in (True, False):
         called.clear()
         agent, here = icub_memory([(35.0, -66.0), (10.0, 20.0)], keep_relations=keep)
