@@ -104,6 +104,8 @@ class Caregiver:
         self._last_reason: str | None = None
         self._explored = False
         self._held_times: dict[int, int] = {}  # rule -> occurrences let pass (``skip``)
+        #: answers a question from the robot's memory (set by the runner, §6.2.4)
+        self.answerer: Callable[[Question], Answer] | None = None
 
     def _observe(self, info: StepInfo) -> None:
         """Once per step, before the time triggers: did the robot turn away from a schema it
@@ -121,9 +123,6 @@ class Caregiver:
                           and self._last_reason == "untried")
         if info.reason is not None:
             self._last_reason = info.reason
-
-        #: answers a question from the robot's memory (set by the runner, §6.2.4)
-        self.answerer: Callable[[Question], Answer] | None = None
 
     def stop_stage(self) -> bool:
         """Asked before each step: has the caregiver ended the stage (a person's ``next``)?"""
