@@ -582,6 +582,10 @@ def write_all(sweeps: dict[str, Sweep], out: Path) -> dict[str, Any]:
         (out / "table_5_2.md").write_text(text)
     text, summary["experiments"] = experiments_table(sweeps)
     (out / "experiments.md").write_text(text)
+    for name in ("table_5_1", "table_5_2", "table_5_3", "table_5_4", "experiments"):
+        f = out / f"{name}.md"
+        if f.exists():  # the ablation's column is a file of its own (fewer seeds)
+            f.write_text(f.read_text() + LITERAL_POINTER)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     (out / "versions.json").write_text(json.dumps(versions(), indent=2, sort_keys=True) + "\n")
     return summary
@@ -617,6 +621,8 @@ def versions() -> dict[str, Any]:
 # ---------------------------------------------------------------------------- thesis_literal
 
 
+LITERAL_POINTER = ("\nThe thesis_literal column of this table (every switch at its thesis-literal "
+                   "reading): `results/thesis_literal.md`.\n")
 LITERAL_NOTE = ("Thesis-literal column: the same curriculum with every non-thesis decision "
                 "turned to its literal reading (`curricula/ablations/thesis_literal.yaml`, "
                 "docs/ALGORITHMS.md \"Switches\"); mean ± sd over the same seeds.")
@@ -659,31 +665,66 @@ def _passes(sw: Sweep) -> str:
     return f"{ok}/{len(sw.seeds)}"
 
 
-def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out: Path) -> None:
-    """Append each table's thesis_literal column (and the experiments' passes) to results/."""
+def _first_seeds(sw: Sweep, seeds: Sequence[int]) -> Sweep:
+    """``sw`` restricted to ``seeds`` (ours beside thesis_literal on the same seeds)."""
+    keep = set(seeds)
+    return Sweep(sw.key, [s for s in sw.seeds if s in keep],
+                 [o for o in sw.outcomes if o.seed in keep],
+                 {s: f for s, f in sw.facts.items() if s in keep})
+
+
+def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out: Path) -> Path:
+    """``results/thesis_literal.md``: each table's thesis_literal column beside ours, on the
+    seeds thesis_literal was run on (ours restricted to them), and the experiments' passes.
+    A file of its own so that the 20-seed tables are reproduced without rerunning the ablation
+    (``make tables --seeds-literal``, docs/REPRODUCTION.md)."""
     thesis = load_thesis_results()
+    n = max((len(sw.seeds) for sw in literal.values()), default=0)
+    parts = ["# thesis_literal: every table with the thesis-literal reading of each switch\n\n"
+             f"{LITERAL_NOTE} Seeds 0-{n - 1} (Exp. 3 scenario 3: the seeds given), state "
+             "perception; ours is the same sweep as the tables', on the same seeds.\n"]
+
+    def mine(key: str) -> Sweep:
+        return _first_seeds(ours[key], literal[key].seeds)
+
     for table, key in (("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")):
-        f = out / f"{table}.md"
-        if key in ours and key in literal and f.exists():
-            f.write_text(f.read_text() + literal_section(ours[key], literal[key],
-                                                         thesis[table]["rows"]))
-    for table in ("table_5_1", "table_5_2"):
-        f = out / f"{table}.md"
-        if not f.exists():
-            continue
-        text = f"\n## thesis_literal\n\n{LITERAL_NOTE}\n"
-        for n in (1, 2, 3):
-            k = f"scenario_{n}"
-            if k in ours and k in literal:
-                text += f"\n### Scenario {n}\n" + literal_section(ours[k], literal[k]).split(
-                    LITERAL_NOTE, 1)[1]
-        f.write_text(f.read_text() + text)
+        if key in ours and key in literal:
+            parts.append(f"\n## Table {table[6:].replace('_', '.')}\n"
+                         + literal_section(mine(key), literal[key], thesis[table]["rows"])
+                         .split(LITERAL_NOTE, 1)[1])
+    text = ""  # Tables 5.1 and 5.2 come from the same Exp. 3 runs
+    for sc in (1, 2, 3):
+        k = f"scenario_{sc}"
+        if k in ours and k in literal:
+            text += f"\n### Scenario {sc}\n" + literal_section(mine(k), literal[k]).split(
+                LITERAL_NOTE, 1)[1]
+    if text:
+        parts.append("\n## Tables 5.1 and 5.2 (Exp. 3 scenarios)\n" + text)
     exps = [k for k in ours if k in checks.CHECKS and k in literal]
-    f = out / "experiments.md"
-    if exps and f.exists():
-        rows = [[k, _passes(ours[k]), _passes(literal[k])] for k in sorted(exps)]
-        f.write_text(f.read_text() + f"\n## thesis_literal\n\n{LITERAL_NOTE}\n\n"
+    if exps:
+        rows = [[k, _passes(mine(k)), _passes(literal[k])] for k in sorted(exps)]
+        parts.append("\n## Experiments\n\n"
                      + _md(["experiment", "passes (ours)", "passes (thesis_literal)"], rows))
+    parts.append("\nRegenerate with `make tables`.\n")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "thesis_literal.md"
+    path.write_text("".join(parts))
+    return path
+
+
+#: seeds of the thesis_literal column (results/thesis_literal.md): fewer than the tables' 20,
+#: so that ``make tables`` and its CI check stay within their time (docs/REPRODUCTION.md)
+SEEDS_LITERAL = 5
+
+
+def run_literal(seeds: int = SEEDS_LITERAL, seeds_long: int = 3, **kw: Any) -> dict[str, Sweep]:
+    """Every table's and experiment's curriculum with ``--ablate thesis_literal``."""
+    return run_all(seeds, min(seeds, seeds_long), ablations=["thesis_literal"], **kw)
+
+
+def run_control(seeds: int = 20, **kw: Any) -> dict[str, Sweep]:
+    """Exp. 11 with ``--ablate no_words`` (its control, :func:`readings_and_control`)."""
+    return run_all(seeds, keys=["exp11_sentences"], ablations=["no_words"], **kw)
 
 
 def readings_and_control(ours: dict[str, Sweep], no_words: dict[str, Sweep], out: Path) -> None:
@@ -721,6 +762,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=20, help="seeds per curriculum (default 20)")
     ap.add_argument("--seeds-long", type=int, default=3,
                     help="seeds for Exp. 3 scenario 3 (default 3: about a minute a run)")
+    ap.add_argument("--seeds-literal", type=int, default=SEEDS_LITERAL,
+                    help=f"seeds of the thesis_literal column (default {SEEDS_LITERAL})")
     ap.add_argument("--runs", type=Path, default=None,
                     help="keep the run directories here (default: a temporary folder)")
     ap.add_argument("--executor", default="process", choices=("serial", "process", "ray"))
@@ -738,14 +781,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.smc import write_smc
 
     write_smc(a.out, range(a.seeds))
-    # every table's thesis-literal column (curricula/ablations/thesis_literal.yaml)
-    literal = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs,
-                      ablations=["thesis_literal"],
-                      progress=lambda line: print(line, file=sys.stderr))
-    write_thesis_literal(sweeps, literal, a.out)
-    control = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs,
-                      keys=["exp11_sentences"], ablations=["no_words"])
+    # both readings of Fig. 5.39, and Exp. 11 against its no-words control (same seeds)
+    control = run_control(a.seeds, executor=a.executor, jobs=a.jobs)
     readings_and_control(sweeps, control, a.out)
+    # every table's thesis-literal column (curricula/ablations/thesis_literal.yaml), on fewer
+    # seeds: results/thesis_literal.md
+    literal = run_literal(a.seeds_literal, a.seeds_long, executor=a.executor, jobs=a.jobs,
+                          progress=lambda line: print(line, file=sys.stderr))
+    write_thesis_literal(sweeps, literal, a.out)
     # robustness of each outcome to perturbations (pschema/report/perturb.py)
     from pschema.report.perturb import write_perturbations
 

@@ -22,18 +22,21 @@ def test_literal_section_puts_ours_beside_thesis_literal_per_stage():
                     "| 12.0 ± 2.0 | 52 / 1 |")
 
 
-def test_thesis_literal_appends_to_every_table_file(tmp_path):
-    for name in ("table_5_3", "table_5_4", "table_5_1", "table_5_2", "experiments"):
-        (tmp_path / f"{name}.md").write_text(f"# {name}\n")
-    ours = {"table_5_3": _sweep("a", [[("x", 1, 0, 1)]]), "table_5_4": _sweep("b", [[("y", 1, 0, 1)]]),
-            **{f"scenario_{n}": _sweep("s", [[("play", 5, 1, 9)]]) for n in (1, 2, 3)},
-            "exp01_touch": _sweep("e", [[("x", 1, 0, 1)]], check=None)}
-    lit = {k: _sweep(k, [[(r["stage"], 2, 0, 1) for r in v.facts[0]["rows"]]], check="miss")
+def test_thesis_literal_has_a_section_for_every_table_on_its_own_seeds(tmp_path):
+    ours = {"table_5_3": _sweep("a", [[("x", 1, 0, 1)]] * 3),
+            "table_5_4": _sweep("b", [[("y", 1, 0, 1)]] * 3),
+            **{f"scenario_{n}": _sweep("s", [[("play", 5, 1, 9)]] * 3) for n in (1, 2, 3)},
+            "exp01_touch": _sweep("e", [[("x", 1, 0, 1)]] * 3, check=None)}
+    ours["table_5_4"].facts[2]["rows"][0]["schemas"] = 99  # a seed thesis_literal did not run
+    lit = {k: _sweep(k, [[(r["stage"], 2, 0, 1) for r in v.facts[0]["rows"]]] * 2, check="miss")
            for k, v in ours.items()}
-    write_thesis_literal(ours, lit, tmp_path)
-    for name in ("table_5_3", "table_5_4", "table_5_1", "table_5_2", "experiments"):
-        assert "## thesis_literal" in (tmp_path / f"{name}.md").read_text(), name
-    assert "| exp01_touch | 1/1 | 0/1 |" in (tmp_path / "experiments.md").read_text()
+    text = write_thesis_literal(ours, lit, tmp_path).read_text()
+    for head in ("## Table 5.3", "## Table 5.4", "## Tables 5.1 and 5.2", "### Scenario 3",
+                 "## Experiments"):
+        assert head in text, head
+    assert "| exp01_touch | 2/2 | 0/2 |" in text  # ours on the literal's seeds only
+    assert "| y | 1.0 ± 0.0 | 2.0 ± 0.0 |" in text
+    assert "99" not in text
 
 
 def test_exp11_is_judged_against_its_control_with_the_margin():
