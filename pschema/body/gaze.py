@@ -35,6 +35,12 @@ _FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016
                     key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
+#: how far (m) a held block's centre may be from the point straight above the block a reach
+#: carrying it goes to (``raised_reach: over_block``): half a block's half-width, so the released
+#: block rests on the other's top face (measured: released 2.1-2.9 cm off, it slid off)
+OVER_TOLERANCE = BLOCK_HALF / 2
+
+
 class GazeEmbodiment(MujocoEmbodiment):
     """A robot that sees in gaze coordinates and reaches to them, driven by its spec."""
 
@@ -111,7 +117,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         self._actions = [*self._reach, *extra]
 
     #: mechanism switches (pschema.run.loop.apply_body_switches, docs/ALGORITHMS.md)
-    raised_reach = "gaze_cell"  # or "line_of_sight"
+    raised_reach = "gaze_cell"  # or "over_block", "line_of_sight"
     spot_survey = "seen_in_field"  # or "at_effector"
 
     def resurvey(self) -> None:
@@ -248,6 +254,17 @@ class GazeEmbodiment(MujocoEmbodiment):
         is still in ``r``'s gaze cell and nearest the point straight above: moving towards the
         eye along the line of sight until the cell is reached. The hand over the lower block is
         then seen at its gaze, as in Fig. 5.44.
+
+        ``raised_reach: over_block``: that point, unless the held block would then not
+        be over the block the reach goes to — its centre more than :data:`OVER_TOLERANCE` from
+        the point straight above (a block released further off slides from the other's top
+        face): the eyes look down at 40-70°, so near the cell's far edge the first point in the
+        cell at the clearance height is 2-5 cm towards the eye. Then the held block goes
+        straight over the other (§5.13 "when the robot holds the first object over the second";
+        Fig. 5.44's two objects at one gaze), and the hand is seen where it is — at many places
+        one cell further than the reach (a surprise: docs/ALGORITHMS.md "Switches").
+        ``gaze_cell`` (ours): always the point in the cell; ``line_of_sight`` (literal): along
+        the gaze line all the way.
         """
         lift = self.lift
         hand = np.asarray(r.hand if over is None else over, dtype=float)
@@ -265,6 +282,12 @@ class GazeEmbodiment(MujocoEmbodiment):
             if self._gaze_of_point(p, robust=True) == r.gaze:
                 target = p
                 break
+        if self.raised_reach == "over_block":
+            # the held block hangs at the grasp's offset from the hand
+            off = np.array([float(self._offset[0]), float(self._offset[1]), 0.0])
+            block = target + off
+            if float(np.hypot(block[0] - up[0], block[1] - up[1])) > OVER_TOLERANCE:
+                target = up - off
         return np.asarray(self._ik(self, r.q, target))
 
     def _hand(self) -> np.ndarray:

@@ -349,6 +349,10 @@ class RaisedReach(StrEnum):
     """Where a reach carrying a block goes (iCub, §4.2.3)."""
 
     gaze_cell = "gaze_cell"  # ours: raised, still inside the gaze cell reached to
+    #: raised inside the gaze cell reached to, unless the held block would then not be over
+    #: the block seen there: then the held block straight over it (the hand is then seen in
+    #: the next cell at many places: docs/ALGORITHMS.md "Switches")
+    over_block = "over_block"
     line_of_sight = "line_of_sight"  # literal: raised along the gaze line all the way
 
 

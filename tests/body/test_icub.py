@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from pschema.agent.observation import GONE, Action, Observation
@@ -101,3 +102,49 @@ def test_removed_object_is_remembered_then_reported_gone(icubs):
     ws = e.perceive()
     assert Observation(GONE, of="visual", id=2) in ws
     assert not e.perceive().of_type(GONE)
+
+
+def _carry_to(e, lb, lr, raised: str):
+    """Grasp blue at ``lb``, put red at ``lr``, reach to red's gaze cell carrying blue."""
+    e.reset(0)
+    e.raised_reach = raised
+    e.place("blue", lb)
+    e.execute(_reach(lb))
+    e.execute(Action.of("grasp"))
+    assert e.held() == "blue"
+    e.place("red", lr)
+    e.execute(_reach(lr))
+    a, b = e.physics.object_pos("blue"), e.physics.object_pos("red")
+    return float(np.hypot(a[0] - b[0], a[1] - b[1])), e._gaze_of_point(e._hand())
+
+
+def test_carrying_a_block_over_another_raised_reach_switch(icubs):
+    # continuous places where raising the hand inside the gaze cell leaves the held block
+    # 2-5 cm towards the eye (the eyes look down obliquely): over_block brings it over the
+    # block seen there, gaze_cell (ours) keeps the hand in the cell, off the block
+
+    from pschema.body.gaze import OVER_TOLERANCE
+
+    e = icubs["state"]
+    rng = np.random.default_rng(0)
+    x0, x1, y0, y1 = e.table
+    lb = next(loc for loc in e.locations("reachable"))
+    found = 0
+    for _ in range(400):
+        lr = e.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
+        if lr is None or not lr.reachable or lr.label == lb.label or np.hypot(
+                lr.xyz[0] - lb.xyz[0], lr.xyz[1] - lb.xyz[1]) < 0.08:
+            continue
+        off_cell, hand_cell = _carry_to(e, lb, lr, "gaze_cell")
+        if off_cell <= 0.03:
+            continue  # the cell's point is over the block here: both switches agree
+        assert hand_cell == lr.label  # gaze_cell: the hand stays in the cell reached to
+        over, _ = _carry_to(e, lb, lr, "over_block")
+        assert over <= OVER_TOLERANCE + 0.003, (lr, over)
+        e.execute(Action.of("release"))
+        assert Observation("stacked", top=1, bottom=2) in e.perceive()
+        found += 1
+        if found == 2:
+            break
+    e.raised_reach = "gaze_cell"
+    assert found == 2, "no place where the two switches differ"
