@@ -645,6 +645,8 @@ def literal_section(ours: Sweep, literal: Sweep, thesis_rows: Sequence[dict[str,
     o = {m: _stage_values(ours, m) for m in METRICS}
     li = {m: _stage_values(literal, m) for m in METRICS}
     stages = list(dict.fromkeys([*o["schemas"], *li["schemas"]]))
+    if trow:  # the thesis's stages only (not the babble stages before them)
+        stages = [st for st in stages if st in trow]
     rows = []
     for st in stages:
         row: list[Any] = [st]
@@ -673,6 +675,25 @@ def _first_seeds(sw: Sweep, seeds: Sequence[int]) -> Sweep:
                  {s: f for s, f in sw.facts.items() if s in keep})
 
 
+def _outcomes_line(ours: Sweep, literal: Sweep, trows: Sequence[dict[str, Any]],
+                   stack: bool) -> str:
+    """The per-stage pattern (and for Table 5.4 the stack) on how many seeds, both columns."""
+    want = thesis_pattern(trows)
+    stages = [t["stage"] for t in trows]
+
+    def count(sw: Sweep) -> tuple[str, str]:
+        runs = _completed(sw)
+        pat = sum(1 for f in runs.values() if seed_pattern(f["rows"], stages) == want)
+        st = sum(1 for f in runs.values() if f.get("stacking_schema"))
+        return f"{pat}/{len(sw.seeds)}", f"{st}/{len(sw.seeds)}"
+
+    (po, so), (pl, sl) = count(ours), count(literal)
+    line = f"- The thesis's per-stage pattern: ours **{po}**, thesis_literal **{pl}** seeds."
+    if stack:
+        line += f"\n- A stacking schema learnt (Fig. 5.44): ours **{so}**, thesis_literal **{sl}**."
+    return line + "\n"
+
+
 def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out: Path) -> Path:
     """``results/thesis_literal.md``: each table's thesis_literal column beside ours, on the
     seeds thesis_literal was run on (ours restricted to them), and the experiments' passes.
@@ -689,9 +710,11 @@ def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out:
 
     for table, key in (("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")):
         if key in ours and key in literal:
+            trows = thesis[table]["rows"]
             parts.append(f"\n## Table {table[6:].replace('_', '.')}\n"
-                         + literal_section(mine(key), literal[key], thesis[table]["rows"])
-                         .split(LITERAL_NOTE, 1)[1])
+                         + literal_section(mine(key), literal[key], trows)
+                         .split(LITERAL_NOTE, 1)[1] + "\n" + _outcomes_line(
+                             mine(key), literal[key], trows, table == "table_5_4"))
     text = ""  # Tables 5.1 and 5.2 come from the same Exp. 3 runs
     for sc in (1, 2, 3):
         k = f"scenario_{sc}"

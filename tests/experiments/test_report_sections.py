@@ -24,10 +24,10 @@ def test_literal_section_puts_ours_beside_thesis_literal_per_stage():
 
 def test_thesis_literal_has_a_section_for_every_table_on_its_own_seeds(tmp_path):
     ours = {"table_5_3": _sweep("a", [[("x", 1, 0, 1)]] * 3),
-            "table_5_4": _sweep("b", [[("y", 1, 0, 1)]] * 3),
+            "table_5_4": _sweep("b", [[("babble", 0, 0, 9), ("learning to touch", 1, 0, 1)]] * 3),
             **{f"scenario_{n}": _sweep("s", [[("play", 5, 1, 9)]] * 3) for n in (1, 2, 3)},
             "exp01_touch": _sweep("e", [[("x", 1, 0, 1)]] * 3, check=None)}
-    ours["table_5_4"].facts[2]["rows"][0]["schemas"] = 99  # a seed thesis_literal did not run
+    ours["table_5_4"].facts[2]["rows"][1]["schemas"] = 99  # a seed thesis_literal did not run
     lit = {k: _sweep(k, [[(r["stage"], 2, 0, 1) for r in v.facts[0]["rows"]]] * 2, check="miss")
            for k, v in ours.items()}
     text = write_thesis_literal(ours, lit, tmp_path).read_text()
@@ -35,7 +35,9 @@ def test_thesis_literal_has_a_section_for_every_table_on_its_own_seeds(tmp_path)
                  "## Experiments"):
         assert head in text, head
     assert "| exp01_touch | 2/2 | 0/2 |" in text  # ours on the literal's seeds only
-    assert "| y | 1.0 ± 0.0 | 2.0 ± 0.0 |" in text
+    assert "| learning to touch | 1.0 ± 0.0 | 2.0 ± 0.0 |" in text
+    assert "| babble |" not in text  # the thesis's stages only
+    assert "per-stage pattern: ours **0/2**, thesis_literal **0/2**" in text
     assert "99" not in text
 
 
