@@ -123,6 +123,7 @@ def load_curriculum(
         _apply_override(root, text)
     cur = _validate(root)
     _check_references(cur, root, known_scenes)
+    cur = _resolve_teachers(cur, root, path)
     if checks is not None:
         for where, message in checks(cur):
             _, src, found = locate(root, where)
@@ -468,6 +469,30 @@ def _check_references(cur: Curriculum, root: Node, known_scenes: Collection[str]
         _check_stage(stage, sp, objects, at)
 
 
+def _resolve_teachers(cur: Curriculum, root: Node, path: Path) -> Curriculum:
+    """A robot caregiver's memory (docs/POPULATIONS.md): relative to the curriculum file,
+    made absolute (the resolved curriculum runs anywhere), and there."""
+
+    def resolved(teacher: Any, where: Path_) -> Any:
+        if teacher is None:
+            return None
+        p = Path(teacher.robot).expanduser()
+        if not p.is_absolute():
+            p = (path.parent / p).resolve()
+        if not p.is_file():
+            _, src, found = locate(root, where)
+            raise fail(src, found if len(found) >= len(where) else where,
+                       f"no robot memory at {p} (a run's memory.json)")
+        return teacher.model_copy(update={"robot": str(p)})
+
+    if cur.caregiver is None and all(s.teacher is None for s in cur.stages):
+        return cur
+    stages = [s if s.teacher is None else s.model_copy(update={"teacher": resolved(
+        s.teacher, ("stages", i, "caregiver", "robot"))}) for i, s in enumerate(cur.stages)]
+    return cur.model_copy(update={"stages": stages, "caregiver": resolved(
+        cur.caregiver, ("caregiver", "robot"))})
+
+
 def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
     c = stage.constraints
     for i, obj in enumerate(c.objects or ()):
@@ -505,7 +530,10 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             if spec is not None:
                 obj_ok((*rp, "do", key, "object"), spec.object)
         if d.other_agent is not None:
-            obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            if d.other_agent.touch is not None:
+                obj_ok((*rp, "do", "other_agent", "touch"), d.other_agent.touch)
+            for k, name in enumerate(d.other_agent.object or []):
+                obj_ok((*rp, "do", "other_agent", "object", k), name)
         if d.ask is not None and d.ask.object is not None:  # §6.2.4: what is pointed at
             obj_ok((*rp, "do", "ask", "object"), d.ask.object)
         if d.say is not None and c.words is not None:
@@ -520,9 +548,11 @@ def _check_stage(stage: Stage, sp: Path_, objects: list[str], at: Any) -> None:
             _check_goal(d.request_goal, (*rp, "do", "request_goal"), at)
     for gi, goal in enumerate(stage.goals):
         _check_goal(goal, (*sp, "goals", gi), at)
-    requested = any(r.do.request_goal for r in stage.caregiver)
+    requested = any(r.do.request_goal or (r.do.other_agent is not None
+                                          and r.do.other_agent.imitate) for r in stage.caregiver)
     if stage.mode is Mode.goal and not stage.goals and not requested:
-        raise at((*sp, "mode"), "a goal stage needs goals or a request_goal caregiver rule")
+        raise at((*sp, "mode"), "a goal stage needs goals, a request_goal caregiver rule or an "
+                 "other_agent act to imitate")
     cond = stage.end.condition
     if cond is not None and cond.holding is not None:
         obj_ok((*sp, "end", "condition", "holding"), cond.holding)
