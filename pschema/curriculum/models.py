@@ -580,10 +580,58 @@ class Ask(StrictModel):
         return self
 
 
-class OtherAgent(StrictModel):
-    """Act as another agent the robot observes (Exp. 13)."""
+class OtherAct(StrEnum):
+    """What the caregiver's visible arm does to a block (issue 26, docs/OBSERVING.md)."""
 
-    touch: Name
+    touch = "touch"
+    grasp = "grasp"
+    push = "push"
+    move = "move"
+
+
+class OtherAgent(StrictModel):
+    """Act as another agent the robot observes (Exp. 13, §3.8).
+
+    ``touch: OBJECT`` is Exp. 13's act (a cyan hand appears on the object). ``act`` asks for the
+    caregiver's *visible arm* (docs/OBSERVING.md): its k-th firing does ``act[k % len(act)]`` to
+    ``object[(k // len(act)) % len(object)]``, first put ``at`` a place of ``region`` when given.
+    """
+
+    touch: Name | None = None
+    act: list[OtherAct] | None = None
+    object: list[Name] | None = None
+    at: Location | None = None  # put the object here first (e.g. random_unused)
+    region: RegionField = Region.reachable
+    #: does the robot sense what the hand does to the block (touch / holding by the other)?
+    #: false: its end conditions are unknown (§6.2.5), only the cameras see the act
+    felt: bool = True
+    #: store the robot's camera frames of the act, tagged by the interpreting schema
+    frames: bool = True
+    #: also interpret the act through the classifier trained on the frames so far (§6.2.5)
+    classify: bool = False
+    #: the robot then sets itself the interpreted act's outcome as its goal (do what it saw)
+    imitate: bool = False
+
+    @model_validator(mode="before")
+    @classmethod
+    def _lists(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            data = dict(data)
+            for k in ("act", "object"):
+                if isinstance(data.get(k), str):
+                    data[k] = [data[k]]
+        return data
+
+    @model_validator(mode="after")
+    def _touch_or_act(self) -> OtherAgent:
+        if (self.touch is None) == (self.act is None):
+            raise _error("other_agent", "give either 'touch: OBJECT' (Exp. 13) or 'act' and "
+                         "'object' (the visible arm)")
+        if self.act is not None and not self.object:
+            raise _error("other_agent", "'act' needs 'object' (the block(s) it is done to)")
+        if self.act is not None and not self.act:
+            raise _error("other_agent", "'act' lists at least one act")
+        return self
 
 
 class Response(OneOf):
@@ -718,17 +766,41 @@ class End(StrictModel):
 INTERACTIVE = "interactive"
 
 
+class RobotTeacher(StrictModel):
+    """A developed robot as the caregiver (appendix A.1's further work, docs/POPULATIONS.md).
+
+    ``robot``: the memory it developed (a run's ``memory.json``; a relative path is relative to
+    the curriculum file). It carries out the stage's rules, but what it says is its own word
+    for what it perceives: the learner's act, interpreted with its own schemas (§3.8), or what
+    it shows. ``noise``: the chance it mis-names (says another word it knows) each time.
+    """
+
+    robot: Annotated[str, Field(min_length=1)]
+    noise: Probability = 0.0
+    #: below this strength it has no word for what it sees, and says nothing (naming, §6.2.4)
+    threshold: Probability = 0.2
+
+
 def _caregiver_word(value: Any) -> Any:
     if isinstance(value, str):
         raise _error("caregiver", f"a stage's caregiver is a list of rules or "
                      f"{INTERACTIVE!r}, not {value!r}{suggest(value, [INTERACTIVE])}")
+    if isinstance(value, dict):
+        raise _error("caregiver", "a stage's caregiver is a list of rules, "
+                     f"{INTERACTIVE!r} or a robot: {{robot: memory.json, rules: [...]}}")
+    return value
+
+
+def _stage_name(value: Any) -> Any:
+    if isinstance(value, str) and value and not value.strip():
+        raise PydanticCustomError("blank", "a stage name cannot be blank (only spaces)")
     return value
 
 
 class Stage(StrictModel):
     """One LCAS stage: constraints lifted, a controller mode, caregiver rules and an end."""
 
-    name: Name
+    name: Annotated[Name, BeforeValidator(_stage_name)]
     mode: ModeField = Mode.play
     constraints: StageConstraints = Field(default_factory=StageConstraints)
     caregiver: Annotated[list[Rule], BeforeValidator(_caregiver_word)] = Field(
@@ -741,6 +813,9 @@ class Stage(StrictModel):
     thesis_row: ThesisRow | None = None
     #: the language of the words said in this stage unless a ``say`` gives one (§6.2.4)
     lang: Name | None = None
+    #: a developed robot carries out this stage's rules (``caregiver: {robot: memory.json,
+    #: rules: [...]}``, docs/POPULATIONS.md)
+    teacher: RobotTeacher | None = None
 
     @model_serializer(mode="wrap")
     def _scripted_as_before(self, handler: Any) -> Any:
@@ -750,14 +825,21 @@ class Stage(StrictModel):
             out.pop("interactive", None)
         if isinstance(out, dict) and self.lang is None:
             out.pop("lang", None)
+        if isinstance(out, dict) and self.teacher is None:
+            out.pop("teacher", None)
         return out
 
     @model_validator(mode="before")
     @classmethod
     def _interactive_caregiver(cls, data: Any) -> Any:
-        """``caregiver: interactive`` is short for ``caregiver: []`` + ``interactive: true``."""
+        """``caregiver: interactive`` is short for ``caregiver: []`` + ``interactive: true``;
+        ``caregiver: {robot: M, rules: [...]}`` for ``caregiver: [...]`` + ``teacher: {robot: M}``."""
         if isinstance(data, dict) and data.get("caregiver") == INTERACTIVE:
             data = {**data, "caregiver": [], "interactive": True}
+        care = data.get("caregiver") if isinstance(data, dict) else None
+        if isinstance(care, dict) and "robot" in care:
+            spec = {k: v for k, v in care.items() if k != "rules"}
+            data = {**data, "caregiver": care.get("rules", []), "teacher": spec}
         return data
 
     @model_validator(mode="after")
@@ -778,15 +860,26 @@ class Curriculum(StrictModel):
     #: the non-thesis decisions as switches (docs/ALGORITHMS.md)
     mechanism: Mechanism = Field(default_factory=Mechanism)
     thesis: ThesisRef | None = None
+    #: a developed robot as every stage's caregiver, carrying out the stages' rules
+    #: (``caregiver: {robot: memory.json, noise: p}``, docs/POPULATIONS.md)
+    caregiver: RobotTeacher | None = None
     stages: list[Stage] = Field(min_length=1)
 
     @model_serializer(mode="wrap")
-    def _mechanism_when_set(self, handler: Any) -> Any:
-        # at the defaults the section is left out, so hashes and logs stay as before it existed
+    def _defaults_as_before(self, handler: Any) -> Any:
+        # at the defaults the mechanism section and a script caregiver are left out, so hashes
+        # and logs stay as before those fields existed
         out = handler(self)
-        if isinstance(out, dict) and self.mechanism == Mechanism():
-            out.pop("mechanism", None)
+        if isinstance(out, dict):
+            if self.mechanism == Mechanism():
+                out.pop("mechanism", None)
+            if self.caregiver is None:
+                out.pop("caregiver", None)
         return out
+
+    def teacher_of(self, stage: Stage) -> RobotTeacher | None:
+        """The robot that is ``stage``'s caregiver, if one is (the stage's own first)."""
+        return stage.teacher if stage.teacher is not None else self.caregiver
 
     def stage(self, name: str) -> Stage:
         """The stage called ``name``."""

@@ -53,11 +53,14 @@ class Case:
     code: int = 2
     files: tuple[tuple[str, str | bytes], ...] = ()
     setup: Callable[[Path, Path], None] | None = None  # (folder, a valid memory.json)
+    env: tuple[tuple[str, str], ...] = ()  # environment variables set for the case
 
 
-def c(id: str, argv: str, first_line: str, code: int = 2, setup=None, **files: str | bytes) -> Case:
+def c(id: str, argv: str, first_line: str, code: int = 2, setup=None,
+      env: dict[str, str] | None = None, **files: str | bytes) -> Case:
     return Case(id, tuple(argv.split()), first_line, code,
-                tuple((k.replace("__", "."), v) for k, v in files.items()), setup)
+                tuple((k.replace("__", "."), v) for k, v in files.items()), setup,
+                tuple((env or {}).items()))
 
 
 def _memory(edit: Callable[[dict], object]) -> Callable[[Path, Path], None]:
@@ -133,6 +136,18 @@ def _robot(old: str, new: str) -> Callable[[Path, Path], None]:
     return setup
 
 
+def _scene_xml(old: str, new: str, common: bool = True) -> Callable[[Path, Path], None]:
+    """``myarm`` (a copy of planar3) with one edit to its scene.xml; ``common=False``: the
+    ``../common`` folder its scene.xml includes is not there."""
+    def setup(folder: Path, _: Path) -> None:
+        shutil.copytree(ROOT / "scenes" / "planar3", folder / "myarm")
+        if common:
+            shutil.copytree(ROOT / "scenes" / "common", folder / "common")
+        xml = folder / "myarm" / "scene.xml"
+        xml.write_text(_with(xml.read_text(), old, new))
+    return setup
+
+
 def _fifo(name: str) -> Callable[[Path, Path], None]:
     def setup(folder: Path, _: Path) -> None:
         shutil.copy(GOLDEN_LOG, folder / "log.mcap")
@@ -147,6 +162,12 @@ def _target_folder(folder: Path, _: Path) -> None:
 def _broken_link(folder: Path, _: Path) -> None:
     (folder / "good.yaml").write_text(GOOD)
     (folder / "gone").symlink_to(folder / "nowhere")
+
+
+def _folder_of_runs(folder: Path, _: Path) -> None:
+    for run in ("20260101T000000Z-aaaaaaaa", "20260102T000000Z-bbbbbbbb"):
+        (folder / "runs" / "exp" / run).mkdir(parents=True)
+        shutil.copy(GOLDEN_LOG, folder / "runs" / "exp" / run / "log.mcap")
 
 
 def _log_and_file(folder: Path, _: Path) -> None:
@@ -177,7 +198,7 @@ CASES = [
     c("yaml-bool-word", "validate bad.yaml", "Error: bad.yaml:7:27: stages.0.caregiver.0.do.say.words: YAML reads no as a boolean where a word is expected; quote it: 'no'", bad__yaml=_rule("{say: {words: no}}")),
     c("probability", "validate bad.yaml", "Error: bad.yaml:7:22: stages.0.caregiver.0.probability: Input should be less than or equal to 1", bad__yaml=_with(_rule("{say: {words: hi}}"), "do: {say", "probability: 2\n        do: {say")),
     c("goal-type", "validate bad.yaml", "Error: bad.yaml:6:21: stages.0.goals.0.0.type: unknown observation type 'juggling'; did you mean 'holding'?", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: juggling}]]\n    end:")),
-    c("goal-without-goals", "validate bad.yaml", "Error: bad.yaml:5:11: stages.0.mode: a goal stage needs goals or a request_goal caregiver rule", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    end:")),
+    c("goal-without-goals", "validate bad.yaml", "Error: bad.yaml:5:11: stages.0.mode: a goal stage needs goals, a request_goal caregiver rule or an other_agent act to imitate", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    end:")),
     c("duplicate-stage", "validate bad.yaml", "Error: bad.yaml:6:11: stages.1.name: duplicate stage name 'babble'", bad__yaml=GOOD + "  - name: babble\n"),
     c("bad-id", "validate bad.yaml", "Error: bad.yaml:1:5: id: String should match pattern '^[a-z0-9_]+$'", bad__yaml=_with(GOOD, "id: tiny", "id: Tiny Run")),
     c("no-stages", "validate bad.yaml", "Error: bad.yaml:3:9: stages: List should have at least 1 item after validation, not 0", bad__yaml="id: tiny\nrobot: {scene: icub}\nstages: []\n"),
@@ -330,6 +351,26 @@ CASES = [
     c("robot-keep-out-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:33:34: body.keep_out.0.r: -0.08 must be more than 0", setup=_robot("r: 0.08", "r: -0.08")),
     c("robot-nudge-negative", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:37:22: table.survey.nudge_mm: -2 must be more than 0", setup=_robot("nudge_mm: 2", "nudge_mm: -2")),
     c("robot-limit-infinite", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:55: actions.grid.joints.0.limits_deg.1: inf is not a finite number", setup=_robot("limits_deg: [20, 160]", "limits_deg: [20, .inf]")),
+    # ---- the issue's "partial" cases, now one exact line (issue 27) ---------------------------
+    c("ablate-a-folder", "validate good.yaml --ablate sub", "Error: --ablate sub: is a folder, not an ablation file (a YAML file of overrides)", good__yaml=GOOD, sub__keep="x"),
+    c("include-a-folder", "validate bad.yaml", "Error: bad.yaml:4:14: stages.0.include: 'sub' is a folder, not a YAML file of a stage", bad__yaml=_with(GOOD, "  - name: babble\n", "  - include: sub\n    name: babble\n"), sub__keep="x"),
+    c("blank-stage-name", "validate bad.yaml", "Error: bad.yaml:4:11: stages.0.name: a stage name cannot be blank (only spaces)", bad__yaml=_with(GOOD, "name: babble", "name: '  '")),
+    c("set-value-unparsable", "validate good.yaml --set robot.objects=[blue", "Error: --set robot.objects=[blue: cannot parse the value '[blue' (column 6): syntax: expected ',' or ']', but got '<stream end>' (while parsing a flow sequence at line 1)", good__yaml=GOOD),
+    c("validate-ablate-twice", "validate good.yaml --ablate no_generalisation --ablate no_generalisation", "Error: ablation 'no_generalisation' given twice", good__yaml=GOOD),
+    c("run-ablate-twice", "run good.yaml --ablate no_stages --ablate no_stages", "Error: ablation 'no_stages' given twice", good__yaml=GOOD),
+    c("port-without-live", "run good.yaml --port 9000", "Error: --port is for --live (the port of its Foxglove WebSocket server)", good__yaml=GOOD),
+    c("port-too-high", "run good.yaml --live --port 99999", "Error: --port must be between 0 and 65535, not 99999", good__yaml=GOOD),
+    c("port-negative", "run good.yaml --live --port -1", "Error: --port must be between 0 and 65535, not -1", good__yaml=GOOD),
+    c("run-without-file", "run", "Error: give a curriculum FILE (or --resume RUN_DIR); see pschema run --help"),
+    c("validate-without-file", "validate", "Error: give a curriculum FILE; see pschema validate --help"),
+    c("replay-a-folder-of-runs", "replay runs/exp", "Error: runs/exp: a folder of 2 run(s), not a run directory; replay one of them, e.g. pschema replay runs/exp/20260102T000000Z-bbbbbbbb (or tabulate them: pschema compare runs/exp)", setup=_folder_of_runs),
+    c("scenes-env-nowhere", "validate good.yaml", "Error: $PSCHEMA_SCENES: /nonexistent is not a folder (it lists folders of scenes, separated by ':')", env={"PSCHEMA_SCENES": "/nonexistent"}, good__yaml=GOOD),
+    c("goal-object-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:42: stages.0.goals.0.0.props.id: id 3 is the green block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: holding, props: {id: 3}}]]\n    end:")),
+    c("goal-colour-not-in-run", "validate bad.yaml", "Error: bad.yaml:6:45: stages.0.goals.0.0.props.colour: colour 'red' is a block, which is not in this run (robot.objects: blue): the goal can never be achieved", bad__yaml=_with(GOOD, "    end:", "    mode: goal\n    goals: [[{type: visual, props: {colour: red}}]]\n    end:")),
+    c("robot-step-zero-literal", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:71: actions.grid.joints.0.step_deg: 0 must be more than 0", setup=_robot("step_deg: $grid_step_deg", "step_deg: 0")),
+    c("robot-step-negative-literal", "scene check ./myarm --no-render", "Error: myarm/robot.yaml:19:71: actions.grid.joints.0.step_deg: -0.1 must be more than 0", setup=_robot("step_deg: $grid_step_deg", "step_deg: -0.1")),
+    c("scene-xml-not-well-formed", "scene check ./myarm --no-render", "Error: myarm/scene.xml:9: MJCF error: XML parse error 14: Error=XML_ERROR_MISMATCHED_ELEMENT ErrorID=14 (0xe) Line number=9: XMLElement name=worldbody", setup=_scene_xml("</worldbody>", "</worldbod>")),
+    c("scene-xml-missing-common", "scene check ./myarm --no-render", "Error: myarm/scene.xml:6: MJCF error: includes ../common/visual.xml, which does not exist (no common/visual.xml)", setup=_scene_xml("<mujoco ", "<mujoco ", common=False)),
     c("robot-run-reversed-limits", "validate arm.yaml", "Error: myarm/robot.yaml:20:47: actions.grid.joints.1.limits_deg: limits [60, -60] are not in order: give [low, high] with low < high (degrees, or metres for a slide joint)", setup=_robot("limits_deg: [-60, 60], step_deg: $elbow", "limits_deg: [60, -60], step_deg: $elbow"),
       arm__yaml="id: arm\nrobot: {scene: ./myarm, perception: state, objects: [blue]}\nstages:\n  - name: babble\n    end: {all_actions_tried: true, max_steps: 5}\n"),
 ]
@@ -388,6 +429,8 @@ def test_bad_input_gives_one_error_line_its_exit_code_and_creates_nothing(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("PSCHEMA_FULL_ERROR", raising=False)
+    for name, value in case.env:
+        monkeypatch.setenv(name, value)
     _prepare(case, tmp_path, valid_memory)
     before = _tree(tmp_path)
     code, out, err = _run(case.argv, capsys)
@@ -397,3 +440,58 @@ def test_bad_input_gives_one_error_line_its_exit_code_and_creates_nothing(
     if case.code == 2:
         assert len(lines) == 1 and "Traceback" not in err, err
     assert _tree(tmp_path) == before  # nothing created, nothing changed
+
+
+def test_a_state_run_says_state_in_its_resolved_config_and_hash(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``--perception state`` is part of the run's configuration (issue 27): its
+    ``config.resolved.yaml`` says so and its hash is not the rendered run's."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "good.yaml").write_text(_with(GOOD, "perception: state", "perception: rendered"))
+    prints = {}
+    for p in ("state", "rendered"):
+        code, out, err = _run(("run", "good.yaml", "--perception", p, "--print-config"), capsys)
+        assert code == 0, err
+        prints[p] = out
+    assert "perception: state" in prints["state"] and "perception: rendered" not in prints["state"]
+    assert "perception: rendered" in prints["rendered"]
+    from pschema.run.api import prepare
+
+    state, rendered = (prepare(tmp_path / "good.yaml", perception=p) for p in ("state", "rendered"))
+    assert state.config_hash != rendered.config_hash
+    assert prepare(tmp_path / "good.yaml").config_hash == rendered.config_hash
+
+
+
+def test_an_interactive_run_with_stdin_from_dev_null_is_one_line_and_creates_nothing(
+    tmp_path: Path,
+) -> None:
+    """``< /dev/null`` (a detached job): the session would read an end of file at once; it is
+    refused before any run directory, not an 'interrupted' run (issue 27)."""
+    from tests.spawn import spawn
+
+    (tmp_path / "inter.yaml").write_text(_INTERACTIVE)
+    with open(os.devnull) as null:
+        p = spawn("run", "inter.yaml", "--out", "runs", cwd=tmp_path, stdin=null)
+        _, err = p.communicate(timeout=120)
+    assert p.returncode == 2, err
+    assert err.strip() == (
+        "Error: an interactive caregiver reads your commands from the terminal, but stdin is "
+        "/dev/null; run it in a terminal, or pipe the commands in (docs/LIVE.md)")
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_rest_pose_in_the_cameras_view_is_warned_about(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The arm starts out of view (§4.1.2); a rest pose the camera sees is a warning of
+    ``scene check`` (exit 1), and the shipped pose (folded back) is not (issue 27)."""
+    monkeypatch.chdir(tmp_path)
+    warning = ("  warning: the rest pose (body.rest_deg) puts the hand in the camera's view: it "
+               "is seen between actions; fold it out of view (§4.1.2)")
+    _robot("rest_deg: {shoulder: -90", "rest_deg: {shoulder: 90")(tmp_path, tmp_path)
+    code, out, _ = _run(("scene", "check", "./myarm", "--no-render"), capsys)
+    assert code == 1 and warning in out.splitlines()
+    code, out, _ = _run(("scene", "check", "planar3", "--no-render"), capsys)
+    assert code == 0 and "rest pose" not in out
