@@ -267,8 +267,9 @@ def render(results: list[tuple[Perturbation, dict[str, dict[int, str | None]]]],
             ok = sum(1 for v in per.values() if v is None)
             miss = "; ".join(f"seed {s}: {v}" for s, v in sorted(per.items()) if v is not None)
             lines.append(f"| {p.name} | {k} | {ok}/{len(per)} | {miss.replace('|', '/') or '-'} |")
-    lines.append("\nNot perturbed here (yet): placement offsets (continuous places are issue 22 "
-                 "part A).\n")
+    lines.append("\nPlacement offsets are not a perturbation of their own: every place of the "
+                 "iCub progression is a continuous draw per run seed (`at: random_place`, "
+                 "results/table_5_4.md).\n")
     return "\n".join(lines) + "\n"
 
 
