@@ -29,10 +29,11 @@ stages:
         do: {say: {words: touch, noise: {words: [this, is], probability: 0.75}}}
       - when: {after_action: {schema: grasping}}
         do: {say: {words: grasp, noise: {words: [this, is], probability: 0.75}}}
-      # once holding has gone stale, 'drop' (learnt with releasing in initial learning, §5.13)
-      # is said between steps; the robot releases, hearing it in a sentence
-      - when: {every: 6}
-        do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}}}
+      # §5.10: "similar sentences are then also used in other contexts, such as ... 'this is
+      # drop'": a reaction to the robot holding the object (not a clock), heard before its
+      # next decision; the robot releases, hearing it (as 'this is drop' in the last stage)
+      - when: {after_action: {schema: grasping}}
+        do: {say: {words: drop, noise: {words: [this, is], probability: 0.75}, timing: between}}
       # a released object falls where it is; put it somewhere new to play with again
       - when: {after_action: {kind: release}}
         do: {move: {object: red, at: random_unused, region: reachable}}

@@ -93,7 +93,8 @@ def simplest_target(memory: SchemaMemory, new: Schema) -> tuple[Observation, ...
 
 
 def find_variables(
-    new: Schema, other: Schema, target: tuple[Observation, ...] | None
+    new: Schema, other: Schema, target: tuple[Observation, ...] | None,
+    lift_booleans: bool = False,
 ) -> dict[VarKey, str]:
     """Alg. 6 relative to one other similar schema (see module docstring)."""
     post_values: set[VarKey] = set()
@@ -118,7 +119,7 @@ def find_variables(
             # a binary flag is a qualifier of what is seen ("Reachable obj.", Fig. 5.7, 5.9,
             # 5.10), not a slot: the touching schema "is only successful if an object is within
             # its reachable work area" (§5.3.2)
-            if isinstance(v, bool):
+            if isinstance(v, bool) and not lift_booleans:  # switch: literal Alg. 6 lifts them
                 continue
             variables[key] = _var_name(k, used)
     return variables
@@ -205,7 +206,7 @@ def generalise_direct(memory: SchemaMemory, new: Schema) -> list[Schema]:
     for other in similar_set:
         if other is new:
             continue
-        variables = find_variables(new, other, target)
+        variables = find_variables(new, other, target, memory.config.lift_booleans)
         if not variables:
             continue
         pre = generalise_state(new.pre, variables)
@@ -216,8 +217,9 @@ def generalise_direct(memory: SchemaMemory, new: Schema) -> list[Schema]:
             action = TargetAction(tuple(generalise_state(target, variables)))
         else:
             action = new.action
-        post = keep_relations(generalise_state(new.predicted(), variables), new.predicted(),
-                              pre, other)
+        post = generalise_state(new.predicted(), variables)
+        if memory.config.keep_relations:  # switch: not in Alg. 3-7 (literal: off)
+            post = keep_relations(post, new.predicted(), pre, other)
         sig = _signature(pre, action, post)
         if sig in existing:
             continue
@@ -374,8 +376,10 @@ class _Search:
     pre-condition property names."""
 
     def __init__(self, new: Schema, target: tuple[Observation, ...] | None,
-                 pre_names: dict[int, frozenset[tuple[str, str]]]) -> None:
+                 pre_names: dict[int, frozenset[tuple[str, str]]],
+                 lift_booleans: bool = False) -> None:
         self.new = new
+        self.lift_booleans = lift_booleans  # switch (Alg. 6 literal: lift them too)
         self.pre_names = pre_names
         self.target = target
         self.concrete = new.predicted()
@@ -400,7 +404,7 @@ class _Search:
         if key in self._lifted:
             return self._lifted[key]
         out: tuple | None = None
-        variables = find_variables(self.new, other, self.target)
+        variables = find_variables(self.new, other, self.target, self.lift_booleans)
         if variables:
             pre = generalise_state(self.new.pre, variables)
             if any(o.generalised for o in pre):
@@ -439,7 +443,7 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     rejected: set[tuple] = set()
     threshold = memory.satisfaction_threshold()
     cache = memory.satisfies_cache
-    search = _Search(new, target, cache.pre_names)
+    search = _Search(new, target, cache.pre_names, memory.config.lift_booleans)
     made: list[Schema] = []
     for other in similar_set:
         if other is new:
@@ -448,7 +452,9 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         if lifted is None:
             continue
         pre, pre_set, action, post_g, plan, bindings = lifted
-        post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
+        post = post_g
+        if memory.config.keep_relations:  # switch: not in Alg. 3-7 (literal: off)
+            post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
         sig = (pre_set, action, frozenset(post))
         if sig in existing or sig in rejected:
             continue

@@ -29,6 +29,16 @@ from pschema.body.smc import names_of, quantise
 from pschema.body.spec import Body, Gaze, GazeReach, RobotSpec, SceneDir, resolve_value, spec_error
 
 OTHER_COLOUR = "cyan"
+#: offsets over a block's top face (within 4 mm of its edges), nearest its centre first
+_FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016, 9)
+                     for dy in np.linspace(-0.016, 0.016, 9)),
+                    key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
+
+
+#: how far (m) a held block's centre may be from the point straight above the block a reach
+#: carrying it goes to (``raised_reach: over_block``): half a block's half-width, so the released
+#: block rests on the other's top face (measured: released 2.1-2.9 cm off, it slid off)
+OVER_TOLERANCE = BLOCK_HALF / 2
 
 
 class GazeEmbodiment(MujocoEmbodiment):
@@ -110,6 +120,14 @@ class GazeEmbodiment(MujocoEmbodiment):
             extra += [Action.of("release")] if gr.release else []
         self._actions = [*self._reach, *extra]
 
+    #: mechanism switches (pschema.run.loop.apply_body_switches, docs/ALGORITHMS.md)
+    raised_reach = "gaze_cell"  # or "over_block", "line_of_sight"
+    spot_survey = "seen_in_field"  # or "at_effector"
+
+    def resurvey(self) -> None:
+        """Survey the placement spots again (after ``spot_survey`` changed)."""
+        self._locs = self._survey()
+
     def develop(self, smc: Any) -> None:
         """Use maps learnt in babble stages (pschema.run.babble): perception reads the learnt
         eye map, the reaches are the learnt reach fields, the places are surveyed again."""
@@ -154,9 +172,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         start = self.data.qpos[self.arm_q].copy()
         if action.name == self.reach_spec.action and action in self._reach:
             r = self._reach[action]
-            target = r.q
+            aim = self._aim(r)
+            target = r.q if aim is None else aim[1]
             if self._held is not None:  # carry the held block above the table and other blocks
-                target = self._lifted(r)
+                target = self._lifted(r, None if aim is None else aim[0])
             self._step_motion(self.arm_q, start, target, steps, during, self._carry)
             self._reach_now = r
         elif action.name == "press":  # no effect (§5.1.2): a small dip and back
@@ -177,7 +196,60 @@ class GazeEmbodiment(MujocoEmbodiment):
                 self._where.pop(held, None)
             self._step_motion(self.arm_q, start, start, steps, during)
 
-    def _lifted(self, r: Any) -> np.ndarray:
+    def _aim(self, r: Any) -> tuple[np.ndarray, np.ndarray] | None:
+        """Reach what is seen (§4.2.3, appendix A.3): the eyes fixate the block seen in ``r``'s
+        gaze cell and the hand goes "as close as possible to an object along a given gaze
+        direction" — above the block itself, from ``r``'s configuration (the nearest learnt
+        one along that gaze) corrected on error. None (``r`` as learnt) when no block is seen
+        in the cell, the cell is a pointing one, the block is where ``r`` already goes, or the
+        hand cannot get above it (``params.reach_seen: false`` turns this off: reaches go to
+        the learnt cell centres only)."""
+        if not r.reachable or not bool(self.params.get("reach_seen", True)):
+            return None
+        # the blocks as perception sees them (rendered: colour blobs in the left eye)
+        left = self._pixels()[0]
+        seen = [self.physics.object_pos(n) for n in self.present_objects()
+                if n != self._held and n in left and self._gaze(left[n]) == r.gaze]
+        if not seen:
+            return None
+        top = max(seen, key=lambda p: float(p[2]))
+        over = np.array([float(top[0]), float(top[1]), float(top[2]) - BLOCK_HALF + float(r.hand[2])])
+        if float(np.hypot(over[0] - r.hand[0], over[1] - r.hand[1])) < 1e-3 and \
+                abs(float(over[2] - r.hand[2])) < 1e-3:
+            return None  # the block is where the learnt reach goes
+        # the hand over the block's top face (touching it), at the point nearest its centre
+        # that is still seen in the block's gaze cell: the eyes look down obliquely, so right
+        # above a block near a cell's edge the hand is seen in the next cell
+        point = next((p for p in (over + off for off in _FOOTPRINT)
+                      if self._gaze_of_point(p) == r.gaze), over)
+        if not self._within_reach(float(point[0]), float(point[1])):
+            return None
+        return point, np.asarray(self._ik(self, r.q, point))
+
+    def location_at(self, x: float, y: float) -> Location | None:
+        """A continuous place on the table at ``(x, y)`` (``at: random_place``): labelled with
+        the gaze cell it is seen in, reachable when the hand can get above it; None if it is
+        off the table, inside the robot, out of the gaze grid, or in a cell the babbling linked
+        no reach of its kind to (touching within the arm's length, pointing beyond it)."""
+        xyz = (float(x), float(y), BLOCK_HALF)
+        if self._inside(xyz[0], xyz[1]):
+            return None
+        x0, x1, y0, y1 = self.table
+        if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
+            return None
+        g = self._gaze_of_point(np.array(xyz))
+        if g is None:
+            return None
+        within = self._within_reach(xyz[0], xyz[1])
+        if not any(r.reachable == within and r.gaze == g for r in self._reach.values()):
+            # a gaze cell the babbling linked no reach (within the arm's length) or no pointing
+            # reach (beyond it) to: outside the work area this body developed, where it can
+            # neither touch nor point
+            return None
+        return Location(f"at-{xyz[0]:.3f},{xyz[1]:.3f}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF),
+                        g, within)
+
+    def _lifted(self, r: Any, over: np.ndarray | None = None) -> np.ndarray:
         """The reach to ``r`` while holding a block: raised to clear the blocks on the table.
 
         §4.2.3: a reach goes "as close as possible to an object along a given gaze direction".
@@ -186,13 +258,26 @@ class GazeEmbodiment(MujocoEmbodiment):
         is still in ``r``'s gaze cell and nearest the point straight above: moving towards the
         eye along the line of sight until the cell is reached. The hand over the lower block is
         then seen at its gaze, as in Fig. 5.44.
+
+        ``raised_reach: over_block``: that point, unless the held block would then not
+        be over the block the reach goes to — its centre more than :data:`OVER_TOLERANCE` from
+        the point straight above (a block released further off slides from the other's top
+        face): the eyes look down at 40-70°, so near the cell's far edge the first point in the
+        cell at the clearance height is 2-5 cm towards the eye. Then the held block goes
+        straight over the other (§5.13 "when the robot holds the first object over the second";
+        Fig. 5.44's two objects at one gaze), and the hand is seen where it is — at many places
+        one cell further than the reach (a surprise: docs/ALGORITHMS.md "Switches").
+        ``gaze_cell`` (ours): always the point in the cell; ``line_of_sight`` (literal): along
+        the gaze line all the way.
         """
         lift = self.lift
-        hand = np.asarray(r.hand, dtype=float)
+        hand = np.asarray(r.hand if over is None else over, dtype=float)
         up = hand + np.array([0.0, 0.0, lift])
         eye = self.data.cam_xpos[self.eyes[0].id]
         along = hand + (eye - hand) * (lift / float(eye[2] - hand[2]))  # same line of sight
         target = along
+        if self.raised_reach == "line_of_sight":  # switch: along the gaze line all the way
+            return np.asarray(self._ik(self, r.q, target))
         for s in np.linspace(0.0, 1.0, 21):
             p = up + (along - up) * s
             # in the cell with a margin: the first point in it is on the cell's edge, where the
@@ -201,6 +286,12 @@ class GazeEmbodiment(MujocoEmbodiment):
             if self._gaze_of_point(p, robust=True) == r.gaze:
                 target = p
                 break
+        if self.raised_reach == "over_block":
+            # the held block hangs at the grasp's offset from the hand
+            off = np.array([float(self._offset[0]), float(self._offset[1]), 0.0])
+            block = target + off
+            if float(np.hypot(block[0] - up[0], block[1] - up[1])) > OVER_TOLERANCE:
+                target = up - off
         return np.asarray(self._ik(self, r.q, target))
 
     def _hand(self) -> np.ndarray:
@@ -217,7 +308,7 @@ class GazeEmbodiment(MujocoEmbodiment):
                 xyz = (float(r.hand[0]), float(r.hand[1]), BLOCK_HALF)
             else:
                 xyz = (float(r.table_spot[0]), float(r.table_spot[1]), float(r.table_spot[2]))
-            if self._gaze_of_point(np.array(xyz)) != r.gaze:
+            if self.spot_survey == "seen_in_field" and self._gaze_of_point(np.array(xyz)) != r.gaze:
                 continue
             lst = near if r.reachable else far
             lst.append(Location(f"{'near' if r.reachable else 'far'}-{len(lst) + 1}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF), r.gaze, r.reachable))

@@ -43,6 +43,7 @@ __all__ = [
     "GeneralisedSchemaCondition",
     "HoldsAbove",
     "Interference",
+    "Mechanism",
     "Mode",
     "Noise",
     "ObservationSpec",
@@ -79,6 +80,10 @@ KNOWN_OBSERVATION_TYPES: frozenset[str] = frozenset(
 RANDOM_UNUSED = "random_unused"
 RANDOM_USED = "random_used"
 RANDOM = "random"
+#: a continuous place drawn uniformly over the region of the table (not a surveyed spot),
+#: at least a block's width from the places drawn before (a caregiver puts a block on the
+#: table, not on the robot's reach targets)
+RANDOM_PLACE = "random_place"
 
 
 # --------------------------------------------------------------------------- closed sets
@@ -321,6 +326,83 @@ class Agent(StrictModel):
     planner: Planner = Field(default_factory=Planner)
 
 
+class Activations(StrEnum):
+    """What excitation is divided by (§3.4.1, Alg. 1)."""
+
+    #: ours: executions that created no schema, per instantiation of a generalised schema
+    novel_per_instance = "novel_per_instance"
+    #: literal Alg. 1: "the number of times this schema has been executed"
+    executions = "executions"
+
+
+class Ties(StrEnum):
+    """How a tie for the highest excitation is broken (the thesis says nothing)."""
+
+    #: ours: which binding of one schema (which object) is drawn from the run seed; between
+    #: schemas the older one (memory order) wins
+    seeded_bindings = "seeded_bindings"
+    seeded = "seeded"  # every tie drawn from the run seed (its own stream)
+    first = "first"  # the first schema in memory order, the first binding (a scan's max)
+
+
+class RaisedReach(StrEnum):
+    """Where a reach carrying a block goes (iCub, §4.2.3)."""
+
+    gaze_cell = "gaze_cell"  # ours: raised, still inside the gaze cell reached to
+    #: raised inside the gaze cell reached to, unless the held block would then not be over
+    #: the block seen there: then the held block straight over it (the hand is then seen in
+    #: the next cell at many places: docs/ALGORITHMS.md "Switches")
+    over_block = "over_block"
+    line_of_sight = "line_of_sight"  # literal: raised along the gaze line all the way
+
+
+class VisionOrder(StrEnum):
+    """The order the Adept's babbled schemas are exercised when vision is lifted."""
+
+    grid = "grid"  # ours: §5.1.1's joint-grid order
+    babble = "babble"  # literal appendix A.1: babbling goes on, in a seeded random order
+
+
+class SpotSurvey(StrEnum):
+    """Which surveyed placement spots are kept (the caregiver's learnt places)."""
+
+    seen_in_field = "seen_in_field"  # ours: a block there is seen in the reach's own field
+    at_effector = "at_effector"  # literal §5.2: where the effector was seen, unchecked
+
+
+ActivationsField = Annotated[Activations, _enum_check(Activations, "activation count")]
+TiesField = Annotated[Ties, _enum_check(Ties, "tie-breaking")]
+RaisedReachField = Annotated[RaisedReach, _enum_check(RaisedReach, "raised reach")]
+VisionOrderField = Annotated[VisionOrder, _enum_check(VisionOrder, "vision-mapping order")]
+SpotSurveyField = Annotated[SpotSurvey, _enum_check(SpotSurvey, "spot survey")]
+
+
+class Mechanism(StrictModel):
+    """Every decision the thesis does not state, as a switch (docs/ALGORITHMS.md, "Switches").
+
+    The defaults are ours; ``curricula/ablations/thesis_literal.yaml`` sets each to the
+    thesis-literal reading. A curriculum at the defaults serialises (and hashes) as before the
+    section existed.
+    """
+
+    #: Alg. 6 lifts binary flags (``reachable``) to variables too (literal: true)
+    lift_booleans: bool = False
+    #: the robot's own body excites schemas (literal Alg. 1 loops over every observation: true)
+    self_excites: bool = False
+    #: a held block is part of the body: not a pre-condition, its carried motion no news
+    #: (literal: false)
+    held_is_body: bool = True
+    #: what excitation is divided by (literal: executions)
+    activations: ActivationsField = Activations.novel_per_instance
+    #: post-condition replacements undone where the other example lacks the relation
+    #: (not in Alg. 3-7; literal: false)
+    keep_relations: bool = True
+    ties: TiesField = Ties.seeded_bindings
+    raised_reach: RaisedReachField = RaisedReach.gaze_cell
+    vision_order: VisionOrderField = VisionOrder.grid
+    spot_survey: SpotSurveyField = SpotSurvey.seen_in_field
+
+
 class ThesisRef(StrictModel):
     """Which thesis table to print next to ours."""
 
@@ -379,6 +461,11 @@ class Trigger(OneOf):
     holds_above: HoldsAbove | None = None
     excitation_below: float | None = None
     step: Annotated[int, Field(ge=0)] | None = None
+    #: reactions (issue 22): the robot turned to another schema after repeating one (it is
+    #: bored with it, §3.4.1); the robot has tried every action it had not tried here yet
+    #: (its first decision that is not 'untried' after some that were, §5.4.3)
+    turned_away: Literal[True] | None = None
+    tried_everything: Literal[True] | None = None
 
 
 # --------------------------------------------------------------------------- responses
@@ -570,6 +657,17 @@ class Rule(StrictModel):
     do: Response
     times: Annotated[int, Field(ge=1)] | None = None
     probability: Probability = 1.0
+    #: let the trigger hold this many times before the rule first fires ("one trigger later",
+    #: pschema/report/perturb.py)
+    skip: Annotated[int, Field(ge=1)] | None = None
+
+    @model_serializer(mode="wrap")
+    def _skip_when_set(self, handler: Any) -> Any:
+        # without ``skip`` a rule serialises (and hashes) as before the field existed
+        out = handler(self)
+        if isinstance(out, dict) and self.skip is None:
+            out.pop("skip", None)
+        return out
 
 
 # --------------------------------------------------------------------------- stages
@@ -608,17 +706,31 @@ class ExcitationPlateau(StrictModel):
 
 
 class Saturation(StrictModel):
-    """Little novel input: no new schema for K steps and/or an excitation plateau (§2.2)."""
+    """Little novel input (§2.2: the system "operates in this mode until there is little novel
+    input being found"; the 2011 paper: "the point at which these constraints should be lifted
+    is determined by the system's excitation level").
 
+    ``window: K`` — LCAS saturation: no schema created and none generalised for K steps; with
+    ``excitation_below_running: true`` also the selected excitation of each of those K steps
+    below the stage's running mean before it (the robot is habituated). The older forms:
+    ``no_new_schema_for`` (the same without generalisations counted apart), an excitation
+    plateau, and the growth of a babbled map.
+    """
+
+    window: Annotated[int, Field(ge=1)] | None = None
+    excitation_below_running: bool = False
     no_new_schema_for: Annotated[int, Field(ge=1)] | None = None
     excitation_plateau: ExcitationPlateau | None = None
     map_growth: MapGrowth | None = None  # babble stages: the map's growth has levelled off
 
     @model_validator(mode="after")
     def _one_given(self) -> Saturation:
-        if self.no_new_schema_for is None and self.excitation_plateau is None and self.map_growth is None:
+        if self.window is None and self.no_new_schema_for is None \
+                and self.excitation_plateau is None and self.map_growth is None:
             raise _error("saturation",
-                         "give no_new_schema_for, excitation_plateau and/or map_growth")
+                         "give window, no_new_schema_for, excitation_plateau and/or map_growth")
+        if self.excitation_below_running and self.window is None:
+            raise _error("saturation", "excitation_below_running needs window: K")
         return self
 
 
@@ -745,6 +857,8 @@ class Curriculum(StrictModel):
     seed: Annotated[int, Field(ge=0)] = 0
     robot: Robot
     agent: Agent = Field(default_factory=Agent)
+    #: the non-thesis decisions as switches (docs/ALGORITHMS.md)
+    mechanism: Mechanism = Field(default_factory=Mechanism)
     thesis: ThesisRef | None = None
     #: a developed robot as every stage's caregiver, carrying out the stages' rules
     #: (``caregiver: {robot: memory.json, noise: p}``, docs/POPULATIONS.md)
@@ -752,11 +866,15 @@ class Curriculum(StrictModel):
     stages: list[Stage] = Field(min_length=1)
 
     @model_serializer(mode="wrap")
-    def _scripted_as_before(self, handler: Any) -> Any:
-        # a script-taught curriculum serialises (and hashes) exactly as before the field existed
+    def _defaults_as_before(self, handler: Any) -> Any:
+        # at the defaults the mechanism section and a script caregiver are left out, so hashes
+        # and logs stay as before those fields existed
         out = handler(self)
-        if isinstance(out, dict) and self.caregiver is None:
-            out.pop("caregiver", None)
+        if isinstance(out, dict):
+            if self.mechanism == Mechanism():
+                out.pop("mechanism", None)
+            if self.caregiver is None:
+                out.pop("caregiver", None)
         return out
 
     def teacher_of(self, stage: Stage) -> RobotTeacher | None:

@@ -68,13 +68,16 @@ class Sweep:
     facts: dict[int, dict[str, Any]] = field(default_factory=dict)
 
 
-def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]]) -> list[JobSpec]:
+def plan_jobs(out: Path, keys: dict[str, tuple[Path, int]],
+              ablations: Sequence[str] = ()) -> list[JobSpec]:
     """State-perception jobs for seeds 0..n-1 of each curriculum (all validated first)."""
     from pschema.run.sweep import plan_sweep
 
     specs = []
     for key, (path, n) in keys.items():
-        for s in plan_sweep(path, seeds=n, perception="state").specs:
+        for s in plan_sweep(path, seeds=n, perception="state", ablations=ablations).specs:
+            if ablations and s.variant == "base":
+                continue  # with ablations, only the ablated variant (the base is run apart)
             specs.append(JobSpec(f"{key}/seed-{s.seed}", key, s.config_yaml, s.source, s.seed,
                                  s.perception, str(out / key)))
     return specs
@@ -91,13 +94,49 @@ def analyse(key: str, run_dir: Path) -> dict[str, Any]:
         facts["placements"] = placements_needed(run)
     if key in checks.CHECKS:
         facts["check"] = checks.outcome(checks.CHECKS[key], run)
+    if key in ("table_5_3", "table_5_4"):
+        facts.update(stage_facts(run))
+    if key in checks.READINGS:
+        facts["readings"] = {n: checks.outcome(f, run) for n, f in checks.READINGS[key].items()}
+    if key == "exp11_sentences":
+        facts["sentences"] = checks.sentence_acts(run)
     return facts
+
+
+def stage_facts(run: checks.Run) -> dict[str, Any]:
+    """From a progression's log: per stage, the stage step at which its first generalised
+    schema appeared (None: none did), the touches, grasps and stacks it perceived, and
+    whether a stacking schema (one predicting ``stacked``, Fig. 5.44) was learnt."""
+    start: dict[str, int] = {}
+    gen_step: dict[str, int | None] = {}
+    rates: dict[str, dict[str, int]] = {}
+    for m in run.messages("/curriculum/stage"):
+        if m["event"] == "start":
+            start[m["stage"]] = int(m["step"])
+            gen_step.setdefault(m["stage"], None)
+            rates.setdefault(m["stage"], {"touch": 0, "grasp": 0, "stacked": 0, "acts": 0})
+    for m in run.messages("/agent/schemas"):
+        st = m["stage"]
+        if m["kind"] == "generalised" and st in start and gen_step.get(st) is None:
+            gen_step[st] = int(m["step"]) - start[st] + 1
+    for m in run.messages("/world/state"):
+        if m["phase"] != "after" or m["stage"] not in rates:
+            continue
+        kinds = {o["type"] for o in m["observations"]
+                 if o["type"] != "touch" or o["props"].get("id") != "hand"}
+        r = rates[m["stage"]]
+        r["acts"] += 1
+        r["touch"] += "touch" in kinds
+        r["grasp"] += "holding" in kinds
+        r["stacked"] += "stacked" in kinds
+    stack = any(o.type == "stacked" for s in run.memory.schemas for o in s.predicted())
+    return {"gen_step": gen_step, "rates": rates, "stacking_schema": stack}
 
 
 def run_all(
     seeds: int = 20, seeds_long: int = 3, *, executor: str = "process", jobs: int | None = None,
     keys: Sequence[str] | None = None, runs_dir: Path | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[[str], None] | None = None, ablations: Sequence[str] = (),
 ) -> dict[str, Sweep]:
     """Run every table's and experiment's curriculum over its seeds; analyse each run."""
     todo = {k: (p, seeds_long if k in LONG else seeds) for k, p in CURRICULA.items()}
@@ -107,7 +146,7 @@ def run_all(
     tmp = None if runs_dir is not None else tempfile.mkdtemp(prefix="pschema-tables-")
     out = runs_dir if runs_dir is not None else Path(str(tmp))
     try:
-        specs = plan_jobs(out, todo)
+        specs = plan_jobs(out, todo, ablations)
         # the longest jobs first, so a pool is not left waiting on one at the end
         specs.sort(key=lambda s: s.variant not in LONG)
         sweeps = {k: Sweep(k, list(range(n))) for k, (_, n) in todo.items()}
@@ -263,37 +302,116 @@ def _header(sw: Sweep) -> str:
 # ---------------------------------------------------------------------------- tables
 
 
+#: the cells of a progression table that are inputs, not outcomes: what initial learning
+#: counts is the repertoire (the Adept's joint grid; the iCub's learnt reaches + press, grasp,
+#: release), and every later count includes it
+INPUT_CELLS = {("initial learning", "schemas"), ("initial learning", "actions")}
+
+
+def dist_range(values: Sequence[float]) -> str:
+    """``mean ± sd (min-max)`` over seeds."""
+    if not values:
+        return "-"
+    lo, hi = min(values), max(values)
+    span = f"{lo:g}" if lo == hi else f"{lo:g}-{hi:g}"
+    return f"{dist(values)} ({span})"
+
+
+def rise(n: float) -> str:
+    return "+" if n > 0 else ("=" if n == 0 else "-")
+
+
+def thesis_pattern(trows: Sequence[dict[str, Any]]) -> list[tuple[str, str, str]]:
+    """Which counts rise in which stage in the thesis: ``[(stage, schemas, generalised)]``
+    with ``+`` (rises over the stage before) or ``=``; the first stage against zero."""
+    out, prev = [], {"schemas": 0, "generalised": 0}
+    for t in trows:
+        out.append((t["stage"], rise(t["schemas"] - prev["schemas"]),
+                    rise(t["generalised"] - prev["generalised"])))
+        prev = t
+    return out
+
+
+def seed_pattern(rows: Sequence[dict[str, Any]], stages: Sequence[str]) -> list[tuple[str, str, str]] | None:
+    """A run's pattern over the thesis's stages (None if a stage is missing)."""
+    named = {r["stage"]: r for r in rows}
+    if any(st not in named for st in stages):
+        return None
+    out, prev = [], {"schemas": 0, "generalised": 0}
+    for st in stages:
+        r = named[st]
+        out.append((st, rise(r["schemas"] - prev["schemas"]),
+                    rise(r["generalised"] - prev["generalised"])))
+        prev = r
+    return out
+
+
 def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
+    """Table 5.3 / 5.4 from saturation-ended stages: per stage, the distribution over seeds of
+    each cumulative count and of its increment over the stage before, each cell marked input
+    or outcome; the step at which each stage's generalisation appeared; the thesis's per-stage
+    pattern (which counts rise in which stage) and on how many seeds it holds; how each stage
+    ended; touch, grasp and stack rates."""
     thesis = load_thesis_results()[table]
     trows = thesis["rows"]
+    stages = [t["stage"] for t in trows]
     runs = _completed(sw)
-    parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n", _header(sw),
-             "Cumulative totals per stage; 'schemas' excludes generalised schemas (as in the "
-             "thesis).\n\n"]
-    # rows are matched to the thesis's by stage name: the sensorimotor (babble) stages that
-    # begin a progression have no thesis row
+    n = len(sw.seeds)
     by_name = {s: {r["stage"]: r for r in f["rows"]} for s, f in runs.items()}
+    parts = [f"# Table {table[6:].replace('_', '.')}: {thesis['caption']}\n\n",
+             f"Seeds 0-{n - 1} ({n} runs), state perception; each run seed babbles its own body "
+             "(`robot.params.smc_seed` unset) and every stage after initial learning ends when "
+             "learning in it has saturated (`end.saturation.window`, §2.2) or on its budget, "
+             "never on the schema counted here. Each cell: mean ± sd (min-max) over the seeds. "
+             "**input**: set by the body or the scene (the repertoire initial learning "
+             "exercises: the Adept's joint grid, the iCub's learnt reaches + press, grasp, "
+             "release); **outcome**: what learning produced. 'schemas' excludes generalised "
+             "schemas (as in the thesis).\n\n"]
     for metric in METRICS:
         rows = []
+        # actions count from the end of the stages the thesis does not count (the Adept's
+        # blind motor babbling, appendix A.1)
+        prev: dict[int, float] = {s: float(_actions_before(f["rows"], stages[0]))
+                                  if metric == "actions" else 0.0 for s, f in runs.items()}
         for t in trows:
-            vals = {s: by_name[s][t["stage"]][metric] for s in runs if t["stage"] in by_name[s]}
-            rows.append([t["stage"], t[metric], *cell_stats(vals, t[metric])])
-        parts.append(f"**{metric}**\n\n" + _md(
-            ["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"], rows) + "\n")
-    # The thesis's table begins at its initial learning; a progression may begin with stages
-    # the thesis does not count (the Adept's blind motor babbling, appendix A.1, whose actions
-    # are arm movements): the actions counted from the end of those stages, beside the totals
-    before = {s: _actions_before(f["rows"], trows[0]["stage"]) for s, f in runs.items()}
-    if any(before.values()):
-        rows = []
-        for t in trows:
-            vals = {s: by_name[s][t["stage"]]["actions"] - before[s]
-                    for s in runs if t["stage"] in by_name[s]}
-            rows.append([t["stage"], t["actions"], *cell_stats(vals, t["actions"])])
-        parts.append("**actions from the end of the stages before the thesis's first** "
-                     f"({dist([float(v) for v in before.values()])} actions in those stages)\n\n"
-                     + _md(["stage", "thesis", "seed 0", "mode", "mean ± sd", "seeds = thesis"],
-                           rows) + "\n")
+            st = t["stage"]
+            vals = {s: float(by_name[s][st][metric]) for s in runs if st in by_name[s]}
+            inc = {s: v - prev.get(s, 0.0) for s, v in vals.items()}
+            kind = "input" if (st, metric) in INPUT_CELLS else "outcome"
+            rows.append([st, t[metric], dist_range(list(vals.values())),
+                         dist_range(list(inc.values())), kind])
+            prev = vals
+        parts.append(f"**{metric}** (cumulative, and the increment in the stage)\n\n" + _md(
+            ["stage", "thesis", "ours", "increment", "cell"], rows) + "\n")
+    # the step (within the stage) at which its first generalised schema appeared
+    rows = []
+    for st in stages:
+        steps = [runs[s].get("gen_step", {}).get(st) for s in runs]
+        got = [float(v) for v in steps if v is not None]
+        ends = Counter(by_name[s][st]["end_reason"] for s in runs if st in by_name[s])
+        length = [float(by_name[s][st]["steps"]) for s in runs if st in by_name[s]]
+        rows.append([st, dist_range(got), f"{len(got)}/{len(runs)}", dist_range(length),
+                     ", ".join(f"{k} {v}" for k, v in sorted(ends.items()))])
+    parts.append("**when each stage's generalisation appeared, and how the stage ended** "
+                 "(outcomes)\n\n" + _md(
+                     ["stage", "step of its first generalisation", "seeds generalising",
+                      "stage length (steps)", "ended by"], rows) + "\n")
+    # touch, grasp, stack rates: the fraction of a stage's acts after which each was perceived
+    rows = []
+    for st in stages:
+        cells = []
+        for what in ("touch", "grasp", "stacked"):
+            fr = [r["rates"][st][what] / r["rates"][st]["acts"] for r in runs.values()
+                  if st in r.get("rates", {}) and r["rates"][st]["acts"]]
+            cells.append(dist_range([round(100 * v, 1) for v in fr]))
+        rows.append([st, *cells])
+    parts.append("**touch, grasp and stack rates** (% of the stage's acts after which the "
+                 "robot felt a block, held one, saw a stack; over seeds, each place a "
+                 "continuous draw where the curriculum says `random_place`)\n\n" + _md(
+                     ["stage", "touch %", "grasp %", "stacked %"], rows) + "\n")
+    want = thesis_pattern(trows)
+    pattern_ok = [s for s, f in runs.items() if seed_pattern(f["rows"], stages) == want]
+    misses = {s: seed_pattern(f["rows"], stages) for s, f in runs.items() if s not in pattern_ok}
 
     def exact(f: dict[str, Any]) -> bool:
         named = {r["stage"]: r for r in f["rows"]}
@@ -301,11 +419,18 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
                                             named[t["stage"]]["generalised"])
                    == (t["schemas"], t["generalised"]) for t in trows)
 
-    n = len(sw.seeds)
     n_exact = sum(1 for f in runs.values() if exact(f))
-    summary: dict[str, Any] = {"seeds": n, "schemas_and_generalised_exact": n_exact}
-    lines = [f"- Schemas and generalised schemas equal the thesis in every stage: "
-             f"**{n_exact}/{n}** seeds."]
+    summary: dict[str, Any] = {"seeds": n, "pattern": len(pattern_ok),
+                               "schemas_and_generalised_exact": n_exact}
+    shown = "; ".join(f"{st}: schemas {a}, generalised {b}" for st, a, b in want)
+    lines = [f"- The thesis's per-stage pattern ({shown}): **{len(pattern_ok)}/{n}** seeds"
+             + ("" if not misses else " (misses: " + "; ".join(
+                 f"seed {s}: " + (", ".join(f"{st} {a}{b}" for (st, a, b), w in
+                                            zip(p, want, strict=True) if (st, a, b) != w)
+                                  if p else "a stage missing") for s, p in misses.items())
+                + ")") + ".",
+             f"- The thesis's exact schema and generalised counts in every stage: "
+             f"**{n_exact}/{n}** seeds (the counts include the repertoire, an input)."]
     forms: dict[str, list[int]] = {}
     for s, f in runs.items():
         for name, why in f.get("forms", {}).items():
@@ -319,16 +444,13 @@ def progression_table(sw: Sweep, table: str) -> tuple[str, dict[str, Any]]:
                          f"seed {s}: {w}" for s, w in fails.items()) + ")") + ".")
         summary[f"form {name}"] = len(ok)
     if table == "table_5_4":
-        stacked = [s for s, f in runs.items() if f["rows"][-1]["end_reason"] == "condition"]
-        both = [s for s in stacked if exact(runs[s])]
-        lines.append(f"- A stack formed (the stacking stage ended on 'stacked'): "
-                     f"**{len(stacked)}/{n}** seeds; exact counts and a stack: "
-                     f"**{len(both)}/{n}**.")
+        stacked = [s for s, f in runs.items() if f.get("stacking_schema")]
+        lines.append(f"- A stack formed and a stacking schema was learnt (Fig. 5.44), blocks "
+                     f"at continuous random places: **{len(stacked)}/{n}** seeds.")
         summary["stack_formed"] = len(stacked)
-        summary["exact_and_stacked"] = len(both)
     parts.append("\n".join(lines) + "\n" + _failed_note(sw)
-                 + "\nWhere and why the actions differ: `docs/REPRODUCTION.md`. "
-                 "Regenerate with `make tables`.\n")
+                 + "\nHow the stages end, how bodies and places vary, and where ours differs "
+                 "from the thesis: `docs/REPRODUCTION.md`. Regenerate with `make tables`.\n")
     return "".join(parts), summary
 
 
@@ -419,7 +541,8 @@ def experiments_table(sweeps: dict[str, Sweep]) -> tuple[str, dict[str, Any]]:
         ok = len(sw.seeds) - len(fails)
         doc = (checks.CHECKS[key].__doc__ or "").strip() or _first_comment(checks.CHECKS[key])
         first = next(iter(fails.items()), None)
-        rows.append([key, doc, f"{ok}/{len(sw.seeds)}",
+        label = f"{key} (demonstration)" if key in checks.DEMONSTRATIONS else key
+        rows.append([label, doc, f"{ok}/{len(sw.seeds)}",
                      "-" if first is None else f"seed {first[0]}: {first[1]}"
                      + (f" (+{len(fails) - 1} more)" if len(fails) > 1 else "")])
         summary[key] = ok
@@ -459,6 +582,10 @@ def write_all(sweeps: dict[str, Sweep], out: Path) -> dict[str, Any]:
         (out / "table_5_2.md").write_text(text)
     text, summary["experiments"] = experiments_table(sweeps)
     (out / "experiments.md").write_text(text)
+    for name in ("table_5_1", "table_5_2", "table_5_3", "table_5_4", "experiments"):
+        f = out / f"{name}.md"
+        if f.exists():  # the ablation's column is a file of its own (fewer seeds)
+            f.write_text(f.read_text() + LITERAL_POINTER)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     (out / "versions.json").write_text(json.dumps(versions(), indent=2, sort_keys=True) + "\n")
     return summary
@@ -491,6 +618,166 @@ def versions() -> dict[str, Any]:
     }
 
 
+# ---------------------------------------------------------------------------- thesis_literal
+
+
+LITERAL_POINTER = ("\nThe thesis_literal column of this table (every switch at its thesis-literal "
+                   "reading): `results/thesis_literal.md`.\n")
+LITERAL_NOTE = ("Thesis-literal column: the same curriculum with every non-thesis decision "
+                "turned to its literal reading (`curricula/ablations/thesis_literal.yaml`, "
+                "docs/ALGORITHMS.md \"Switches\"); mean ± sd over the same seeds.")
+
+
+def _stage_values(sw: Sweep, metric: str) -> dict[str, list[float]]:
+    out: dict[str, list[float]] = {}
+    for _, f in sorted(_completed(sw).items()):
+        for r in f["rows"]:
+            if isinstance(r.get(metric), (int, float)):
+                out.setdefault(r["stage"], []).append(float(r[metric]))
+    return out
+
+
+def literal_section(ours: Sweep, literal: Sweep, thesis_rows: Sequence[dict[str, Any]] = ()) -> str:
+    """Per stage: ours and thesis_literal (schemas, generalised, actions), and the thesis."""
+    trow = {r["stage"]: r for r in thesis_rows}
+    cols = ["stage"] + [f"{m} {v}" for m in METRICS for v in ("ours", "thesis_literal")]
+    cols.append("thesis (schemas / generalised)")
+    o = {m: _stage_values(ours, m) for m in METRICS}
+    li = {m: _stage_values(literal, m) for m in METRICS}
+    stages = list(dict.fromkeys([*o["schemas"], *li["schemas"]]))
+    if trow:  # the thesis's stages only (not the babble stages before them)
+        stages = [st for st in stages if st in trow]
+    rows = []
+    for st in stages:
+        row: list[Any] = [st]
+        for m in METRICS:
+            row += [dist(o[m].get(st, [])) if o[m].get(st) else "-",
+                    dist(li[m].get(st, [])) if li[m].get(st) else "-"]
+        t = trow.get(st, {})
+        row.append(f"{t.get('schemas', '-')} / {t.get('generalised', '-')}" if t else "-")
+        rows.append(row)
+    failed = _failed_note(literal)
+    return (f"\n## thesis_literal\n\n{LITERAL_NOTE}\n\n" + _md(cols, rows)
+            + (f"\n{failed}\n" if failed else ""))
+
+
+def _passes(sw: Sweep) -> str:
+    runs = _completed(sw)
+    ok = sum(1 for f in runs.values() if f.get("check") is None)
+    return f"{ok}/{len(sw.seeds)}"
+
+
+def _first_seeds(sw: Sweep, seeds: Sequence[int]) -> Sweep:
+    """``sw`` restricted to ``seeds`` (ours beside thesis_literal on the same seeds)."""
+    keep = set(seeds)
+    return Sweep(sw.key, [s for s in sw.seeds if s in keep],
+                 [o for o in sw.outcomes if o.seed in keep],
+                 {s: f for s, f in sw.facts.items() if s in keep})
+
+
+def _outcomes_line(ours: Sweep, literal: Sweep, trows: Sequence[dict[str, Any]],
+                   stack: bool) -> str:
+    """The per-stage pattern (and for Table 5.4 the stack) on how many seeds, both columns."""
+    want = thesis_pattern(trows)
+    stages = [t["stage"] for t in trows]
+
+    def count(sw: Sweep) -> tuple[str, str]:
+        runs = _completed(sw)
+        pat = sum(1 for f in runs.values() if seed_pattern(f["rows"], stages) == want)
+        st = sum(1 for f in runs.values() if f.get("stacking_schema"))
+        return f"{pat}/{len(sw.seeds)}", f"{st}/{len(sw.seeds)}"
+
+    (po, so), (pl, sl) = count(ours), count(literal)
+    line = f"- The thesis's per-stage pattern: ours **{po}**, thesis_literal **{pl}** seeds."
+    if stack:
+        line += f"\n- A stacking schema learnt (Fig. 5.44): ours **{so}**, thesis_literal **{sl}**."
+    return line + "\n"
+
+
+def write_thesis_literal(ours: dict[str, Sweep], literal: dict[str, Sweep], out: Path) -> Path:
+    """``results/thesis_literal.md``: each table's thesis_literal column beside ours, on the
+    seeds thesis_literal was run on (ours restricted to them), and the experiments' passes.
+    A file of its own so that the 20-seed tables are reproduced without rerunning the ablation
+    (``make tables --seeds-literal``, docs/REPRODUCTION.md)."""
+    thesis = load_thesis_results()
+    n = max((len(sw.seeds) for sw in literal.values()), default=0)
+    parts = ["# thesis_literal: every table with the thesis-literal reading of each switch\n\n"
+             f"{LITERAL_NOTE} Seeds 0-{n - 1} (Exp. 3 scenario 3: the seeds given), state "
+             "perception; ours is the same sweep as the tables', on the same seeds.\n"]
+
+    def mine(key: str) -> Sweep:
+        return _first_seeds(ours[key], literal[key].seeds)
+
+    for table, key in (("table_5_3", "table_5_3"), ("table_5_4", "table_5_4")):
+        if key in ours and key in literal:
+            trows = thesis[table]["rows"]
+            parts.append(f"\n## Table {table[6:].replace('_', '.')}\n"
+                         + literal_section(mine(key), literal[key], trows)
+                         .split(LITERAL_NOTE, 1)[1] + "\n" + _outcomes_line(
+                             mine(key), literal[key], trows, table == "table_5_4"))
+    text = ""  # Tables 5.1 and 5.2 come from the same Exp. 3 runs
+    for sc in (1, 2, 3):
+        k = f"scenario_{sc}"
+        if k in ours and k in literal:
+            text += f"\n### Scenario {sc}\n" + literal_section(mine(k), literal[k]).split(
+                LITERAL_NOTE, 1)[1]
+    if text:
+        parts.append("\n## Tables 5.1 and 5.2 (Exp. 3 scenarios)\n" + text)
+    exps = [k for k in ours if k in checks.CHECKS and k in literal]
+    if exps:
+        rows = [[k, _passes(mine(k)), _passes(literal[k])] for k in sorted(exps)]
+        parts.append("\n## Experiments\n\n"
+                     + _md(["experiment", "passes (ours)", "passes (thesis_literal)"], rows))
+    parts.append("\nRegenerate with `make tables`.\n")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "thesis_literal.md"
+    path.write_text("".join(parts))
+    return path
+
+
+#: seeds of the thesis_literal column (results/thesis_literal.md): fewer than the tables' 20,
+#: so that ``make tables`` and its CI check stay within their time (docs/REPRODUCTION.md)
+SEEDS_LITERAL = 5
+
+
+def run_literal(seeds: int = SEEDS_LITERAL, seeds_long: int = 3, **kw: Any) -> dict[str, Sweep]:
+    """Every table's and experiment's curriculum with ``--ablate thesis_literal``."""
+    return run_all(seeds, min(seeds, seeds_long), ablations=["thesis_literal"], **kw)
+
+
+def run_control(seeds: int = 20, **kw: Any) -> dict[str, Sweep]:
+    """Exp. 11 with ``--ablate no_words`` (its control, :func:`readings_and_control`)."""
+    return run_all(seeds, keys=["exp11_sentences"], ablations=["no_words"], **kw)
+
+
+def readings_and_control(ours: dict[str, Sweep], no_words: dict[str, Sweep], out: Path) -> None:
+    """Append to results/experiments.md: both readings of Fig. 5.39, and Exp. 11 judged
+    against its no-words control with :data:`checks.EXP11_MARGIN`."""
+    f = out / "experiments.md"
+    if not f.exists():
+        return
+    text = ""
+    for key in checks.READINGS:
+        if key not in ours:
+            continue
+        runs = _completed(ours[key])
+        rows = [[name, f"{sum(1 for r in runs.values() if r['readings'][name] is None)}"
+                 f"/{len(ours[key].seeds)}"] for name in checks.READINGS[key]]
+        text += f"\n## {key}: both readings\n\n" + _md(["reading", "seeds passing"], rows)
+    key = "exp11_sentences"
+    if key in ours and key in no_words:
+        w = [r["sentences"] for r in _completed(ours[key]).values()]
+        c = [r["sentences"] for r in _completed(no_words[key]).values()]
+        res = checks.exp11_against_control(w, c)
+        rows = [[k, f"{v['words']:.2f}", f"{v['no_words']:.2f}", f"{v['margin']:+.2f}",
+                 "yes" if v["pass"] else "no"] for k, v in res.items()]
+        text += (f"\n## Exp. 11 against its no-words control (margin {checks.EXP11_MARGIN})\n\n"
+                 + _md(["sentence", "share acting on the named object", "no_words",
+                        "difference", "words matter"], rows))
+    if text:
+        f.write_text(f.read_text() + text)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pschema.report.tables", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -498,6 +785,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=20, help="seeds per curriculum (default 20)")
     ap.add_argument("--seeds-long", type=int, default=3,
                     help="seeds for Exp. 3 scenario 3 (default 3: about a minute a run)")
+    ap.add_argument("--seeds-literal", type=int, default=SEEDS_LITERAL,
+                    help=f"seeds of the thesis_literal column (default {SEEDS_LITERAL})")
     ap.add_argument("--runs", type=Path, default=None,
                     help="keep the run directories here (default: a temporary folder)")
     ap.add_argument("--executor", default="process", choices=("serial", "process", "ray"))
@@ -515,6 +804,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.smc import write_smc
 
     write_smc(a.out, range(a.seeds))
+    # both readings of Fig. 5.39, and Exp. 11 against its no-words control (same seeds)
+    control = run_control(a.seeds, executor=a.executor, jobs=a.jobs)
+    readings_and_control(sweeps, control, a.out)
+    # every table's thesis-literal column (curricula/ablations/thesis_literal.yaml), on fewer
+    # seeds: results/thesis_literal.md
+    literal = run_literal(a.seeds_literal, a.seeds_long, executor=a.executor, jobs=a.jobs,
+                          progress=lambda line: print(line, file=sys.stderr))
+    write_thesis_literal(sweeps, literal, a.out)
+    # robustness of each outcome to perturbations (pschema/report/perturb.py)
+    from pschema.report.perturb import write_perturbations
+
+    write_perturbations(a.out, executor=a.executor, jobs=a.jobs)
     # Exp. 14 (§6.2.4): naming and translation through experience, against two baselines
     from pschema.report.translation import write_translation
 

@@ -27,13 +27,21 @@ import numpy as np
 from pschema.agent import Observation, WorldState
 from pschema.agent.naming import Answer, Question, Word
 from pschema.body.protocol import Embodiment, Location
-from pschema.curriculum.models import RANDOM_UNUSED, RANDOM_USED, Rule, Stage, Weighted
+from pschema.curriculum.models import (
+    RANDOM_PLACE,
+    RANDOM_UNUSED,
+    RANDOM_USED,
+    Rule,
+    Stage,
+    Weighted,
+)
 from pschema.errors import UsageError
 
 #: triggers about what the robot just did: its responses happen during the step
 ROBOT_TRIGGERS = {"after_action", "robot_touches", "robot_points_at_unreachable"}
 #: triggers about time or the state the step left: their responses happen between steps
-TIME_TRIGGERS = {"every", "step", "excitation_below", "holds_above"}
+TIME_TRIGGERS = {"every", "step", "excitation_below", "holds_above", "turned_away",
+                 "tried_everything"}
 
 
 @dataclass
@@ -45,6 +53,10 @@ class StepInfo:
     schema_kind: str = "other"
     new_schema: bool = False
     excitation: float | None = None
+    #: the schema the step executed (learnt about) and why it was chosen (untried, excitation,
+    #: bored, chain, goal): what the reaction triggers look at
+    schema_id: int | None = None
+    reason: str | None = None
 
 
 @dataclass
@@ -85,8 +97,32 @@ class Caregiver:
         self._interfere: tuple[int, Any] | None = None
         self._during_acts: list[Act] = []  # interference carried out mid-motion, to report
         self.placements = 0
+        # what the reaction triggers remember of the steps before (turned_away, tried_everything)
+        self._last_schema: int | None = None
+        self._run = 0  # how many steps in a row the last schema ran
+        self._turned = False
+        self._last_reason: str | None = None
+        self._explored = False
+        self._held_times: dict[int, int] = {}  # rule -> occurrences let pass (``skip``)
         #: answers a question from the robot's memory (set by the runner, §6.2.4)
         self.answerer: Callable[[Question], Answer] | None = None
+
+    def _observe(self, info: StepInfo) -> None:
+        """Once per step, before the time triggers: did the robot turn away from a schema it
+        had repeated (boredom, §3.4.1: "the robot becomes 'bored' with them"), or finish
+        trying the actions it had never tried here (§5.4.3)?"""
+        sid = info.schema_id
+        self._turned = (sid is not None and self._last_schema is not None
+                        and sid != self._last_schema and self._run >= 2)
+        if sid is not None and sid == self._last_schema:
+            self._run += 1
+        else:
+            self._run = 1 if sid is not None else 0
+        self._last_schema = sid
+        self._explored = (info.reason is not None and info.reason != "untried"
+                          and self._last_reason == "untried")
+        if info.reason is not None:
+            self._last_reason = info.reason
 
     def stop_stage(self) -> bool:
         """Asked before each step: has the caregiver ended the stage (a person's ``next``)?"""
@@ -129,6 +165,10 @@ class Caregiver:
             return info.excitation is not None and info.excitation < spec
         if kind == "holds_above":
             return self.body.held() == spec.held and self._above(spec.held, spec.over)
+        if kind == "turned_away":
+            return self._turned
+        if kind == "tried_everything":
+            return self._explored
         return False
 
     def _touched(self) -> set[str]:
@@ -203,6 +243,7 @@ class Caregiver:
 
     def between(self, info: StepInfo) -> list[Act]:
         """After the step was perceived and learnt from (``info.new_schema`` is known)."""
+        self._observe(info)
         return self._fire(
             lambda r, i: (
                 r.when.kind in ROBOT_TRIGGERS
@@ -241,7 +282,12 @@ class Caregiver:
     def _fire(self, cond: Any, info: StepInfo, phase: str) -> list[Act]:
         acts = []
         for i, rule in enumerate(self.rules):
-            if not cond(rule, info) or not self._may_fire(i, rule):
+            if not cond(rule, info):
+                continue
+            if rule.skip is not None and self._held_times.get(i, 0) < rule.skip:
+                self._held_times[i] = self._held_times.get(i, 0) + 1
+                continue  # ``skip``: this occurrence of the trigger is let pass
+            if not self._may_fire(i, rule):
                 continue
             act = self._respond(i, rule, phase)
             if act is not None:
@@ -333,7 +379,10 @@ class Caregiver:
         return Act(i, trig, "ask", detail, answer=ans, question=q)
 
     def _choose(self, at: Any, region: str, obj: str) -> Location | None:
-        """Resolve a placement target: random_unused, random, a location name or weighted."""
+        """Resolve a placement target: random_place, random_unused, random, a location name
+        or weighted."""
+        if at == RANDOM_PLACE:
+            return _random_place(self, region, obj)
         locs = self.body.locations(region)
         occupied = {
             self.body.location_of(o).name  # type: ignore[union-attr]
@@ -376,6 +425,36 @@ class Caregiver:
         )
 
 
+#: tries of a continuous draw before the caregiver gives up (no room left in the region)
+PLACE_TRIES = 400
+
+
+def _random_place(self: Caregiver, region: str, obj: str) -> Location | None:
+    """``at: random_place``: a continuous place drawn uniformly over the table, kept if it is in
+    ``region`` (within the arm's reach or beyond it, in the robot's view), free (no block or
+    hand there) and at a location not used before as the robot perceives it (its label: the
+    gaze cell or field, §5.2 "a previously unused location"). Not a surveyed reach spot: the
+    robot has to reach to where the block is. None (and ``exhausted``) when nothing is left."""
+    place_at = getattr(self.body, "location_at", None)
+    if not callable(place_at):
+        raise UsageError(f"the {self.body.name} scene has no continuous places: use "
+                         f"'at: {RANDOM_UNUSED}' (its surveyed spots)")
+    x0, x1, y0, y1 = self.body.table  # type: ignore[attr-defined]
+    for _ in range(PLACE_TRIES):
+        x = float(self.rng.uniform(x0, x1))
+        y = float(self.rng.uniform(y0, y1))
+        loc = place_at(x, y)
+        if loc is None or (region != "any" and (region == "reachable") != loc.reachable):
+            continue
+        key = f"label:{_label(loc)}"
+        if key in self.used or self.body.place_problem(obj, loc) is not None:
+            continue
+        self.used.add(key)
+        return loc  # type: ignore[no-any-return]
+    self.exhausted = True
+    return None
+
+
 def _label(loc: Location) -> Any:
     return list(loc.label) if isinstance(loc.label, tuple) else loc.label
 
@@ -408,7 +487,7 @@ PERSON_COMMANDS: dict[str, str] = {
     "next": "end this stage",
 }
 
-_PLACE_TARGETS = (RANDOM_UNUSED, RANDOM_USED, "random")
+_PLACE_TARGETS = (RANDOM_UNUSED, RANDOM_USED, "random", RANDOM_PLACE)
 _REGIONS = ("reachable", "unreachable", "any")
 
 

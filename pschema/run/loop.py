@@ -69,6 +69,7 @@ class RunState:
 
 def memory_config(cur: Curriculum) -> MemoryConfig:
     a = cur.agent
+    m = cur.mechanism  # the non-thesis decisions' switches (docs/ALGORITHMS.md)
     return MemoryConfig(
         association_weight=a.association_weight,
         generalisation=a.generalisation,
@@ -76,7 +77,22 @@ def memory_config(cur: Curriculum) -> MemoryConfig:
         removal_threshold=a.removal_threshold,
         conditional_parameters=a.conditional_parameters,
         working_memory=a.working_memory,
+        self_excites=m.self_excites,
+        lift_booleans=m.lift_booleans,
+        held_is_body=m.held_is_body,
+        activations_per_instance=m.activations.value == "novel_per_instance",
+        keep_relations=m.keep_relations,
     )
+
+
+def apply_body_switches(cur: Curriculum, body: Embodiment) -> None:
+    """The mechanism switches that live in the body: set on bodies that have them."""
+    m = cur.mechanism
+    if hasattr(body, "raised_reach"):
+        body.raised_reach = m.raised_reach.value
+    if hasattr(body, "spot_survey") and body.spot_survey != m.spot_survey.value:
+        body.spot_survey = m.spot_survey.value
+        body.resurvey()  # type: ignore[attr-defined]
 
 
 def schema_kind(body: Embodiment, held_before: str | None, action: Action) -> str:
@@ -125,7 +141,9 @@ class Runner:
             memory = SchemaMemory(body.ontology, memory_config(cur))
         self.memory = memory
         planner = cur.agent.planner
-        self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions)
+        self.agent = Agent(memory, max_depth=planner.max_depth, max_expansions=planner.max_expansions,
+                           ties=cur.mechanism.ties.value, tie_seed=seed)
+        apply_body_switches(cur, body)
         self.sink = sink or NullSink()
         #: without a recorder no message is even built (so benchmarks measure the real cost)
         self.recording = not isinstance(self.sink, NullSink)
@@ -383,6 +401,9 @@ class Runner:
         events = self.memory.learn(before, after, inst, prims[-1])
         created = any(e.kind in ("created", "generalised") for e in events)
         info.new_schema = created
+        info.schema_id = inst.schema.id if inst is not None else (
+            events[0].schema_id if events else None)
+        info.reason = reason or decision.reason
         self._emit("/agent/action", ev.ActionMsg(
             step=self.state.step, stage=self.state.stage,
             action=ev.ActionModel(**prims[-1].to_json()),
@@ -544,6 +565,9 @@ class Runner:
         goal_run: GoalRun | None = None
         mode = str(getattr(stage.mode, "value", stage.mode))
         self._map_growth: list[bool] = []
+        #: per stage step: a schema created or generalised; the selected excitation (§2.2)
+        self._learnt: list[bool] = []
+        self._step_excitation: list[float | None] = []
         if mode == "babble" and self._developed_at_start:
             return self._end_stage(index, stage, "developed")
         return self._stage_loop(
@@ -586,6 +610,8 @@ class Runner:
                 info, created = self._play_step(stage, care, words)
             if mode == "babble":
                 self._map_growth.append(info.new_schema)
+            self._learnt.append(bool(created))
+            self._step_excitation.append(info.excitation)
             n_created = 0
             if created:
                 quiet_steps = 0
@@ -652,6 +678,9 @@ class Runner:
                                                     index=index, summary=row))
         return row
 
+    def _lcas_saturated(self, window: int, below_running: bool) -> bool:
+        return lcas_saturated(self._learnt, self._step_excitation, window, below_running)
+
     def _ended(
         self, stage: Stage, care: Caregiver, quiet: int, created: int, gens_before: set[int],
         max_exc: list[float], goal_run: GoalRun | None, goals: list, mode: str,
@@ -668,6 +697,9 @@ class Runner:
                 return "all_actions_tried"
         sat = end.saturation
         if sat is not None:
+            if sat.window is not None and self._lcas_saturated(sat.window,
+                                                              sat.excitation_below_running):
+                return "saturation"
             if sat.no_new_schema_for is not None and quiet >= sat.no_new_schema_for:
                 return "saturation"
             pl = sat.excitation_plateau
@@ -696,6 +728,24 @@ class Runner:
         if mode == "goal" and goal_run is None and not goals and care.goal is None:
             return "goals_done"
         return ""
+
+
+def lcas_saturated(learnt: Sequence[bool], excitation: Sequence[float | None], window: int,
+                   below_running: bool = False) -> bool:
+    """§2.2 LCAS saturation: for the last ``window`` steps nothing was learnt (no schema created
+    or generalised), and, with ``below_running``, each of those steps' selected excitation was
+    below the running mean of the stage's excitations before it (the robot habituated)."""
+    if len(learnt) < window or any(learnt[-window:]):
+        return False
+    if not below_running:
+        return True
+    start = len(excitation) - window
+    for i in range(start, len(excitation)):
+        past = [e for e in excitation[:i] if e is not None]
+        e = excitation[i]
+        if not past or e is None or e >= sum(past) / len(past):
+            return False
+    return True
 
 
 def _thesis_rows(cur: Curriculum) -> dict[str, dict[str, int]]:

@@ -45,15 +45,22 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str, int], Run]:
     return get
 
 
-#: a known miss per curriculum is allowed (the bar of the reproduction work is 18 of 20 seeds);
-#: every seed's outcome is reported by ``make tables`` in results/experiments.md
-MIN_PASSING = {len(SEEDS): len(SEEDS) - 1, 2: 2}
+#: experiments that miss the thesis, each with its cause (also shown in results/experiments.md
+#: and docs/REPRODUCTION.md): a strict xfail, so the test fails the day they pass
+MISSES = {
+    # docs/REPRODUCTION.md: the far places and the arrival share a gaze coordinate
+    "exp02_point_icub": "seed 3: both far places and the arrival place share x = -24, so the "
+                        "arrival's x is lifted (a coincidence the data cannot tell from a "
+                        "relation on the 8-degree gaze grid)",
+}
 
 
 def _params() -> list[Any]:
     out = []
     for n in NAMES:
         marks = [pytest.mark.reproduction] if n in SLOW else []
+        if n in MISSES:
+            marks.append(pytest.mark.xfail(strict=True, reason=MISSES[n]))
         out.append(pytest.param(n, marks=marks, id=n))
     return out
 
@@ -79,4 +86,4 @@ def test_experiment_runs_and_shows_the_thesis_behaviour_on_several_seeds(
         why = outcome(CHECKS[name], run)
         if why is not None:
             misses[seed] = why
-    assert len(seeds) - len(misses) >= MIN_PASSING[len(seeds)], misses
+    assert misses == {}  # no floor: every seed tested shows the behaviour
