@@ -152,6 +152,11 @@ class Cue:
     kind: str  # what the step's act was (touching | other ...)
 
 
+#: the caregiver triggers that say the robot is bored (Exp. 8's cue: a reaction to the robot
+#: turning away from a schema it repeated, issue 22; or an excitation level, as before)
+BOREDOM_TRIGGERS = ("turned_away", "excitation_below")
+
+
 def exp08_cues(run: RunData) -> list[Cue]:
     """Peaks b and d: the boredom cues, each with the step that heard it."""
     exc = _by_step(run, "/agent/excitation")
@@ -161,7 +166,7 @@ def exp08_cues(run: RunData) -> list[Cue]:
     stages = ("learning the verb touch", "the verb at a new place")
     for label, stage in zip(("b", "d"), stages, strict=True):
         cues = [m for m in run.topic("/caregiver/event") if m["stage"] == stage
-                and m["response"] == "say" and m["trigger"] == "excitation_below"]
+                and m["response"] == "say" and m["trigger"] in BOREDOM_TRIGGERS]
         if not cues:
             continue
         h = cues[0]["step"] + 1  # said between steps: heard by the next decision
@@ -200,8 +205,8 @@ def write_fig_5_30(out: Path, runs: dict[str, dict[int, RunData]]) -> dict[str, 
     (out / "fig_5_30.md").write_text(
         "# Fig. 5.30: excitation over time in Exp. 8 (the verb 'touch', Adept)\n\n"
         f"Thesis: {_thesis('fig_5_30')}.\n\n"
-        "Peaks (b) and (d) are the caregiver's 'touch', said when the robot is bored (its "
-        "top excitation below the curriculum's boredom level). Per cue: the top excitation "
+        "Peaks (b) and (d) are the caregiver's 'touch', said when the robot is bored (it "
+        "turned away from a schema it had repeated, §3.4.1). Per cue: the top excitation "
         "of the step before → on hearing 'touch', whether the most excited schema is the "
         "generalised touching schema, what the act was (a touch that misses is `other`), and "
         "the same step of the no-words control.\n\n"
