@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -26,6 +27,14 @@ def pschema_env(**extra: str) -> dict[str, str]:
     return dict(os.environ, PYTHONPATH=str(ROOT), **extra)
 
 
+def sigint_default() -> None:
+    """In the child before exec: SIGINT to its default disposition. A shell starts background
+    jobs with SIGINT ignored (POSIX job control off), a child inherits that, and Python then
+    installs no KeyboardInterrupt handler — a test sending Ctrl-C before pschema installs its
+    own would see it ignored. The tests are about a terminal's Ctrl-C, so they start as one."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def spawn(*args: str, cwd: Path, env: dict[str, str] | None = None,
           stdout: int | IO[Any] | None = subprocess.PIPE,
           stderr: int | IO[Any] | None = subprocess.PIPE,
@@ -33,7 +42,7 @@ def spawn(*args: str, cwd: Path, env: dict[str, str] | None = None,
     """``python -m pschema ARGS`` in ``cwd`` (text pipes by default)."""
     return subprocess.Popen([sys.executable, "-m", "pschema", *args], cwd=cwd,
                             env=env or pschema_env(), stdin=stdin, stdout=stdout,
-                            stderr=stderr, text=True)
+                            stderr=stderr, text=True, preexec_fn=sigint_default)
 
 
 @contextlib.contextmanager

@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 
 from pschema.log.reader import read_log
+from tests.spawn import sigint_default
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -38,6 +39,7 @@ def test_sigint_mid_recording_finishes_and_renames_the_log(tmp_path: Path) -> No
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=sigint_default,
     )
     try:
         assert proc.stdout is not None

@@ -13,6 +13,7 @@ import pytest
 
 from pschema.log import read_log
 from pschema.run.api import execute, prepare
+from tests.spawn import sigint_default
 
 ROOT = Path(__file__).resolve().parents[2]
 ICUB = ROOT / "curricula/icub_stacking.yaml"
@@ -99,7 +100,8 @@ def test_sigint_mid_stage_leaves_a_readable_log_and_an_interrupted_manifest(tmp_
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     p = subprocess.Popen([sys.executable, "-m", "pschema", "run", str(slow), "--out",
                           str(tmp_path / "runs"), "--quiet"], env=env,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=sigint_default)
     deadline = time.time() + 120
     log = None
     while time.time() < deadline:
