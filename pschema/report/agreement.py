@@ -172,6 +172,34 @@ def plan(out: Path, todo: dict[str, tuple[Path, list[int]]]) -> list[JobSpec]:
     return specs
 
 
+def _todo(keys: Sequence[str] | None, seeds: Sequence[int], seeds_long: Sequence[int],
+          other_seeds: Sequence[int] | None) -> dict[str, tuple[Path, list[int]]]:
+    """{curriculum key: (its file, its seeds)} of :func:`run_agreement`."""
+    cur = all_curricula()
+    keys = list(cur) if keys is None else list(keys)
+    for k in keys:
+        if k not in cur:
+            from pschema.errors import UnknownNameError
+
+            raise UnknownNameError("curriculum key", k, list(cur))
+
+    def seeds_of(k: str) -> list[int]:
+        if k in tables.LONG:
+            return list(seeds_long)
+        if k in PROGRESSIONS or other_seeds is None:
+            return list(seeds)
+        return list(other_seeds)
+
+    return {k: (cur[k], seeds_of(k)) for k in keys if seeds_of(k)}
+
+
+def plan_agreement(seeds: Sequence[int] = range(20), seeds_long: Sequence[int] = range(3),
+                   other_seeds: Sequence[int] | None = None, work: Path = Path(".")
+                   ) -> list[JobSpec]:
+    """The jobs of :func:`run_agreement` over every curriculum (both modes)."""
+    return plan(work, _todo(None, seeds, seeds_long, other_seeds))
+
+
 def run_agreement(
     keys: Sequence[str] | None = None, seeds: Sequence[int] = range(20), *,
     seeds_long: Sequence[int] = range(3), other_seeds: Sequence[int] | None = None,
@@ -180,21 +208,7 @@ def run_agreement(
     """Run each curriculum in both modes over the seeds and compare the pairs: the
     progressions over ``seeds``, the long curricula over ``seeds_long``, the others over
     ``other_seeds`` (default ``seeds``); a curriculum given no seeds is left out."""
-    cur = all_curricula()
-    keys = list(cur) if keys is None else list(keys)
-    for k in keys:
-        if k not in cur:
-            from pschema.errors import UnknownNameError
-
-            raise UnknownNameError("curriculum key", k, list(cur))
-    def seeds_of(k: str) -> list[int]:
-        if k in tables.LONG:
-            return list(seeds_long)
-        if k in PROGRESSIONS or other_seeds is None:
-            return list(seeds)
-        return list(other_seeds)
-
-    todo = {k: (cur[k], seeds_of(k)) for k in keys if seeds_of(k)}
+    todo = _todo(keys, seeds, seeds_long, other_seeds)
     tmp = Path(tempfile.mkdtemp(prefix="pschema-agreement-"))
     try:
         specs = plan(tmp, todo)

@@ -60,14 +60,21 @@ def score(o: dict[str, Any]) -> tuple[bool, bool]:
     return with_clf, alone
 
 
-def run(seeds: Sequence[int], work: Path, executor: str = "process",
-        jobs: int | None = None) -> dict[int, Path]:
-    from pschema.run.launchers import JobSpec, run_jobs
+def plan(seeds: Sequence[int], work: Path) -> list[Any]:
+    """The jobs of :func:`run` (rendered perception)."""
+    from pschema.run.launchers import JobSpec
     from pschema.run.sweep import plan_sweep
 
-    plan = plan_sweep(CURRICULUM, seeds=len(seeds), first_seed=min(seeds), perception="rendered")
-    specs = [JobSpec(s.key, s.variant, s.config_yaml, s.source, s.seed, s.perception,
-                     str(work / str(s.seed))) for s in plan.specs if s.seed in seeds]
+    sweep = plan_sweep(CURRICULUM, seeds=len(seeds), first_seed=min(seeds), perception="rendered")
+    return [JobSpec(s.key, s.variant, s.config_yaml, s.source, s.seed, s.perception,
+                    str(work / str(s.seed))) for s in sweep.specs if s.seed in seeds]
+
+
+def run(seeds: Sequence[int], work: Path, executor: str = "process",
+        jobs: int | None = None) -> dict[int, Path]:
+    from pschema.run.launchers import run_jobs
+
+    specs = plan(seeds, work)
     outs = run_jobs(specs, executor, jobs=jobs)
     failed = [o for o in outs if o.status != "COMPLETED"]
     if failed:

@@ -63,12 +63,9 @@ def load_run(run_dir: Path, seed: int, variant: str) -> RunData:
     return RunData(seed, variant, msgs, load_memory(run_dir / "memory.json"), summary["stages"])
 
 
-def run_curricula(
-    keys: Sequence[str], seeds: Sequence[int], work: Path, *, executor: str = "process",
-    jobs: int | None = None,
-) -> dict[str, dict[str, dict[int, RunData]]]:
-    """Run each curriculum on ``seeds`` with and without words; {key: {variant: {seed: run}}}."""
-    from pschema.run.launchers import JobSpec, run_jobs
+def plan_curricula(keys: Sequence[str], seeds: Sequence[int], work: Path) -> list[Any]:
+    """The jobs of :func:`run_curricula` (each curriculum with and without words)."""
+    from pschema.run.launchers import JobSpec
     from pschema.run.sweep import plan_sweep
 
     specs: list[JobSpec] = []
@@ -79,6 +76,17 @@ def run_curricula(
             if s.seed in seeds:
                 specs.append(JobSpec(f"{key}/{s.key}", s.variant, s.config_yaml, s.source,
                                      s.seed, s.perception, str(work / key / s.variant / str(s.seed))))
+    return specs
+
+
+def run_curricula(
+    keys: Sequence[str], seeds: Sequence[int], work: Path, *, executor: str = "process",
+    jobs: int | None = None,
+) -> dict[str, dict[str, dict[int, RunData]]]:
+    """Run each curriculum on ``seeds`` with and without words; {key: {variant: {seed: run}}}."""
+    from pschema.run.launchers import run_jobs
+
+    specs = plan_curricula(keys, seeds, work)
     outs = run_jobs(specs, executor, jobs=jobs)
     failed = [o for o in outs if o.status != "COMPLETED"]
     if failed:

@@ -219,20 +219,29 @@ def _renamed_exp8(run: checks.Run) -> str | None:
 # ---------------------------------------------------------------------------- running
 
 
+def plan_perturbations(seeds: Sequence[int], tmp: Path,
+                       todo: Sequence[Perturbation] | None = None) -> list[Any]:
+    """The jobs of :func:`run_perturbations`: each perturbation's rewritten curriculum × seeds."""
+    from pschema.run.launchers import JobSpec
+
+    specs: list[JobSpec] = []
+    for i, p in enumerate(perturbations() if todo is None else todo):
+        text = yaml.safe_dump(p.rewrite(_load(p.curriculum)), sort_keys=False,
+                              allow_unicode=True, width=100)
+        for s in seeds:
+            specs.append(JobSpec(f"p{i}/seed-{s}", f"p{i}", text, str(p.curriculum), s,
+                                 "state", str(tmp / f"p{i}")))
+    return specs
+
+
 def run_perturbations(seeds: Sequence[int], *, executor: str = "process", jobs: int | None = None,
                       only: Sequence[str] | None = None) -> list[tuple[Perturbation, dict[str, dict[int, str | None]]]]:
-    from pschema.run.launchers import JobSpec, run_jobs
+    from pschema.run.launchers import run_jobs
 
     todo = [p for p in perturbations() if only is None or p.name in only]
     tmp = Path(tempfile.mkdtemp(prefix="pschema-perturb-"))
     try:
-        specs: list[JobSpec] = []
-        for i, p in enumerate(todo):
-            text = yaml.safe_dump(p.rewrite(_load(p.curriculum)), sort_keys=False,
-                                  allow_unicode=True, width=100)
-            for s in seeds:
-                specs.append(JobSpec(f"p{i}/seed-{s}", f"p{i}", text, str(p.curriculum), s,
-                                     "state", str(tmp / f"p{i}")))
+        specs = plan_perturbations(seeds, tmp, todo)
         outcomes = run_jobs(specs, executor, jobs=jobs)
         by_key = {o.key: o for o in outcomes}
         out = []

@@ -53,28 +53,61 @@ def adept_counts(
     """Schemas (not generalised) after each step of one ``adept_progression`` run, those of
     them with the finger's field mapped (``/smc/map`` vision links), and the step each stage
     starts at."""
-    from pschema.log import read_log
     from pschema.run.api import execute, prepare
 
     path = curriculum or ROOT / "curricula/adept_progression.yaml"
     with tempfile.TemporaryDirectory() as d:
         res = execute(prepare(path, seed=seed, perception="state"), Path(d))
-        log = read_log(res.run_dir / "log.mcap")
-        created = [0] * (sum(int(r["steps"]) for r in res.rows) + 1)
-        mapped = [0] * len(created)
-        starts: dict[str, int] = {}
-        for e in log.entries:
-            if e.topic == "/smc/map" and e.json()["map"] == "vision":
-                mapped[int(e.json()["step"])] += 1
-            if e.topic == "/curriculum/stage" and e.json()["event"] == "start":
-                starts[e.json()["stage"]] = int(e.json()["step"])
-            if e.topic == "/agent/schemas" and e.json()["kind"] in ("created", "counter_example"):
-                created[int(e.json()["step"])] += 1
+        return counts_of(res.run_dir, res.rows)
+
+
+def counts_of(run_dir: Path, rows: Sequence[dict[str, Any]]
+              ) -> tuple[list[int], list[int], dict[str, int]]:
+    """:func:`adept_counts` from a finished run's directory and its summary rows."""
+    from pschema.log import read_log
+
+    log = read_log(Path(run_dir) / "log.mcap")
+    created = [0] * (sum(int(r["steps"]) for r in rows) + 1)
+    mapped = [0] * len(created)
+    starts: dict[str, int] = {}
+    for e in log.entries:
+        if e.topic == "/smc/map" and e.json()["map"] == "vision":
+            mapped[int(e.json()["step"])] += 1
+        if e.topic == "/curriculum/stage" and e.json()["event"] == "start":
+            starts[e.json()["stage"]] = int(e.json()["step"])
+        if e.topic == "/agent/schemas" and e.json()["kind"] in ("created", "counter_example"):
+            created[int(e.json()["step"])] += 1
     return [int(c) for c in np.cumsum(created)], [int(c) for c in np.cumsum(mapped)], starts
 
 
-def adept_figure(out: Path, seeds: Sequence[int]) -> str:
-    full = {s: adept_counts(s) for s in seeds}
+def plan_adept(seeds: Sequence[int], work: Path) -> list[Any]:
+    """The ``adept_progression`` runs of :func:`adept_figure` as sweep jobs (state perception:
+    the same jobs as Table 5.3's, so ``make tables`` runs them once)."""
+    from pschema.run.launchers import JobSpec
+    from pschema.run.sweep import plan_sweep
+
+    plan = plan_sweep(ROOT / "curricula/adept_progression.yaml", seeds=max(seeds) + 1,
+                      perception="state")
+    return [JobSpec(f"adept/seed-{s.seed}", "adept", s.config_yaml, s.source, s.seed,
+                    s.perception, str(work)) for s in plan.specs if s.seed in seeds]
+
+
+def adept_runs(seeds: Sequence[int], *, executor: str = "serial", jobs: int | None = None
+               ) -> dict[int, tuple[list[int], list[int], dict[str, int]]]:
+    """:func:`adept_counts` of every seed, the runs made by the sweep executors."""
+    from pschema.run.launchers import run_jobs
+
+    with tempfile.TemporaryDirectory(prefix="pschema-smc-") as d:
+        outs = run_jobs(plan_adept(seeds, Path(d)), executor, jobs=jobs)
+        failed = [o for o in outs if o.status != "COMPLETED" or o.run_dir is None]
+        if failed:
+            raise RuntimeError("; ".join(f"{o.key}: {o.error}" for o in failed))
+        return {o.seed: counts_of(Path(str(o.run_dir)), o.rows) for o in outs}
+
+
+def adept_figure(out: Path, seeds: Sequence[int], *, executor: str = "serial",
+                 jobs: int | None = None) -> str:
+    full = adept_runs(seeds, executor=executor, jobs=jobs)
     runs = {s: (c, st) for s, (c, _, st) in full.items()}
     n = max(len(c) for c, _ in runs.values())
 
@@ -177,15 +210,37 @@ def release_curves(seed: int, release: int, body: Any) -> tuple[np.ndarray, np.n
     return np.array(cov), np.array(err)
 
 
-def release_figure(out: Path, seeds: Sequence[int]) -> str:
+_BODY: Any = None
+
+
+def _release_job(job: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`release_curves` in a pool worker (one iCub body per worker)."""
+    global _BODY
+    if _BODY is None:
+        from pschema.body.registry import make_embodiment
+
+        _BODY = make_embodiment("icub", {}, "state", 0)
+    return release_curves(job[0], job[1], _BODY)
+
+
+def release_figure(out: Path, seeds: Sequence[int], *, jobs: int | None = None) -> str:
     from pschema.body.registry import make_embodiment
 
-    body = make_embodiment("icub", {}, "state", 0)
     steps = np.arange(EVERY, ARM_BUDGET + 1, EVERY)
     results: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    for v in RELEASE_VARIANTS:
-        k = release_after(v)
-        curves = [release_curves(s, k, body) for s in seeds]
+    todo = [(s, release_after(v)) for v in RELEASE_VARIANTS for s in seeds]
+    if jobs is not None and jobs > 1:
+        # each (seed, release) is independent and deterministic: spread over processes
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as pool:
+            got = list(pool.map(_release_job, todo, chunksize=max(1, len(todo) // (4 * jobs))))
+    else:
+        body = make_embodiment("icub", {}, "state", 0)
+        got = [release_curves(s, k, body) for s, k in todo]
+    for i, v in enumerate(RELEASE_VARIANTS):
+        curves = got[i * len(seeds):(i + 1) * len(seeds)]
         results[v] = (np.array([c for c, _ in curves]), np.array([e for _, e in curves]))
     plt = _pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -233,12 +288,17 @@ def release_figure(out: Path, seeds: Sequence[int]) -> str:
     return text
 
 
-def write_smc(out: Path, seeds: Iterable[int]) -> None:
-    """Both figures and their tables into ``out``."""
+def write_smc(out: Path, seeds: Iterable[int], *, executor: str = "serial",
+              jobs: int | None = None) -> None:
+    """Both figures and their tables into ``out``; the Adept's runs on ``executor``, the
+    release study over ``jobs`` processes (default: one per CPU unless serial)."""
     s = list(seeds)
     out.mkdir(parents=True, exist_ok=True)
-    adept_figure(out, s)
-    release_figure(out, s)
+    adept_figure(out, s, executor=executor, jobs=jobs)
+    import os
+
+    n = 1 if executor == "serial" else (jobs or os.cpu_count() or 1)
+    release_figure(out, s, jobs=n)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

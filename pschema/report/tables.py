@@ -133,16 +133,23 @@ def stage_facts(run: checks.Run) -> dict[str, Any]:
     return {"gen_step": gen_step, "rates": rates, "stacking_schema": stack}
 
 
+def _todo(seeds: int, seeds_long: int, keys: Sequence[str] | None = None
+          ) -> dict[str, tuple[Path, int]]:
+    """{key: (curriculum, seeds)} of :func:`run_all`."""
+    todo = {k: (p, seeds_long if k in LONG else seeds) for k, p in CURRICULA.items()}
+    todo.update({k: (p, seeds) for k, p in experiment_curricula().items()})
+    if keys is not None:
+        todo = {k: v for k, v in todo.items() if k in keys}
+    return todo
+
+
 def run_all(
     seeds: int = 20, seeds_long: int = 3, *, executor: str = "process", jobs: int | None = None,
     keys: Sequence[str] | None = None, runs_dir: Path | None = None,
     progress: Callable[[str], None] | None = None, ablations: Sequence[str] = (),
 ) -> dict[str, Sweep]:
     """Run every table's and experiment's curriculum over its seeds; analyse each run."""
-    todo = {k: (p, seeds_long if k in LONG else seeds) for k, p in CURRICULA.items()}
-    todo.update({k: (p, seeds) for k, p in experiment_curricula().items()})
-    if keys is not None:
-        todo = {k: v for k, v in todo.items() if k in keys}
+    todo = _todo(seeds, seeds_long, keys)
     tmp = None if runs_dir is not None else tempfile.mkdtemp(prefix="pschema-tables-")
     out = runs_dir if runs_dir is not None else Path(str(tmp))
     try:
@@ -792,6 +799,75 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--executor", default="process", choices=("serial", "process", "ray"))
     ap.add_argument("--jobs", type=int, default=None)
     a = ap.parse_args(argv)
+    from pschema.run.launchers import shared_runs
+
+    # every section's runs into one place: a job that recurs across sections (Table 5.4's and
+    # the agreement's state runs, Exp. 8-11 in the tables and the language figures, the
+    # Adept's progression in Table 5.3 and its babbling figure) is run once, and one pool (or
+    # Ray instance) serves every section (issue 28)
+    with tempfile.TemporaryDirectory(prefix="pschema-tables-runs-") as shared_dir, \
+            shared_runs(Path(shared_dir)) as shared:
+        if a.executor != "serial":
+            # every job known before any runs, longest first, so no section waits on another's
+            # tail (the later ones find their runs done)
+            todo = plan_everything(a.seeds, a.seeds_long, a.seeds_literal)
+            run_jobs(todo, a.executor, jobs=a.jobs,
+                     progress=lambda o, n, total: print(
+                         f"[{n}/{total}] {o.key} {o.status}" + (f": {o.error}" if o.error else ""),
+                         file=sys.stderr))
+        _sections(a)
+        print(f"{shared.ran} runs made, {shared.reused} reused", file=sys.stderr)
+    print(f"wrote {a.out}", file=sys.stderr)
+    return 0
+
+
+def plan_everything(seeds: int, seeds_long: int, seeds_literal: int) -> list[JobSpec]:
+    """The jobs of every section of ``make tables`` that do not wait on another's result (all
+    but the populations' later generations, whose teachers are the earlier ones), each once,
+    the longest kinds first (rendered perception, then Exp. 3 scenario 3)."""
+    from pschema.report import (
+        agreement,
+        classifier,
+        language,
+        perturb,
+        population,
+        smc,
+        translation,
+    )
+    from pschema.run.launchers import job_identity
+    from pschema.run.sweep import plan_sweep
+
+    work = Path(tempfile.gettempdir())  # not used: the shared runs have their own folder
+    specs = plan_jobs(work, _todo(seeds, seeds_long))
+    specs += language.plan_curricula(tuple(language.CURRICULA), range(seeds), work)
+    specs += smc.plan_adept(range(seeds), work)
+    specs += plan_jobs(work, _todo(seeds, seeds_long, ["exp11_sentences"]), ["no_words"])
+    lit = _todo(seeds_literal, min(seeds_literal, seeds_long))
+    specs += plan_jobs(work, lit, ["thesis_literal"])
+    specs += perturb.plan_perturbations(PERTURB_SEEDS, work)
+    specs += translation.plan_translation(list(range(seeds)), work)
+    specs += classifier.plan(list(range(seeds)), work)
+    specs += agreement.plan_agreement(range(seeds), agreement.MAKE_TABLES_LONG_SEEDS,
+                                      agreement.MAKE_TABLES_OTHER_SEEDS, work)
+    for n, first in ((population.POPULATION, 0), (population.PAIRED, 1000)):  # generation 0
+        specs += plan_sweep(population.CURRICULUM, seeds=n, first_seed=first,
+                            perception="state").specs
+    seen: set[str] = set()
+    unique = []
+    for s in specs:
+        i = job_identity(s)
+        if i not in seen:
+            seen.add(i)
+            unique.append(s)
+    unique.sort(key=lambda s: (s.perception != "rendered", s.variant not in LONG))
+    return unique
+
+
+#: the seeds of results/perturbations.md (:func:`pschema.report.perturb.write_perturbations`)
+PERTURB_SEEDS = (0, 1)
+
+
+def _sections(a: argparse.Namespace) -> None:
     sweeps = run_all(a.seeds, a.seeds_long, executor=a.executor, jobs=a.jobs, runs_dir=a.runs,
                      progress=lambda line: print(line, file=sys.stderr))
     write_all(sweeps, a.out)
@@ -803,7 +879,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the Adept's babbling curve (2011 paper, Fig. 3) and the elbow release-timing study
     from pschema.report.smc import write_smc
 
-    write_smc(a.out, range(a.seeds))
+    write_smc(a.out, range(a.seeds), executor=a.executor, jobs=a.jobs)
     # both readings of Fig. 5.39, and Exp. 11 against its no-words control (same seeds)
     control = run_control(a.seeds, executor=a.executor, jobs=a.jobs)
     readings_and_control(sweeps, control, a.out)
@@ -815,7 +891,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # robustness of each outcome to perturbations (pschema/report/perturb.py)
     from pschema.report.perturb import write_perturbations
 
-    write_perturbations(a.out, executor=a.executor, jobs=a.jobs)
+    write_perturbations(a.out, PERTURB_SEEDS, executor=a.executor, jobs=a.jobs)
     # Exp. 14 (§6.2.4): naming and translation through experience, against two baselines
     from pschema.report.translation import write_translation
 
@@ -833,8 +909,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     from pschema.report.population import write_population
 
     write_population(a.out, executor=a.executor, jobs=a.jobs)
-    print(f"wrote {a.out}", file=sys.stderr)
-    return 0
 
 
 if __name__ == "__main__":

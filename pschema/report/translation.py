@@ -109,18 +109,26 @@ def trials(run_dir: Path, lexicon: Mapping[str, Mapping[str, str]] = LEXICON) ->
     return out
 
 
+def plan_translation(seeds: Sequence[int], work: Path,
+                     lexicon: Mapping[str, Mapping[str, str]] = LEXICON) -> list[Any]:
+    """The jobs of :func:`run_translation`."""
+    from pschema.run.launchers import JobSpec
+    from pschema.run.sweep import plan_sweep
+
+    plan = plan_sweep(CURRICULUM, seeds=len(seeds), first_seed=min(seeds), perception="state")
+    return [JobSpec(s.key, s.variant, renamed(s.config_yaml, lexicon), s.source, s.seed,
+                    s.perception, str(work / str(s.seed)))
+            for s in plan.specs if s.seed in seeds]
+
+
 def run_translation(
     seeds: Sequence[int], work: Path, *, lexicon: Mapping[str, Mapping[str, str]] = LEXICON,
     executor: str = "process", jobs: int | None = None,
 ) -> dict[int, list[Trial]]:
     """Run exp14 (state perception) on ``seeds`` with ``lexicon``'s words; trials per seed."""
-    from pschema.run.launchers import JobSpec, run_jobs
-    from pschema.run.sweep import plan_sweep
+    from pschema.run.launchers import run_jobs
 
-    plan = plan_sweep(CURRICULUM, seeds=len(seeds), first_seed=min(seeds), perception="state")
-    specs = [JobSpec(s.key, s.variant, renamed(s.config_yaml, lexicon), s.source, s.seed,
-                     s.perception, str(work / str(s.seed)))
-             for s in plan.specs if s.seed in seeds]
+    specs = plan_translation(seeds, work, lexicon)
     outs = run_jobs(specs, executor, jobs=jobs)
     failed = [o for o in outs if o.status != "COMPLETED"]
     if failed:

@@ -237,11 +237,119 @@ def run_jobs(
 
         raise UnknownNameError("executor", executor, EXECUTORS)
     n = max(1, jobs or os.cpu_count() or 1)
+    if _SHARED is not None and specs:
+        return _SHARED.run(specs, executor, n, ray_address, progress)
+    return _run_jobs(specs, executor, n, ray_address, progress)
+
+
+def _run_jobs(specs: Sequence[JobSpec], executor: str, n: int, ray_address: str | None,
+              progress: Progress | None) -> list[JobOutcome]:
     if executor == "serial" or not specs:
         return _serial(specs, progress)
     if executor == "process":
         return _process(specs, min(n, len(specs)), progress)
     return _ray(specs, n, ray_address or os.environ.get("RAY_ADDRESS") or None, progress)
+
+
+# ---------------------------------------------------------------------------- shared runs
+
+
+def job_identity(spec: JobSpec) -> str:
+    """What determines a job's run: its resolved curriculum, its base file (the manifest's
+    source), its seed and perception mode. Two jobs with the same identity produce the same log
+    (same curriculum + seed => same log content), wherever their run directory is."""
+    import hashlib
+
+    text = json.dumps([spec.config_yaml, spec.source, spec.seed, spec.perception])
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+class SharedRuns:
+    """The runs of every sweep started while :func:`shared_runs` is active (``make tables``:
+    the same curriculum and seed recur across its report sections): a job whose
+    :func:`job_identity` was run before is not run again, its outcome (run directory, rows) is
+    the earlier one's under the caller's key and variant. Jobs run into ``root/<identity>/``,
+    which outlives the callers' own (often temporary) output folders; a process pool (or the
+    local Ray instance) is kept for the whole context rather than started per sweep, so its
+    workers' imports are paid once."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = root
+        self.done: dict[str, JobOutcome] = {}
+        self.pool: Any = None
+        self.pool_workers = 0
+        self.ray_started = False
+        self.ran = 0  # jobs run
+        self.reused = 0  # jobs answered from an earlier run
+
+    def run(self, specs: Sequence[JobSpec], executor: str, n: int, ray_address: str | None,
+            progress: Progress | None) -> list[JobOutcome]:
+        from dataclasses import replace
+
+        ids = [job_identity(s) for s in specs]
+        todo: dict[str, JobSpec] = {}
+        for i, s in zip(ids, specs, strict=True):
+            if i not in self.done and i not in todo:
+                # its own key (the callers' keys need not be unique across sweeps)
+                todo[i] = replace(s, key=i, out_dir=str(self.root / i[:20]))
+        count = [0]
+
+        def report(o: JobOutcome) -> None:
+            count[0] += 1
+            if progress:
+                progress(o, count[0], len(specs))
+
+        for i, s in zip(ids, specs, strict=True):
+            if i in self.done:
+                report(replace(self.done[i], key=s.key, variant=s.variant))
+        first = {i: s for s, i in zip(specs, ids, strict=True) if i in todo}
+        if todo:
+            fresh = list(todo.values())
+
+            def ran(o: JobOutcome, k: int, total: int) -> None:
+                s = first[o.key]
+                report(replace(o, key=s.key, variant=s.variant))
+
+            outs = _run_jobs(fresh, executor, n, ray_address, ran)
+            for t, o in zip(fresh, outs, strict=True):
+                if o.status == "COMPLETED":  # a failed job is run again if asked again
+                    self.done[t.key] = o
+            self.ran += len(fresh)
+            got = dict(zip(todo, outs, strict=True))
+        else:
+            got = {}
+        self.reused += len(specs) - len(todo)
+        return [replace(self.done.get(i) or got[i], key=s.key, variant=s.variant)
+                for i, s in zip(ids, specs, strict=True)]
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+            self.pool = None
+        if self.ray_started:
+            import ray
+
+            ray.shutdown()
+            self.ray_started = False
+
+
+_SHARED: SharedRuns | None = None
+
+
+@contextlib.contextmanager
+def shared_runs(root: Path) -> Iterator[SharedRuns]:
+    """While active, :func:`run_jobs` runs each distinct job once (:class:`SharedRuns`), into
+    ``root``, on one process pool / Ray instance kept for the whole context."""
+    global _SHARED
+    if _SHARED is not None:  # nested: the outer context's runs are shared
+        yield _SHARED
+        return
+    _SHARED = SharedRuns(Path(root))
+    try:
+        yield _SHARED
+    finally:
+        shared, _SHARED = _SHARED, None
+        shared.close()
 
 
 def _serial(specs: Sequence[JobSpec], progress: Progress | None) -> list[JobOutcome]:
@@ -326,7 +434,20 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
             return
         collect(fut, spec)
 
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
+    def new_pool(n: int) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_worker_init)
+
+    shared = _SHARED
+    keep = False  # the shared pool outlives this sweep (SharedRuns)
+    if shared is not None:
+        if shared.pool is None or shared.pool_workers < workers:
+            if shared.pool is not None:
+                shared.pool.shutdown(wait=True)
+            shared.pool, shared.pool_workers = new_pool(max(workers, shared.pool_workers)), \
+                max(workers, shared.pool_workers)
+        pool, keep = shared.pool, True
+    else:
+        pool = new_pool(workers)
     futs: dict[Future[JobOutcome], JobSpec] = {}
     todo = list(specs)
     try:
@@ -339,8 +460,9 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
                 pool.shutdown(wait=True, cancel_futures=True)
                 print(f"a sweep worker died: {len(todo)} job(s) run again "
                       f"({', '.join(s.key for s in todo)})", file=sys.stderr)
-                pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx,
-                                           initializer=_worker_init)
+                pool, keep = new_pool(min(workers, len(todo))), False
+                if shared is not None:  # the broken shared pool is not used again
+                    shared.pool = None
     except KeyboardInterrupt:
         for fut in futs:
             fut.cancel()  # queued: never started
@@ -355,9 +477,12 @@ def _process(specs: Sequence[JobSpec], workers: int, progress: Progress | None) 
         outcomes = [results.get(s.key) or _from_disk(s, Path(s.out_dir), wait=30.0)
                     for s in specs]
         pool.shutdown(wait=True, cancel_futures=True)
+        if shared is not None:
+            shared.pool = None
         raise SweepInterrupted(outcomes) from None
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if not keep or shared is None or shared.pool is not pool:
+            pool.shutdown(wait=True, cancel_futures=True)
     return [results[s.key] for s in specs]
 
 
@@ -380,6 +505,8 @@ def _ray(
         with _loopback_only(loopback):
             _ray_init(ray, address, jobs, logging_level=logging.ERROR, configure_logging=True)
         started = True
+        if _SHARED is not None:  # kept for the context's other sweeps, shut down at its end
+            _SHARED.ray_started, started = True, False
     results: dict[str, JobOutcome] = {}
     refs: dict[Any, JobSpec] = {}
 
