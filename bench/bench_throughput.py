@@ -8,8 +8,13 @@ change in the machine's load falls on both. Each measurement is a fresh interpre
 minute (wall), and CPU seconds per run (the interpreter and its pool workers: what the load
 of other processes does not inflate as much).
 
+``--executor ray`` runs the same jobs as Ray tasks: on a local instance started by the run, or
+on the cluster at ``--ray-address`` (e.g. a head started apart with ``ray start --head``,
+docs/SCALING.md); the CPU column then counts only the driver (the cluster's workers are not
+its children).
+
 Run: ``python bench/bench_throughput.py --baseline-code /tmp/base [--keys table_5_3,table_5_4]
-[--seeds 4] [--repeats 3] [--jobs 2]``.
+[--seeds 4] [--repeats 3] [--jobs 2] [--executor process|ray] [--ray-address HOST:PORT]``.
 """
 
 from __future__ import annotations
@@ -32,17 +37,20 @@ from pathlib import Path
 from pschema.report import tables
 from pschema.run.launchers import run_jobs
 keys, seeds, jobs = sys.argv[1].split(","), int(sys.argv[2]), int(sys.argv[3])
+executor, address = sys.argv[4], sys.argv[5] or None
 with tempfile.TemporaryDirectory() as d:
     specs = tables.plan_jobs(Path(d), {k: (tables.CURRICULA[k], seeds) for k in keys})
-    outs = run_jobs(specs, "process", jobs=jobs)
+    outs = run_jobs(specs, executor, jobs=jobs, ray_address=address)
     print(json.dumps({"runs": len(outs), "ok": sum(o.status == "COMPLETED" for o in outs)}))
 """
 
 
-def one(code: Path, keys: str, seeds: int, jobs: int) -> dict[str, float]:
+def one(code: Path, keys: str, seeds: int, jobs: int, executor: str = "process",
+        address: str = "") -> dict[str, float]:
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    r = subprocess.run([sys.executable, "-c", _CHILD, keys, str(seeds), str(jobs)], cwd=code,
+    r = subprocess.run([sys.executable, "-c", _CHILD, keys, str(seeds), str(jobs), executor,
+                        address], cwd=code,
                        env={**os.environ, "PYTHONPATH": str(code), "MUJOCO_GL": "egl"},
                        check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t
@@ -60,14 +68,18 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--executor", default="process", choices=("process", "ray"))
+    ap.add_argument("--ray-address", default="", help="a running cluster (default: a local "
+                    "instance per measurement)")
     a = ap.parse_args()
     codes = [("this code", ROOT)] + ([("baseline", a.baseline_code)] if a.baseline_code else [])
     got: dict[str, list[dict[str, float]]] = {name: [] for name, _ in codes}
     for _ in range(a.repeats):
         for name, code in codes:
-            got[name].append(one(code, a.keys, a.seeds, a.jobs))
-    print(f"Sweep throughput: {a.keys} x {a.seeds} seeds on the process pool ({a.jobs} workers); "
-          f"medians of {a.repeats}")
+            got[name].append(one(code, a.keys, a.seeds, a.jobs, a.executor, a.ray_address))
+    where = (f"the process pool ({a.jobs} workers)" if a.executor == "process" else
+             f"Ray ({a.ray_address or f'a local instance, {a.jobs} CPUs'})")
+    print(f"Sweep throughput: {a.keys} x {a.seeds} seeds on {where}; medians of {a.repeats}")
     print(f"{'code':>10} | {'runs':>4} | {'wall s':>7} | {'runs/min':>8} | {'CPU s/run':>9}")
     print("-" * 52)
     for name, _ in codes:

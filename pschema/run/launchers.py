@@ -276,6 +276,8 @@ class SharedRuns:
     def __init__(self, root: Path) -> None:
         self.root = root
         self.done: dict[str, JobOutcome] = {}
+        #: plan_sweep's resolved jobs, by (curriculum, ablations, overrides, seed, perception)
+        self.plans: dict[tuple[Any, ...], tuple[str, str, str, str]] = {}
         self.pool: Any = None
         self.pool_workers = 0
         self.ray_started = False

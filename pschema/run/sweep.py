@@ -95,19 +95,31 @@ def plan_sweep(
     seed_list = list(range(first_seed, first_seed + seeds))
     specs: list[JobSpec] = []
     cid, percept = "", perception or ""
+    from pschema.run import launchers
+
+    # within shared runs (make tables), a job planned once is not resolved again
+    memo = launchers._SHARED.plans if launchers._SHARED is not None else None
     for v in variants:
         for s in seed_list:
-            job = prepare(base, ablations=v.ablations, overrides=overrides, seed=s,
-                          perception=perception)
-            cid, percept = job.curriculum.id, job.perception
-            if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
-                # a person at a terminal cannot attend a sweep's jobs: refuse before any output
-                raise UsageError(f"{base}: a stage has an interactive caregiver (a person at "
-                                 "the terminal): run it with 'pschema run', not in a sweep")
+            mkey = (str(base), v.ablations, tuple(overrides), s, perception)
+            if memo is not None and mkey in memo:
+                cid, percept, text, percept_job = memo[mkey]
+            else:
+                job = prepare(base, ablations=v.ablations, overrides=overrides, seed=s,
+                              perception=perception)
+                cid, percept = job.curriculum.id, job.perception
+                if any(getattr(st, "interactive", False) for st in job.curriculum.stages):
+                    # a person at a terminal cannot attend a sweep's jobs: refuse before any
+                    # output
+                    raise UsageError(f"{base}: a stage has an interactive caregiver (a person "
+                                     "at the terminal): run it with 'pschema run', not in a "
+                                     "sweep")
+                text, percept_job = resolved_yaml(job.curriculum), job.perception
+                if memo is not None:
+                    memo[mkey] = (cid, percept, text, percept_job)
             specs.append(JobSpec(
-                key=f"{v.name}/seed-{s}", variant=v.name,
-                config_yaml=resolved_yaml(job.curriculum), source=str(base), seed=s,
-                perception=job.perception, out_dir="",
+                key=f"{v.name}/seed-{s}", variant=v.name, config_yaml=text, source=str(base),
+                seed=s, perception=percept_job, out_dir="",
             ))
     return SweepPlan(Path(base), cid, variants, seed_list, percept, list(overrides), specs)
 
