@@ -19,6 +19,7 @@ Usage: ``python -m pschema.report.tables [--out results] [--seeds 20] [--seeds-l
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import shutil
 import statistics
@@ -805,8 +806,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the agreement's state runs, Exp. 8-11 in the tables and the language figures, the
     # Adept's progression in Table 5.3 and its babbling figure) is run once, and one pool (or
     # Ray instance) serves every section (issue 28)
-    with tempfile.TemporaryDirectory(prefix="pschema-tables-runs-") as shared_dir, \
-            shared_runs(Path(shared_dir)) as shared:
+    # with --runs the shared runs are kept there: a make tables stopped midway, run again
+    # with the same --runs, takes every run that completed from the folder
+    with contextlib.ExitStack() as stack:
+        shared_dir = (a.runs / "shared" if a.runs is not None else Path(stack.enter_context(
+            tempfile.TemporaryDirectory(prefix="pschema-tables-runs-"))))
+        shared = stack.enter_context(shared_runs(shared_dir))
         if a.executor != "serial":
             # every job known before any runs, longest first, so no section waits on another's
             # tail (the later ones find their runs done)
