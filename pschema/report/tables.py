@@ -12,8 +12,13 @@ check, :mod:`pschema.report.checks`, per seed), ``results/summary.json`` and
 ``results/versions.json`` (the Python and package versions that produced them, and the hash of
 ``requirements.lock``, so a byte difference can be traced to a version).
 
+Every section's runs are shared (:func:`pschema.run.launchers.shared_runs`): a job recurring
+across sections runs once, on one pool for the whole of ``make tables``, and the jobs of every
+section are run first in one sweep (:func:`plan_everything`); ``--runs DIR`` keeps them, so
+a ``make tables`` stopped midway and run again with the same ``--runs`` resumes.
+
 Usage: ``python -m pschema.report.tables [--out results] [--seeds 20] [--seeds-long 3]
-[--executor process] [--jobs N]``
+[--executor process] [--jobs N] [--runs DIR]``
 """
 
 from __future__ import annotations
