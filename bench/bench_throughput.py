@@ -52,7 +52,9 @@ def one(code: Path, keys: str, seeds: int, jobs: int, executor: str = "process",
     r = subprocess.run([sys.executable, "-c", _CHILD, keys, str(seeds), str(jobs), executor,
                         address], cwd=code,
                        env={**os.environ, "PYTHONPATH": str(code), "MUJOCO_GL": "egl"},
-                       check=True, capture_output=True, text=True)
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"{code}: the measurement failed:\n{r.stderr[-3000:]}")
     wall = time.perf_counter() - t
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
