@@ -8,5 +8,6 @@ mechanism:
   keep_relations: false       # not in Alg. 3-7
   ties: first                 # "the schema with the highest excitation" found by a scan
   raised_reach: line_of_sight # §4.2.3 "along a given gaze direction"
+  hand_when_holding: own_blob  # §4.2.2 the hand's own colour blob, holding or not
   vision_order: babble        # appendix A.1: vision lifted while babbling goes on
   spot_survey: at_effector    # §5.2 the hand's own place, unchecked

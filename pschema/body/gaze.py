@@ -39,6 +39,12 @@ _FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016
 #: carrying it goes to (``raised_reach: over_block``): half a block's half-width, so the released
 #: block rests on the other's top face (measured: released 2.1-2.9 cm off, it slid off)
 OVER_TOLERANCE = BLOCK_HALF / 2
+#: the held block's centre over the lower block's (``raised_reach: over_seen``): offsets
+#: within :data:`OVER_TOLERANCE` on a 2 mm grid, nearest straight above first
+_OVER_DISC = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.01, 0.01, 11)
+                     for dy in np.linspace(-0.01, 0.01, 11)
+                     if np.hypot(dx, dy) <= OVER_TOLERANCE + 1e-9),
+                    key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
 class GazeEmbodiment(MujocoEmbodiment):
@@ -121,7 +127,8 @@ class GazeEmbodiment(MujocoEmbodiment):
         self._actions = [*self._reach, *extra]
 
     #: mechanism switches (pschema.run.loop.apply_body_switches, docs/ALGORITHMS.md)
-    raised_reach = "gaze_cell"  # or "over_block", "line_of_sight"
+    raised_reach = "over_seen"  # or "gaze_cell", "over_block", "line_of_sight"
+    hand_when_holding = "with_object"  # or "own_blob"
     spot_survey = "seen_in_field"  # or "at_effector"
 
     def resurvey(self) -> None:
@@ -206,13 +213,9 @@ class GazeEmbodiment(MujocoEmbodiment):
         the learnt cell centres only)."""
         if not r.reachable or not bool(self.params.get("reach_seen", True)):
             return None
-        # the blocks as perception sees them (rendered: colour blobs in the left eye)
-        left = self._pixels()[0]
-        seen = [self.physics.object_pos(n) for n in self.present_objects()
-                if n != self._held and n in left and self._gaze(left[n]) == r.gaze]
-        if not seen:
+        top = self._seen_in(r)
+        if top is None:
             return None
-        top = max(seen, key=lambda p: float(p[2]))
         over = np.array([float(top[0]), float(top[1]), float(top[2]) - BLOCK_HALF + float(r.hand[2])])
         if float(np.hypot(over[0] - r.hand[0], over[1] - r.hand[1])) < 1e-3 and \
                 abs(float(over[2] - r.hand[2])) < 1e-3:
@@ -225,6 +228,14 @@ class GazeEmbodiment(MujocoEmbodiment):
         if not self._within_reach(float(point[0]), float(point[1])):
             return None
         return point, np.asarray(self._ik(self, r.q, point))
+
+    def _seen_in(self, r: Any) -> np.ndarray | None:
+        """The top block (not the held one) perception sees in ``r``'s gaze cell (rendered: its
+        colour blob in the left eye), or None."""
+        left = self._pixels()[0]
+        seen = [self.physics.object_pos(n) for n in self.present_objects()
+                if n != self._held and n in left and self._gaze(left[n]) == r.gaze]
+        return max(seen, key=lambda p: float(p[2])) if seen else None
 
     def location_at(self, x: float, y: float) -> Location | None:
         """A continuous place on the table at ``(x, y)`` (``at: random_place``): labelled with
@@ -256,19 +267,25 @@ class GazeEmbodiment(MujocoEmbodiment):
         Straight up from ``r``'s hand position can leave the gaze cell it reaches to (the eyes
         look down obliquely), so the raised hand goes to the point at the clearance height that
         is still in ``r``'s gaze cell and nearest the point straight above: moving towards the
-        eye along the line of sight until the cell is reached. The hand over the lower block is
-        then seen at its gaze, as in Fig. 5.44.
+        eye along the line of sight until the cell is reached (``gaze_cell``).
 
-        ``raised_reach: over_block``: that point, unless the held block would then not
-        be over the block the reach goes to — its centre more than :data:`OVER_TOLERANCE` from
-        the point straight above (a block released further off slides from the other's top
-        face): the eyes look down at 40-70°, so near the cell's far edge the first point in the
-        cell at the clearance height is 2-5 cm towards the eye. Then the held block goes
-        straight over the other (§5.13 "when the robot holds the first object over the second";
-        Fig. 5.44's two objects at one gaze), and the hand is seen where it is — at many places
-        one cell further than the reach (a surprise: docs/ALGORITHMS.md "Switches").
-        ``gaze_cell`` (ours): always the point in the cell; ``line_of_sight`` (literal): along
-        the gaze line all the way.
+        ``raised_reach: over_seen`` (ours): what goes to the gaze cell is the held block — the
+        hand and the object it holds are "in the same location" (§5.6.1; Fig. 5.44: "Obj. 3 at
+        -3.64, 80.09 … Hand at -3.64, 80.09"), which is where perception sees the hand while
+        holding (``hand_when_holding: with_object``). Over a block seen in the cell, the held
+        block goes over it (§5.13 "when the robot holds the first object over the second"): its
+        centre within :data:`OVER_TOLERANCE` of the other's, at the point nearest straight above
+        where it is still seen in the cell; where there is none (the eyes look down at 40-70°
+        and a gaze cell is 8°, so near a cell's far edge every such point is seen in the next
+        cell) straight over it, seen one cell further. With no block seen in the cell, the
+        held block at the clearance height in the cell, as ``gaze_cell`` does for the hand.
+
+        ``over_block``: the hand's point in the cell, unless the held block would then not be
+        over the block the reach goes to — its centre more than :data:`OVER_TOLERANCE` from the
+        point straight above (a block released further off slides from the other's top face):
+        then the held block straight over the other. ``gaze_cell``: always the hand's point in
+        the cell (the held block 2-5 cm off the other at a third to a half of the places);
+        ``line_of_sight`` (literal): along the gaze line all the way.
         """
         lift = self.lift
         hand = np.asarray(r.hand if over is None else over, dtype=float)
@@ -278,17 +295,24 @@ class GazeEmbodiment(MujocoEmbodiment):
         target = along
         if self.raised_reach == "line_of_sight":  # switch: along the gaze line all the way
             return np.asarray(self._ik(self, r.q, target))
+        # the held block hangs at the grasp's offset from the hand
+        held = np.asarray(self._offset, dtype=float) if self.raised_reach == "over_seen" else np.zeros(3)
+        off = np.array([float(self._offset[0]), float(self._offset[1]), 0.0])
+        if self.raised_reach == "over_seen" and (below := self._seen_in(r)) is not None:
+            above = np.array([float(below[0]), float(below[1]), float(up[2])]) - off
+            for d in _OVER_DISC:
+                if self._gaze_of_point(above + d + held, robust=True) == r.gaze:
+                    return np.asarray(self._ik(self, r.q, above + d))
+            return np.asarray(self._ik(self, r.q, above))
         for s in np.linspace(0.0, 1.0, 21):
             p = up + (along - up) * s
             # in the cell with a margin: the first point in it is on the cell's edge, where the
             # hand's blob, a fraction of a pixel from its projected centre, may be seen in the
             # next cell (rendered and state perception then disagree, issue 30)
-            if self._gaze_of_point(p, robust=True) == r.gaze:
+            if self._gaze_of_point(p + held, robust=True) == r.gaze:
                 target = p
                 break
         if self.raised_reach == "over_block":
-            # the held block hangs at the grasp's offset from the hand
-            off = np.array([float(self._offset[0]), float(self._offset[1]), 0.0])
             block = target + off
             if float(np.hypot(block[0] - up[0], block[1] - up[1])) > OVER_TOLERANCE:
                 target = up - off
@@ -445,8 +469,14 @@ class GazeEmbodiment(MujocoEmbodiment):
         eff = self.effector_id
         obs: list[Observation] = []
         now = self.sim_time
-        if eff in left:
-            g = self._gaze(left[eff])
+        # §5.6.1: holding, "the hand and object [are] in the same location" (the simulator's
+        # virtual grasp attaches the object to the hand, §4.2.1; Fig. 5.44 prints the hand at
+        # the held object's coordinates): ``hand_when_holding: with_object`` sees the hand at
+        # the held block's blob; ``own_blob``: at its own, a block's height above it
+        seen_at = (self._held if self.hand_when_holding == "with_object" and self._held is not None
+                   and self._held in left else eff)
+        if seen_at in left:
+            g = self._gaze(left[seen_at])
             if g is not None:
                 obs.append(Observation("visual", id=eff, colour=self.reported_colour, x=g[0], y=g[1]))
         for n in self.present_objects():

@@ -348,12 +348,26 @@ class Ties(StrEnum):
 class RaisedReach(StrEnum):
     """Where a reach carrying a block goes (iCub, §4.2.3)."""
 
-    gaze_cell = "gaze_cell"  # ours: raised, still inside the gaze cell reached to
+    gaze_cell = "gaze_cell"  # raised, the hand still inside the gaze cell reached to (ours before)
     #: raised inside the gaze cell reached to, unless the held block would then not be over
     #: the block seen there: then the held block straight over it (the hand is then seen in
     #: the next cell at many places: docs/ALGORITHMS.md "Switches")
     over_block = "over_block"
+    #: ours: the held block (with the hand, §5.6.1) to the gaze cell reached to, over the block seen
+    #: there (its centre within half a block's half-width of the other's) where it is still
+    #: seen in that cell; where no such point is, straight over the other
+    over_seen = "over_seen"
     line_of_sight = "line_of_sight"  # literal: raised along the gaze line all the way
+
+
+class HandWhenHolding(StrEnum):
+    """Where the iCub perceives its hand while it holds a block (§5.6.1)."""
+
+    #: ours: at the held block: "the hand and object in the same location" (§5.6.1; the virtual
+    #: grasp attaches the object to the hand, §4.2.1; Fig. 5.44)
+    with_object = "with_object"
+    #: at the hand's own colour blob (§4.2.2), a block's height above the held one (ours before)
+    own_blob = "own_blob"
 
 
 class VisionOrder(StrEnum):
@@ -373,6 +387,7 @@ class SpotSurvey(StrEnum):
 ActivationsField = Annotated[Activations, _enum_check(Activations, "activation count")]
 TiesField = Annotated[Ties, _enum_check(Ties, "tie-breaking")]
 RaisedReachField = Annotated[RaisedReach, _enum_check(RaisedReach, "raised reach")]
+HandWhenHoldingField = Annotated[HandWhenHolding, _enum_check(HandWhenHolding, "hand when holding")]
 VisionOrderField = Annotated[VisionOrder, _enum_check(VisionOrder, "vision-mapping order")]
 SpotSurveyField = Annotated[SpotSurvey, _enum_check(SpotSurvey, "spot survey")]
 
@@ -398,7 +413,8 @@ class Mechanism(StrictModel):
     #: (not in Alg. 3-7; literal: false)
     keep_relations: bool = True
     ties: TiesField = Ties.seeded_bindings
-    raised_reach: RaisedReachField = RaisedReach.gaze_cell
+    raised_reach: RaisedReachField = RaisedReach.over_seen
+    hand_when_holding: HandWhenHoldingField = HandWhenHolding.with_object
     vision_order: VisionOrderField = VisionOrder.grid
     spot_survey: SpotSurveyField = SpotSurvey.seen_in_field
 

@@ -90,6 +90,8 @@ def apply_body_switches(cur: Curriculum, body: Embodiment) -> None:
     m = cur.mechanism
     if hasattr(body, "raised_reach"):
         body.raised_reach = m.raised_reach.value
+    if hasattr(body, "hand_when_holding"):
+        body.hand_when_holding = m.hand_when_holding.value
     if hasattr(body, "spot_survey") and body.spot_survey != m.spot_survey.value:
         body.spot_survey = m.spot_survey.value
         body.resurvey()  # type: ignore[attr-defined]

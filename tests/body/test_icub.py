@@ -146,5 +146,42 @@ def test_carrying_a_block_over_another_raised_reach_switch(icubs):
         found += 1
         if found == 2:
             break
-    e.raised_reach = "gaze_cell"
+    e.raised_reach = "over_seen"  # the default again (the fixture is shared)
     assert found == 2, "no place where the two switches differ"
+
+
+def test_carrying_over_seen_puts_the_held_block_over_the_other_where_the_hand_is_seen(icubs):
+    # ours (over_seen + with_object, §5.6.1 "the hand and object in the same location", §5.13
+    # "holds the first object over the second"): at the places where the hand's point in the
+    # cell leaves the held block off the other, the held block goes over it, and the hand —
+    # perceived with the block it holds — is seen in the lower block's cell, as in Fig. 5.44
+    from pschema.body.gaze import OVER_TOLERANCE
+
+    e = icubs["state"]
+    rng = np.random.default_rng(0)
+    x0, x1, y0, y1 = e.table
+    lb = next(loc for loc in e.locations("reachable"))
+    found = 0
+    for _ in range(400):
+        lr = e.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
+        if lr is None or not lr.reachable or lr.label == lb.label or np.hypot(
+                lr.xyz[0] - lb.xyz[0], lr.xyz[1] - lb.xyz[1]) < 0.08:
+            continue
+        off_cell, _ = _carry_to(e, lb, lr, "gaze_cell")
+        if off_cell <= 0.03:
+            continue
+        e.hand_when_holding = "own_blob"
+        over, _ = _carry_to(e, lb, lr, "over_seen")
+        assert over <= OVER_TOLERANCE + 0.003, (lr, over)
+        if e._gaze_of_point(e.physics.object_pos("blue")) != lr.label:
+            continue  # every point over the other is seen in the next cell here
+        e.hand_when_holding = "with_object"
+        seen = [o for o in e.perceive().of_type("visual") if o.get("id") == "hand"]
+        assert [(o.get("x"), o.get("y")) for o in seen] == [lr.label]
+        e.execute(Action.of("release"))
+        assert Observation("stacked", top=1, bottom=2) in e.perceive()
+        found += 1
+        if found == 2:
+            break
+    e.raised_reach, e.hand_when_holding = "over_seen", "with_object"  # the defaults again
+    assert found == 2, "no place where the switches differ"

@@ -62,15 +62,15 @@ def test_every_run_of_the_sweep_completed(sweeps):
     assert {k: v for k, v in failed.items() if v} == {}
 
 
-#: why Table 5.4 misses the bar (docs/REPRODUCTION.md, "Table 5.4"): a strict xfail, so the
-#: test fails the day it passes; results/ is byte-checked, so a further fall fails too
-NO_STACK = ("carrying a block, the raised reach stays in its gaze cell, whose points at the "
-            "clearance height are 2-5 cm towards the eye at a third of the continuous places: "
-            "the held block is not over the other ('drop' never said) or slides off it")
+#: why Table 5.4's stack misses the bar (docs/REPRODUCTION.md, "Table 5.4"): a strict xfail, so
+#: the test fails the day it passes; results/ is byte-checked, so a further fall fails too
+NO_STACK = ("carrying a block over another, the held block (where the hand is seen while "
+            "holding, §5.6.1) is 4 cm above the lower one; at places near a gaze cell's far "
+            "edge every point over the lower block is seen one 8-degree cell further, a "
+            "counter-example to touching that 'drop' does not outweigh: no release, no stack")
 
 
-@pytest.mark.parametrize("table", [
-    "table_5_3", pytest.param("table_5_4", marks=pytest.mark.xfail(strict=True, reason=NO_STACK))])
+@pytest.mark.parametrize("table", ["table_5_3", "table_5_4"])
 def test_progression_follows_the_thesis_per_stage_pattern_on_18_of_20_seeds(written, table):
     # stages end on saturation and each seed babbles its own body, so the counts are outcomes:
     # what is checked is which counts rise in which stage (Tables 5.3/5.4), not the numbers
