@@ -4,8 +4,9 @@ The iCub's machinery (§4.2, §5.1.2) generalised to a spec: objects are located
 would fixate them, quantised to a grid (§4.2.2), through maps learnt by sensorimotor babbling
 (the spec's ``gaze.learner`` hook; babble stages replace them as they are learnt, :meth:`develop`).
 The actions are one reach per reach field of those maps, and press / virtual grasp / release
-(§5.1.2); carrying a block, a reach is raised clear of the blocks on the table while staying in
-its gaze cell (the lifted carry, §4.2.3, through the ``actions.reach.ik`` hook). A second camera
+(§5.1.2); carrying a block, a reach is raised clear of the blocks on the table and takes the
+held block to its gaze cell, over a block seen there, the hand seen with the block it holds
+(the lifted carry, §4.2.3, §5.6.1, through the ``actions.reach.ik`` hook). A second camera
 gives a stereo ``reachable`` flag (``perception.stereo``, §5.3) and a short-term memory keeps
 unseen objects a while (``perception.memory``, §3.2.3). Placement spots are surveyed from the
 reach fields: reachable ones under the hand, unreachable ones where the gaze meets the table.
