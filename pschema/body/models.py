@@ -126,6 +126,8 @@ def _compose(scene: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) 
         b.gravcomp = 1.0
     if model.add:
         _add_parts(robot, model, spec_dir, scene_name)
+    if model.posture:  # after the parts: they are fixed to their bodies, and lean with them
+        _set_posture(robot, model, scene_name)
     site = scene.site(model.mount.site)
     if site is None:
         raise UsageError(f"scene {scene_name!r}: scene.xml has no site {model.mount.site!r} to "
@@ -161,4 +163,30 @@ def _add_parts(robot: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str
         frame.attach_body(frag.worldbody.first_body(), "", "")
         for b in list(frag.worldbody.bodies)[1:]:
             frame.attach_body(b, "", "")
+
+
+
+
+def _set_posture(robot: mujoco.MjSpec, model: Any, scene_name: str) -> None:
+    """Bake ``model.posture`` (joint -> degrees) into the model as its rest configuration: each
+    joint's body turned about the joint's axis by that angle and the joint's reference set to it
+    (MuJoCo measures a hinge from ``ref``), so a reset, and the babbling's private data, start
+    in that posture with the joint reading its real angle; the joint's range is unchanged."""
+    for name, deg in model.posture.items():
+        j = robot.joint(name)
+        if j is None:
+            raise UsageError(f"scene {scene_name!r}: model.posture: the model has no joint {name!r}")
+        rad = float(np.radians(float(deg)))
+        value = float(deg) if robot.compiler.degree else rad
+        lo, hi = (float(v) for v in j.range)
+        if j.type != mujoco.mjtJoint.mjJNT_HINGE or np.any(np.asarray(j.pos, float)) or (
+                hi > lo and not lo - 1e-9 <= value <= hi + 1e-9):
+            raise UsageError(f"scene {scene_name!r}: model.posture.{name}: {deg} deg must be "
+                             "within the range of a hinge anchored at its body's origin")
+        axis = np.asarray(j.axis, float) / np.linalg.norm(j.axis)
+        turn, q = np.zeros(4), np.zeros(4)
+        mujoco.mju_axisAngle2Quat(turn, axis, rad)
+        mujoco.mju_mulQuat(q, np.asarray(j.parent.quat, float), turn)
+        j.parent.quat = q
+        j.ref = value
 

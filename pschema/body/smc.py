@@ -157,6 +157,8 @@ class GazeNames:
     #: joint group -> joints a babble stage's ``constraints.joints`` lifts (held while absent);
     #: arm joints are held mid-range, others (the torso) at their rest
     groups: tuple[tuple[str, tuple[str, ...]], ...] = (("elbow", ("elbow",)),)
+    #: saccade babbling within the joints' limits (the spec's ``gaze.babble_range: limits``)
+    within_limits: bool = False
 
 
 def names_of(spec: Any, params: dict) -> GazeNames:
@@ -172,7 +174,8 @@ def names_of(spec: Any, params: dict) -> GazeNames:
     return GazeNames(camera=spec.perception.camera, head=head, eyes=eyes, arm=tuple(reach.joints),
                      hand=hand, shoulder=body.base, reach_along=along, arm_rest=rest,
                      rest_deg=(float(g.rest_deg[0]), float(g.rest_deg[1])),
-                     groups=tuple((k, tuple(v)) for k, v in g.joint_groups.items()))
+                     groups=tuple((k, tuple(v)) for k, v in g.joint_groups.items()),
+                     within_limits=g.babble_range == "limits")
 
 
 class Learner:
@@ -394,6 +397,15 @@ class SaccadeStage:
 
     def __init__(self, ln: Learner, joints: str, span: tuple[float, float] = (45.0, 38.0)) -> None:
         self.ln, self.joints, self.span = ln, joints, span
+        #: the babble range of each joint: ``span`` about rest, within the joint's real limits
+        #: (the official iCub's neck rests at its -40 deg pitch limit: its head babbles upwards only)
+        rest = np.array(ln.head_rest if joints == "head" else (0.0, 0.0))
+        jids = [ln.m.joint(n).id for n in (ln.names.head if joints == "head" else ln.names.eyes)]
+        lim = np.degrees(ln.m.jnt_range[jids]) - rest[:, None]
+        limited = ln.m.jnt_limited[jids].astype(bool)
+        lo = np.where(limited, np.maximum(-np.asarray(span), lim[:, 0]), -np.asarray(span))
+        hi = np.where(limited, np.minimum(np.asarray(span), lim[:, 1]), np.asarray(span))
+        self._range = None if not ln.names.within_limits or np.all(lo == -np.asarray(span)) and np.all(hi == np.asarray(span)) else (lo, hi)
         self.map = FieldMap(radius=5.0)
         self.samples: list[tuple[np.ndarray, np.ndarray]] = []
         self.steps = 0
@@ -408,6 +420,9 @@ class SaccadeStage:
         ln = self.ln
         self.steps += 1
         m = ln.rng.uniform(-1, 1, 2) * np.array(self.span)
+        if self._range is not None:  # a joint limit cuts the span: the same draw over the range
+            lo, hi = self._range
+            m = lo + (m / np.array(self.span) + 1.0) / 2.0 * (hi - lo)
         ln.pose(*self._pose_for(m))
         x = ln.fovea_point()
         ln.pose()
@@ -495,8 +510,8 @@ class ArmStage:
                 return []
             g = ln.gaze_of(self.eye, self.rest, h, seen=True)
         finally:
-            for n in self.moving:
-                ln.d.qpos[ln.extra[n][0]] = 0.0
+            for n in self.moving:  # back to the model's rest (its posture, models.apply_posture)
+                ln.d.qpos[ln.extra[n][0]] = ln.m.qpos0[ln.extra[n][0]]
             mujoco.mj_kinematics(ln.m, ln.d)
             mujoco.mj_camlight(ln.m, ln.d)
         return [] if g is None else self._note(q, h, g)
@@ -522,7 +537,9 @@ _CACHE: dict[tuple, SMC] = {}
 def learn(model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
           table: tuple[float, float, float, float], names: GazeNames | None = None) -> SMC:
     """Babble eye -> head -> arm (constraints lifted in turn) and return the learnt maps."""
-    key = (repr(sorted((k, repr(v)) for k, v in params.items() if k not in ("depth", "forget_after", "objects", "start_poses", "motion_steps"))), seed, names)
+    # the model's geometry too: two scenes with the same joint names (a scene and its variant)
+    geometry = hash((model.body_pos.tobytes(), model.body_quat.tobytes(), model.jnt_range.tobytes()))
+    key = (repr(sorted((k, repr(v)) for k, v in params.items() if k not in ("depth", "forget_after", "objects", "start_poses", "motion_steps"))), seed, names, geometry)
     if key in _CACHE:
         return _CACHE[key]
     ln = Learner(model, params, seed, hover, block_half, names=names)

@@ -175,6 +175,10 @@ class Gaze(StrictModel):
     #: appendix A.3); arm joints of a group not lifted are held mid-range, others (a torso)
     #: at rest; a lifted torso moves during arm babbling (pschema.body.smc.ArmStage.lift)
     joint_groups: dict[Name, list[Name]] = Field(default_factory=dict)
+    #: eye and head babbling moves each joint ``span`` degrees about rest (``span``, the
+    #: default: our iCub's, whose head tilt then goes 8 deg past its limit, applied
+    #: kinematically) or only within the joint's limits (``limits``: the official iCub's neck)
+    babble_range: Literal["span", "limits"] = "span"
 
 
 class Stereo(StrictModel):
@@ -326,6 +330,10 @@ class Model(StrictModel):
     mount: Mount
     prefix: str = ""
     add: list[ModelAdd] = Field(default_factory=list)
+    #: joint -> degrees: the model's rest configuration (baked in: where a reset and the
+    #: babbling's private data start, and where a held joint group stays), e.g. the iCub's
+    #: torso leant towards the table as it sits at one; joints not named stay at the model's zero
+    posture: dict[str, float] = Field(default_factory=dict)
 
 
 class RobotSpec(StrictModel):

@@ -14,8 +14,15 @@ model:
   package: icub-models
   resource: share/iCub/robots/iCubGazeboV2_7/model.urdf
   mesh_dir: ../../meshes/simmechanics
-  # root_link 10 cm above the table top, 2 cm over its near edge; its -x (forward) faces the table
-  mount: {site: robot_mount, pos: [0.0, 0.02, 0.1], euler_deg: [0, 0, -90]}
+  # Set up as a person sets a real iCub at a table (docs/BODY.md "icub_official"): standing
+  # behind the table's near edge, facing it (the root's -x forward), its waist (root_link) 10 cm
+  # above the table top and 7 cm behind the edge, so the pelvis (5.6-6.2 cm in front of the
+  # root) clears the edge; the table top then lies at about its forearms' height
+  mount: {site: robot_mount, pos: [0.0, -0.07, 0.1], euler_deg: [0, 0, -90]}
+  # leaning towards the table, as the iCub sits at one for table-top work: the torso pitched
+  # 20 deg forward (its range is -20..70 deg); upright, its 0.35 m arm reaches a strip of table
+  # the eyes see only at the bottom of the image
+  posture: {torso_pitch: 20}
   add:
     - {to: head, file: eyes.xml, pos: [0.0, 0.07, 0.05],
        why: "eye pan/tilt joints and two cameras, 68 mm apart (§4.2.1): the URDF has none"}
@@ -24,7 +31,7 @@ model:
 params:
   gaze_step_deg: {default: 8.0, doc: gaze-field grid step (reach fields are centred on it)}
   gaze_az_limits_deg: {default: [-72.0, 24.0], doc: gaze grid pan range (degrees)}
-  gaze_el_limits_deg: {default: [-88.0, -24.0], doc: gaze grid tilt range (degrees)}
+  gaze_el_limits_deg: {default: [-80.0, -8.0], doc: "gaze grid tilt range (degrees): what the left eye sees at rest (neck -40 deg, the camera's 80 deg field of view)"}
   depth: {default: false, doc: "stereo-disparity reachability flag on objects (§5.3)"}
   forget_after: {default: 1.0, doc: "short-term memory of unseen objects, sim seconds (§3.2.3)"}
   image_size: {default: [160, 120], doc: per eye (pixels)}
@@ -52,6 +59,7 @@ perception:
     az_limits_deg: $gaze_az_limits_deg
     el_limits_deg: $gaze_el_limits_deg
     joint_groups: {elbow: [r_elbow], torso: [torso_yaw, torso_pitch]}
+    babble_range: limits  # the head babbles within the neck's real limits (pitch -40..22 deg)
   stereo: {camera: right_eye, reachable: $depth}
   memory: {forget_after: $forget_after}
 body:
@@ -61,8 +69,7 @@ body:
   reach: {along: [r_upper_arm, r_elbow_1, r_forearm, r_wrist_1, r_hand, hand_marker], fraction: 0.97}
   # the arm down at the side, out of both eyes' view (§5.1.2)
   rest_deg: {r_shoulder_pitch: 0, r_shoulder_roll: 10, r_shoulder_yaw: 0, r_elbow: 15}
-  min_y: 0.04
-  keep_out_boxes: [{x0: 0.0, half_x: 0.2, max_y: 0.06}]
+  min_y: 0.03  # the robot stands behind the table: nothing of it on the table top but the hand
   inside: its torso
 table:
   size: $table_size

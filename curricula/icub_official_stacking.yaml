@@ -1,0 +1,78 @@
+# The official iCub (scenes/icub_official: icub-models' URDF, its real arm, neck and torso
+# kinematics, set at the table as a real iCub is) through the iCub's developmental progression
+# from a 'new born' state to stacking (thesis §5.15, Table 5.4), the stages of
+# curricula/icub_stacking.yaml with only the robot changed: eye, head and arm babbling (the
+# sensorimotor maps, appendix A.3), initial learning (§5.1.2), touching (Exp. 1), pointing
+# with depth (Exp. 2), grasping (Exp. 4) and stacking with the word 'drop' as scaffolding
+# (Exp. 12, §5.13).
+#
+# Every stage after initial learning ends when learning in it has saturated (as
+# icub_stacking.yaml); the babbling draws from the run seed (each seed its own body) and the
+# caregiver puts each block at a continuous place drawn over the table (`at: random_place`).
+# The arm stages babble longer than our iCub's: the real arm's joints range widely (shoulder
+# roll 0-161 deg), so about three babbles in four put the hand out of the eyes' view, and the
+# reach map grows for longer before it saturates (docs/BODY.md "icub_official").
+id: icub_official_stacking
+description: "official iCub (icub-models URDF): babbling -> initial learning -> touch -> point -> grasp -> stack"
+seed: 0
+robot:
+  scene: icub_official
+  perception: rendered
+  params: {depth: true, forget_after: 0.0}
+  objects: [blue, red, green]
+thesis: {table: table_5_4}
+stages:
+  # sensorimotor development (§4.2.2, appendix A.3): constraints lifted eye -> head -> arm
+  - include: stages/icub_babble_eyes.yaml
+  - include: stages/icub_babble_head.yaml
+  - include: stages/icub_babble_arm.yaml
+    end: {saturation: {map_growth: {window: 900}}, max_steps: 4500}
+  - include: stages/icub_babble_arm_elbow.yaml
+    end: {saturation: {map_growth: {window: 900}}, max_steps: 6000}
+  - include: stages/icub_initial_learning.yaml
+  - include: stages/icub_touch.yaml
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_place, region: reachable}}
+      - when: {after_action: {schema: touching, new_schema: true}}
+        do: {remove: {object: blue}}
+        times: 1
+      - when: {after_action: {schema: touching, new_schema: true}}
+        do: {place: {object: red, at: random_place, region: reachable}}
+        times: 1
+    end: {condition: null, saturation: {window: 20}, max_steps: 40}
+  - include: stages/icub_point.yaml
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: green, at: random_place, region: unreachable}}
+      - when: {robot_points_at_unreachable: true}
+        do: {fetch: {to: random_place, region: reachable, same_place: true}}
+      - when: {after_action: {schema: pointing}}
+        do: {remove: {object: green}}
+        times: 1
+      - when: {after_action: {schema: pointing}}
+        do: {place: {object: red, at: random_place, region: unreachable}}
+        times: 1
+    end: {condition: null, saturation: {window: 20}, max_steps: 40}
+  - include: stages/icub_grasp.yaml
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_place, region: reachable}}
+      - when: {after_action: {schema: grasping, new_schema: true}}
+        do: {remove: {object: blue}}
+        times: 1
+      - when: {after_action: {schema: grasping, new_schema: true}}
+        do: {place: {object: green, at: random_place, region: reachable}}
+        times: 1
+    end: {condition: null, saturation: {window: 20}, max_steps: 60}
+  - include: stages/icub_stacking.yaml
+    caregiver:
+      - when: {stage_start: true}
+        do: {place: {object: blue, at: random_place, region: reachable}}
+      - when: {after_action: {schema: grasping}}
+        do: {place: {object: red, at: random_place, region: reachable}}
+        times: 1
+      - when: {holds_above: {held: blue, over: red}}
+        do: {say: {words: drop}}
+        times: 1
+    end: {condition: null, saturation: {window: 20}, max_steps: 60}
