@@ -33,6 +33,9 @@ from pschema.errors import UsageError
 EXTRA = "models"
 #: MJCF geom group of robot links (not rendered by the perception cameras; pschema.body.camera)
 LINK_GROUP = 2
+#: damping (N m s/rad) of the model's joints: the joints no motion drives (the torso, the other
+#: arm) hold still under the small forces of the arm's kinematic motion
+JOINT_DAMPING = 50.0
 
 
 class MissingModelPackage(UsageError):
@@ -122,10 +125,15 @@ def _compose(scene: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) 
     # the model's own parts: links perception does not see, no contacts, weightless (kinematic)
     for g in robot.geoms:
         g.group, g.contype, g.conaffinity = LINK_GROUP, 0, 0
-    for b in robot.bodies:
-        b.gravcomp = 1.0
     if model.add:
         _add_parts(robot, model, spec_dir, scene_name)
+    # weightless, the parts added too: an added body's weight (the eyes on the head) would
+    # otherwise pull the joints no motion drives (the torso, the neck's roll) over time
+    for b in robot.bodies:
+        b.gravcomp = 1.0
+    # and held where they are: a joint no motion drives stays put (a driven one is set each step)
+    for j in robot.joints:
+        j.damping = np.full(np.shape(j.damping), JOINT_DAMPING) if np.ndim(j.damping) else JOINT_DAMPING
     if model.posture:  # after the parts: they are fixed to their bodies, and lean with them
         _set_posture(robot, model, scene_name)
     site = scene.site(model.mount.site)
