@@ -65,16 +65,18 @@ def test_the_torso_moves_during_arm_babbling_only_when_its_group_is_lifted() -> 
     real = ln.gaze_of
     ln.gaze_of = lambda *a, **k: (torso.append(ln.d.qpos[adr].copy()), real(*a, **k))[1]  # type: ignore[method-assign]
     st = ArmStage(ln, body.smc.eye, np.array(ln.head_rest))  # type: ignore[attr-defined]
+    rest = ln.m.qpos0[adr]  # the torso's posture (robot.yaml model.posture: pitched 20 deg)
+    assert np.allclose(np.degrees(rest), [0.0, 20.0])
     st.lift(["shoulder", "elbow"])  # the torso constrained
     for _ in range(30):
         st.step()
-    assert torso and all(np.all(t == 0.0) for t in torso)
+    assert torso and all(np.all(t == rest) for t in torso)
     torso.clear()
     st.lift(["shoulder", "elbow", "torso"])
     for _ in range(30):
         st.step()
-    assert torso and all(np.all(t != 0.0) for t in torso)
-    assert np.all(ln.d.qpos[adr] == 0.0)  # back at rest after each babble
+    assert torso and all(np.all(t != rest) for t in torso)
+    assert np.all(ln.d.qpos[adr] == rest)  # back at rest after each babble
 
 
 def test_a_missing_model_package_is_one_line_naming_the_extra() -> None:
@@ -105,3 +107,83 @@ def test_list_scenes_shows_the_licence_and_source_of_a_model_package_robot() -> 
     rows = dict(entries("scenes"))
     assert "CC-BY-SA-4.0" in rows["icub_official"] and "icub-models" in rows["icub_official"]
     assert "dm-control" in rows["jaco"] and "license" not in rows["icub"]
+
+
+# -- the official iCub at its table (scenes/icub_official/robot.yaml; docs/BODY.md) -----------
+
+
+def _official_body():
+    return make_embodiment("icub_official", {"smc_seed": 0}, "state", 0)
+
+
+def test_the_official_icub_leans_towards_the_table_and_its_undriven_joints_hold_still() -> None:
+    """model.posture bakes the torso's 20 deg lean in (the joint reads its real angle); over
+    many reaches the joints no motion drives stay put (before: the eyes' weight pitched the
+    torso 11 deg forward within a run and the hand missed every block)."""
+    import math
+
+    body = _official_body()
+    m, d = body.model, body.data  # type: ignore[attr-defined]
+    torso = [int(m.joint(n).qposadr[0]) for n in ("torso_pitch", "torso_roll", "torso_yaw")]
+    assert np.allclose(d.qpos[torso], [math.radians(20.0), 0.0, 0.0])
+    head = d.xpos[m.body("head").id]
+    assert head[1] > 0.0, "leaning forward, the head is over the table (y > 0)"
+    for _ in range(3):
+        for a in body.actions():
+            body.execute(a)
+    assert np.allclose(d.qpos[torso], [math.radians(20.0), 0.0, 0.0], atol=math.radians(0.5))
+
+
+def test_the_official_icubs_head_babbles_within_its_neck_limits_and_ours_as_before() -> None:
+    from pschema.body.scene import BLOCK_HALF
+    from pschema.body.smc import Learner, SaccadeStage
+
+    body = _official_body()
+    ln = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF, names=body.gaze_names)  # type: ignore[attr-defined]
+    st = SaccadeStage(ln, "head")
+    m = body.model  # type: ignore[attr-defined]
+    lims = np.degrees(m.jnt_range[[m.joint(n).id for n in ("neck_yaw", "neck_pitch")]])
+    lo, hi = lims[:, 0], lims[:, 1]
+    moves = []
+    real = ln.pose
+    ln.pose = lambda head_deg=None, eye_deg=(0.0, 0.0), arm=None: (  # type: ignore[method-assign]
+        moves.append(head_deg) if head_deg is not None else None, real(head_deg, eye_deg, arm))[1]
+    for _ in range(200):
+        st.step()
+    moves_a = np.array(moves)
+    assert len(moves_a) >= 200
+    assert np.all(moves_a[:, 1] >= lo[1] - 1e-9), "neck pitch below its limit"  # -40 deg: rest
+    assert np.all(moves_a[:, 1] <= hi[1] + 1e-9) and np.all(np.abs(moves_a[:, 0]) <= 45.0 + 1e-9)
+    assert moves_a[:, 1].max() > -40.0 + 20.0  # it does babble: upwards from its limit
+    ours = make_embodiment("icub", {}, "state", 0)
+    ln2 = Learner(ours.model, ours.params, 0, ours.hover, BLOCK_HALF, names=ours.gaze_names)  # type: ignore[attr-defined]
+    assert SaccadeStage(ln2, "head")._range is None  # our iCub's babbling is unchanged
+
+
+def test_the_official_icub_touches_blocks_put_at_continuous_places_over_its_reachable_table() -> None:
+    """Blocks at continuous random places over the table (as ``at: random_place``): the
+    reachable region holds the distinct gaze cells the stacking curriculum's caregiver needs
+    (touch 2, grasp 2, stack 2 reachable, point 2 unreachable; each a cell not used before),
+    and a reach to the cell a block is seen in touches it."""
+    from pschema.agent.observation import Action
+
+    body = _official_body()
+    x0, x1, y0, y1 = body.table  # type: ignore[attr-defined]
+    rng = np.random.default_rng(7)
+    cells: dict[bool, set] = {True: set(), False: set()}
+    touched = tried = 0
+    for _ in range(3000):
+        loc = body.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))  # type: ignore[attr-defined]
+        if loc is None:
+            continue
+        cells[loc.reachable].add(loc.label)
+        if not loc.reachable or tried >= 30:
+            continue
+        body.reset(0)
+        body.place("blue", loc)
+        body.execute(Action.of("reach", x=loc.label[0], y=loc.label[1]))
+        tried += 1
+        touched += body.touching() == "blue"  # type: ignore[attr-defined]
+    assert len(cells[True]) >= 6 and len(cells[False]) >= 2, {k: len(v) for k, v in cells.items()}
+    assert tried == 30 and touched >= 27, f"touched {touched} of {tried}"
+
