@@ -1,0 +1,50 @@
+"""Robots from model packages through the iCub's progression (issue 23; docs/BODY.md "Robots
+from model packages"): the official iCub (icub-models URDF, babbling its real arm from
+scratch) learns touching, pointing and grasping in the thesis figures' forms and forms a stack;
+the Jaco (dm-control) learns touching. A few seeds each, state perception, as the tables are
+measured; the 20-seed figures are in docs/BODY.md. Slow (about a minute a seed on two cores)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pschema.report import checks
+from pschema.run.api import execute, prepare
+
+ROOT = Path(__file__).resolve().parents[2]
+SEEDS = (0, 1, 2, 3, 4)
+
+pytestmark = pytest.mark.reproduction
+
+
+@pytest.fixture(scope="module")
+def official_runs(tmp_path_factory) -> list[checks.Run]:
+    out = tmp_path_factory.mktemp("official")
+    return [checks.Run(execute(prepare(ROOT / "curricula/icub_official_stacking.yaml", seed=s,
+                                       perception="state"), out).run_dir) for s in SEEDS]
+
+
+@pytest.mark.parametrize("form", ["touching (Fig. 5.3/5.7)", "pointing (Fig. 5.10)",
+                                  "grasping (Fig. 5.14)"])
+def test_the_official_icub_generalises_touching_pointing_and_grasping(official_runs, form) -> None:
+    check = checks.FORMS["icub_stacking"][form]
+    misses = {r.summary["seed"]: why for r in official_runs
+              if (why := checks.outcome(check, r)) is not None}
+    # the issue's bar is 18 of 20 seeds: on these five, at most one miss
+    assert len(misses) <= 1, misses
+
+
+def test_the_official_icub_forms_a_stack(official_runs) -> None:
+    stacked = [r.summary["seed"] for r in official_runs
+               if any(s.action_name == "release" and any(o.type == "stacked" for o in s.predicted())
+                      for s in r.memory.schemas)]
+    assert stacked, "no seed learnt a stacking schema (release -> stacked, Fig. 5.44)"
+
+
+def test_the_jaco_generalises_touching(tmp_path) -> None:
+    runs = [checks.Run(execute(prepare(ROOT / "curricula/jaco_touch.yaml", seed=s,
+                                       perception="state"), tmp_path).run_dir) for s in SEEDS]
+    missing = [r.summary["seed"] for r in runs if not checks.touching_schemas(r.memory)]
+    assert len(missing) <= 1, missing
