@@ -33,6 +33,9 @@ from pschema.errors import UsageError
 EXTRA = "models"
 #: MJCF geom group of robot links (not rendered by the perception cameras; pschema.body.camera)
 LINK_GROUP = 2
+#: damping (N m s/rad) of the model's joints: the joints no motion drives (the torso, the other
+#: arm) hold still under the small forces of the arm's kinematic motion
+JOINT_DAMPING = 50.0
 
 
 class MissingModelPackage(UsageError):
@@ -122,10 +125,17 @@ def _compose(scene: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str) 
     # the model's own parts: links perception does not see, no contacts, weightless (kinematic)
     for g in robot.geoms:
         g.group, g.contype, g.conaffinity = LINK_GROUP, 0, 0
-    for b in robot.bodies:
-        b.gravcomp = 1.0
     if model.add:
         _add_parts(robot, model, spec_dir, scene_name)
+    # weightless, the parts added too: an added body's weight (the eyes on the head) would
+    # otherwise pull the joints no motion drives (the torso, the neck's roll) over time
+    for b in robot.bodies:
+        b.gravcomp = 1.0
+    # and held where they are: a joint no motion drives stays put (a driven one is set each step)
+    for j in robot.joints:
+        j.damping = np.full(np.shape(j.damping), JOINT_DAMPING) if np.ndim(j.damping) else JOINT_DAMPING
+    if model.posture:  # after the parts: they are fixed to their bodies, and lean with them
+        _set_posture(robot, model, scene_name)
     site = scene.site(model.mount.site)
     if site is None:
         raise UsageError(f"scene {scene_name!r}: scene.xml has no site {model.mount.site!r} to "
@@ -161,4 +171,30 @@ def _add_parts(robot: mujoco.MjSpec, model: Any, spec_dir: Path, scene_name: str
         frame.attach_body(frag.worldbody.first_body(), "", "")
         for b in list(frag.worldbody.bodies)[1:]:
             frame.attach_body(b, "", "")
+
+
+
+
+def _set_posture(robot: mujoco.MjSpec, model: Any, scene_name: str) -> None:
+    """Bake ``model.posture`` (joint -> degrees) into the model as its rest configuration: each
+    joint's body turned about the joint's axis by that angle and the joint's reference set to it
+    (MuJoCo measures a hinge from ``ref``), so a reset, and the babbling's private data, start
+    in that posture with the joint reading its real angle; the joint's range is unchanged."""
+    for name, deg in model.posture.items():
+        j = robot.joint(name)
+        if j is None:
+            raise UsageError(f"scene {scene_name!r}: model.posture: the model has no joint {name!r}")
+        rad = float(np.radians(float(deg)))
+        value = float(deg) if robot.compiler.degree else rad
+        lo, hi = (float(v) for v in j.range)
+        if j.type != mujoco.mjtJoint.mjJNT_HINGE or np.any(np.asarray(j.pos, float)) or (
+                hi > lo and not lo - 1e-9 <= value <= hi + 1e-9):
+            raise UsageError(f"scene {scene_name!r}: model.posture.{name}: {deg} deg must be "
+                             "within the range of a hinge anchored at its body's origin")
+        axis = np.asarray(j.axis, float) / np.linalg.norm(j.axis)
+        turn, q = np.zeros(4), np.zeros(4)
+        mujoco.mju_axisAngle2Quat(turn, axis, rad)
+        mujoco.mju_mulQuat(q, np.asarray(j.parent.quat, float), turn)
+        j.parent.quat = q
+        j.ref = value
 
