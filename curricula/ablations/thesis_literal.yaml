@@ -10,3 +10,4 @@ mechanism:
   raised_reach: line_of_sight # §4.2.3 "along a given gaze direction"
   vision_order: babble        # appendix A.1: vision lifted while babbling goes on
   spot_survey: at_effector    # §5.2 the hand's own place, unchecked
+  words_while_acting: schema_and_observations  # §3.2.4's two mechanisms for every word heard

@@ -58,6 +58,9 @@ class MemoryConfig:
     #: every execution of the schema (literal Alg. 1 / §3.4.1)
     activations_per_instance: bool = True
     keep_relations: bool = True  # generalise.keep_relations (not in Alg. 3-7)
+    #: a word heard while a schema executes is also associated with every observation perceived
+    #: then (literal: §3.2.4's two mechanisms for every word), not only with the schema (ours)
+    acting_words_name_observations: bool = False
 
     def to_json(self) -> dict[str, Any]:
         # the switches at their defaults are left out: a memory saved as before they existed
@@ -69,7 +72,8 @@ class MemoryConfig:
 
 
 _SWITCH_DEFAULTS = {"lift_booleans": False, "held_is_body": True,
-                    "activations_per_instance": True, "keep_relations": True}
+                    "activations_per_instance": True, "keep_relations": True,
+                    "acting_words_name_observations": False}
 
 
 @dataclass
@@ -614,6 +618,14 @@ class SchemaMemory:
             events.append(
                 SchemaEvent("association", s.id, {"with": w.to_json(), "count": s.associations[w]})
             )
+        if not self.config.acting_words_name_observations:
+            # switch (docs/ALGORITHMS.md "Switches"): a word heard while a schema executes is
+            # associated with that schema, the verb mechanism of §3.2.4 ("hearing a word like
+            # 'grasp' may become associated with a schema that represents the action of
+            # grasping"); words become associated with observations (nouns, adjectives:
+            # §3.7, Alg. 8) where they are heard with no act, as Exp. 10 "simply feed[s]
+            # stimuli to the memory" (§5.11; :meth:`hear`). Literal: both, whenever heard.
+            return events
         others = after.conditions(onto) | before.conditions(onto)
         for pattern, word in self.obs_assoc.observe(words, others):
             events.append(

@@ -370,11 +370,25 @@ class SpotSurvey(StrEnum):
     at_effector = "at_effector"  # literal §5.2: where the effector was seen, unchecked
 
 
+class WordsWhileActing(StrEnum):
+    """What a word heard while a schema executes is associated with (§3.2.4)."""
+
+    #: ours: the schema (a verb, §5.9-5.10); observations only where a word is heard with no
+    #: act (nouns and adjectives, §5.11)
+    schema = "schema"
+    #: literal §3.2.4's two mechanisms for every word: the schema and every observation
+    #: perceived then
+    schema_and_observations = "schema_and_observations"
+
+
 ActivationsField = Annotated[Activations, _enum_check(Activations, "activation count")]
 TiesField = Annotated[Ties, _enum_check(Ties, "tie-breaking")]
 RaisedReachField = Annotated[RaisedReach, _enum_check(RaisedReach, "raised reach")]
 VisionOrderField = Annotated[VisionOrder, _enum_check(VisionOrder, "vision-mapping order")]
 SpotSurveyField = Annotated[SpotSurvey, _enum_check(SpotSurvey, "spot survey")]
+WordsWhileActingField = Annotated[
+    WordsWhileActing, _enum_check(WordsWhileActing, "words while acting")
+]
 
 
 class Mechanism(StrictModel):
@@ -401,6 +415,8 @@ class Mechanism(StrictModel):
     raised_reach: RaisedReachField = RaisedReach.gaze_cell
     vision_order: VisionOrderField = VisionOrder.grid
     spot_survey: SpotSurveyField = SpotSurvey.seen_in_field
+    #: what a word heard while acting is associated with (literal: schema_and_observations)
+    words_while_acting: WordsWhileActingField = WordsWhileActing.schema
 
 
 class ThesisRef(StrictModel):

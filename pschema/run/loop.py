@@ -82,6 +82,7 @@ def memory_config(cur: Curriculum) -> MemoryConfig:
         held_is_body=m.held_is_body,
         activations_per_instance=m.activations.value == "novel_per_instance",
         keep_relations=m.keep_relations,
+        acting_words_name_observations=m.words_while_acting.value == "schema_and_observations",
     )
 
 

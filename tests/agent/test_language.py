@@ -135,3 +135,43 @@ def test_exp10_near_and_far_generalise_to_reachability_only_fig_5_35_5_36():
     (f,) = m.obs_assoc.patterns_for(word("far"))
     assert str(n) == "visual(colour=$c, id=$a, reachable=True, x=$x, y=$y)"
     assert str(f) == "visual(colour=$c, id=$a, reachable=False, x=$x, y=$y)"
+
+
+def _grasp_contributions(acting_words_name_observations):
+    """'grasp' heard (with 'this is') while touching the red block, after the three sentences:
+    its contribution to the touching and to the grasping schema."""
+    agent, here, touch_g, grasp_g = developed_icub(
+        acting_words_name_observations=acting_words_name_observations)
+    m = agent.memory
+    o = _teach_sentences(m, touch_g, grasp_g, here)
+    x, y = 18.86, 78.79
+    world = WorldState([hand(x, y), o, Observation("touch", id=1),
+                        word("this"), word("is"), word("grasp")])
+    out = {}
+    for sid in (touch_g.id, grasp_g.id):
+        contrib, _ = _word_contributions(agent, sid, world)
+        out[sid] = contrib.get("grasp", 0.0)
+    return m, out[touch_g.id], out[grasp_g.id]
+
+
+def test_a_verb_heard_while_acting_excites_only_its_schema_not_what_it_was_heard_with():
+    # Exp. 9's miss (docs/REPRODUCTION_LANGUAGE.md): 'grasp', heard while grasping, was also
+    # associated with the touch and the block perceived then, which touching predicts, so on
+    # hearing 'this is grasp' while touching it excited touching too (§3.2.4: a verb is
+    # associated with the schema; docs/ALGORITHMS.md "Switches", words_while_acting)
+    m, to_touch, to_grasp = _grasp_contributions(False)
+    assert to_touch == 0.0 and to_grasp > 0.0
+    assert not [k for k in m.obs_assoc.together if k[1] == word("grasp")]
+    # literal: every word heard is associated with the observations perceived too
+    m, to_touch, to_grasp = _grasp_contributions(True)
+    assert to_touch > 0.0 and to_grasp > to_touch
+    assert (Observation("touch", id=1), word("grasp")) in m.obs_assoc.together
+
+
+def test_a_word_heard_with_no_act_is_associated_with_what_is_perceived():
+    # Exp. 10 (§5.11, Alg. 8): "we simply feed stimuli to the memory" — nouns name
+    # observations whatever the switch
+    agent, here, *_ = developed_icub()
+    m = agent.memory
+    m.hear(WorldState([here, iobj(1, 1.0, 70.0, "red"), word("red")]))
+    assert m.obs_assoc.together[(iobj(1, 1.0, 70.0, "red"), word("red"))] == 1
