@@ -22,6 +22,27 @@ Message = tuple[str, int, bytes]
 T = TypeVar("T")
 
 
+def icub_play(name: str, max_steps: int, *, perception: str = "state",
+              place_first: bool = True) -> str:
+    """The curriculum text the run-hardening tests share: the iCub babbles, then plays with a
+    blue block the caregiver moves every 3 steps (placed first unless ``place_first`` is
+    false); ``id: name``, the play stage ends after ``max_steps``."""
+    place = ("      - when: {stage_start: true}\n"
+             "        do: {place: {object: blue, at: random_unused, region: reachable}}\n"
+             if place_first else "")
+    return (f"id: {name}\n"
+            f"robot: {{scene: icub, perception: {perception}, objects: [blue, red]}}\n"
+            "stages:\n"
+            "  - name: babble\n"
+            "    end: {all_actions_tried: true, max_steps: 60}\n"
+            "  - name: play\n"
+            "    caregiver:\n"
+            f"{place}"
+            "      - when: {every: 3}\n"
+            "        do: {move: {object: blue, at: random_unused, region: any}}\n"
+            f"    end: {{max_steps: {max_steps}}}\n")
+
+
 def pschema_env(**extra: str) -> dict[str, str]:
     """This environment, with this checkout importable, plus ``extra``."""
     return dict(os.environ, PYTHONPATH=str(ROOT), **extra)

@@ -16,21 +16,9 @@ from pschema.agent.persist import load_memory
 from pschema.log import read_log
 from pschema.messages import ActionMsg, SchemaEventMsg, StageMsg
 from pschema.run.api import prepare
-from tests.spawn import log_appeared, reaped, spawn, wait_for
+from tests.spawn import icub_play, log_appeared, reaped, spawn, wait_for
 
-LONG = """id: long
-robot: {scene: icub, perception: state, objects: [blue, red]}
-stages:
-  - name: babble
-    end: {all_actions_tried: true, max_steps: 60}
-  - name: play
-    caregiver:
-      - when: {stage_start: true}
-        do: {place: {object: blue, at: random_unused, region: reachable}}
-      - when: {every: 3}
-        do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 100000}
-"""
+LONG = icub_play("long", 100000)
 
 #: moments (seconds after the log appears; negative: after the process starts)
 _rng = random.Random(20261212)

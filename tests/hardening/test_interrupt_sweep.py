@@ -11,19 +11,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.spawn import reaped, spawn, wait_for
+from tests.spawn import icub_play, reaped, spawn, wait_for
 
-LONG = """id: long
-robot: {scene: icub, perception: state, objects: [blue, red]}
-stages:
-  - name: babble
-    end: {all_actions_tried: true, max_steps: 60}
-  - name: play
-    caregiver:
-      - when: {every: 3}
-        do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 800}
-"""
+LONG = icub_play("long", 800, place_first=False)
 SEEDS = 5
 
 

@@ -29,21 +29,9 @@ from pschema.cli import main
 from pschema.log import read_log
 from pschema.run.api import RESUME_BASE, execute, prepare
 from pschema.run.rundir import read_manifest
-from tests.spawn import Message, messages, pschema_env, reaped, spawn, wait_for
+from tests.spawn import Message, icub_play, messages, pschema_env, reaped, spawn, wait_for
 
-CURRICULUM = """id: killed
-robot: {scene: icub, perception: state, objects: [blue, red]}
-stages:
-  - name: babble
-    end: {all_actions_tried: true, max_steps: 60}
-  - name: play
-    caregiver:
-      - when: {stage_start: true}
-        do: {place: {object: blue, at: random_unused, region: reachable}}
-      - when: {every: 3}
-        do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 120}
-"""
+CURRICULUM = icub_play("killed", 120)
 
 _rng = random.Random(27)
 #: (steps finished, extra seconds into the next step) at which the run is killed

@@ -14,20 +14,9 @@ from pschema.log import read_log
 from pschema.run import checkpoint as ckpt
 from pschema.run.api import StepLimit, execute, prepare
 from pschema.run.loop import LOOP_STATE, Runner
+from tests.spawn import icub_play
 
-CURRICULUM = """id: checkpointed
-robot: {scene: icub, perception: rendered, objects: [blue, red]}
-stages:
-  - name: babble
-    end: {all_actions_tried: true, max_steps: 60}
-  - name: play
-    caregiver:
-      - when: {stage_start: true}
-        do: {place: {object: blue, at: random_unused, region: reachable}}
-      - when: {every: 3}
-        do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 30}
-"""
+CURRICULUM = icub_play("checkpointed", 30, perception="rendered")
 
 Message = tuple[str, int, bytes]
 

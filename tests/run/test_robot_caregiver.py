@@ -141,3 +141,21 @@ def test_a_robot_memory_that_is_not_there_is_an_error_at_its_line(tmp_path: Path
         prepare(tmp_path / "c.yaml", perception="state")
     assert "c.yaml:3:" in str(err.value) and "no robot memory at" in str(err.value)
     assert "nowhere.json" in str(err.value)
+
+
+def test_the_learner_answers_a_robot_caregivers_questions_at_every_step(
+        teachers: dict[str, Path], tmp_path: Path) -> None:
+    # the runner's answerer is set on the robot caregiver as on the script's, and keeps
+    # answering from the learner's memory step after step (not only at the stage's start)
+    cfg = _resolved(caregiver={"robot": str(teachers["welsh"])})
+    stage = cfg["stages"][-1]  # two blocks, observed
+    stage["end"] = {"max_steps": 4}
+    stage["caregiver"] = list(stage["caregiver"]) + [
+        {"when": {"every": 1}, "do": {"ask": {"question": "name", "object": "red"}}}]
+    run = _run(cfg, tmp_path)
+    answers = [e.json() for e in read_log(run / "log.mcap").entries
+               if e.topic == "/agent/answer" and e.json()["stage"] == stage["name"]]
+    assert len(answers) == 4
+    assert len({a["step"] for a in answers}) == 4
+    # the learner was taught 'red' by the teacher (its own word for the block it showed)
+    assert all(a["answer"] == "red" for a in answers), [a["answer"] for a in answers]

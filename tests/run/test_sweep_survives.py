@@ -22,22 +22,11 @@ from pschema.cli import main
 from pschema.report.compare import aggregate, render
 from pschema.report.runs import records_from_outcomes
 from pschema.run.sweep import plan_sweep, run_sweep
+from tests.spawn import icub_play
 
 ROOT = Path(__file__).resolve().parents[2]
 
-CURRICULUM = """id: swept
-robot: {scene: icub, perception: state, objects: [blue, red]}
-stages:
-  - name: babble
-    end: {all_actions_tried: true, max_steps: 60}
-  - name: play
-    caregiver:
-      - when: {stage_start: true}
-        do: {place: {object: blue, at: random_unused, region: reachable}}
-      - when: {every: 3}
-        do: {move: {object: blue, at: random_unused, region: any}}
-    end: {max_steps: 100}
-"""
+CURRICULUM = icub_play("swept", 100)
 
 
 def _table(outcomes: list) -> str:  # type: ignore[type-arg]
