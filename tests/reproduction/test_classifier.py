@@ -11,24 +11,20 @@ from pathlib import Path
 import pytest
 
 from pschema.report.classifier import CI_SEEDS, write_classifier
+from tests.reproduction.conftest import RESULTS, assert_as_committed, written_by
 
 pytestmark = [pytest.mark.reproduction, pytest.mark.rendered]
-RESULTS = Path(__file__).resolve().parents[2] / "results"
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    out = tmp_path_factory.mktemp("results")
-    return out, write_classifier(out, range(CI_SEEDS), ci=True, executor="process", jobs=2)
+    return written_by(tmp_path_factory, write_classifier, range(CI_SEEDS), ci=True,
+                      executor="process", jobs=2)
 
 
 def test_classifier_results_are_what_the_code_writes_byte_for_byte(written):
     out, _ = written
-    for name in ("classifier_ci.md", "classifier_ci.json"):
-        committed = RESULTS / name
-        assert committed.is_file(), f"results/{name} is not committed: run make tables"
-        assert committed.read_bytes() == (out / name).read_bytes(), (
-            f"results/{name} differs from what the code produces now")
+    assert_as_committed(out, ("classifier_ci.md", "classifier_ci.json"))
 
 
 def test_held_out_recognition_beats_chance_and_the_memory_alone(written):

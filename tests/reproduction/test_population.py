@@ -11,25 +11,20 @@ from pathlib import Path
 import pytest
 
 from pschema.report.population import MARGIN, NOISE, write_population
+from tests.reproduction.conftest import assert_as_committed, written_by
 
 pytestmark = pytest.mark.reproduction
-RESULTS = Path(__file__).resolve().parents[2] / "results"
 FILES = ("population.md", "population.json")
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    out = tmp_path_factory.mktemp("results")
-    return out, write_population(out, executor="process", jobs=2)
+    return written_by(tmp_path_factory, write_population, executor="process", jobs=2)
 
 
 def test_population_results_are_what_the_code_writes_byte_for_byte(written):
     out, _ = written
-    for name in FILES:
-        committed = RESULTS / name
-        assert committed.is_file(), f"results/{name} is not committed: run `make tables`"
-        assert committed.read_bytes() == (out / name).read_bytes(), (
-            f"results/{name} differs from what the code produces now: run `make tables`")
+    assert_as_committed(out, FILES)
     assert (out / "population.png").stat().st_size > 0
 
 

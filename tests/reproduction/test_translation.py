@@ -10,25 +10,20 @@ from pathlib import Path
 import pytest
 
 from pschema.report.translation import write_translation
+from tests.reproduction.conftest import assert_as_committed, written_by
 
 pytestmark = pytest.mark.reproduction
-RESULTS = Path(__file__).resolve().parents[2] / "results"
 FILES = ("translation.md", "translation.json")
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    out = tmp_path_factory.mktemp("results")
-    return out, write_translation(out, range(20), executor="process", jobs=2)
+    return written_by(tmp_path_factory, write_translation, range(20), executor="process", jobs=2)
 
 
 def test_translation_results_are_what_the_code_writes_byte_for_byte(written):
     out, _ = written
-    for name in FILES:
-        committed = RESULTS / name
-        assert committed.is_file(), f"results/{name} is not committed: run `make tables`"
-        assert committed.read_bytes() == (out / name).read_bytes(), (
-            f"results/{name} differs from what the code produces now: run `make tables`")
+    assert_as_committed(out, FILES)
 
 
 def test_naming_and_contextual_translation_beat_both_baselines(written):
