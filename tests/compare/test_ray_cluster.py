@@ -21,104 +21,23 @@ process group), never with ``ray stop``, which would stop every Ray instance on 
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
-import secrets
-import shutil
-import signal
-import socket
-import subprocess
-import sys
-import tempfile
-import time
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.compare.conftest import Cluster, _free_port, pschema, ray_head
+
 CURRICULUM = "exp01_touch"  # shipped, by name: iCub, 2 stages, ~1 s a job in state mode
-RAY = Path(sys.executable).with_name("ray")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _env(home: Path | None = None, disabled: bool = False) -> dict[str, str]:
-    drop = ("RAY_ADDRESS", "RAY_AUTH_MODE", "RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")
-    env = {k: v for k, v in os.environ.items() if k not in drop}
-    env.update(PYTHONPATH=str(ROOT), RAY_USAGE_STATS_ENABLED="0")
-    if home is not None:
-        env["HOME"] = str(home)
-    if disabled:
-        env["RAY_AUTH_MODE"] = "disabled"
-    return env
-
-
-def pschema(*args: str, cwd: Path, home: Path | None = None,
-            disabled: bool = False) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "pschema", *args], cwd=cwd,
-                          env=_env(home, disabled), capture_output=True, text=True, timeout=600)
-
-
-@dataclass
-class Cluster:
-    address: str
-    home: Path  # the $HOME of the head, with or without ~/.ray/auth_token
-    log: Path
-    disabled: bool = False  # RAY_AUTH_MODE=disabled for the head and the driver
 
 
 @pytest.fixture(scope="module", params=["token", "generated", "disabled"])
 def cluster(request: pytest.FixtureRequest) -> Iterator[Cluster]:
     """A Ray head node on 127.0.0.1, its own process, stopped afterwards."""
-    if not RAY.exists():
-        pytest.fail(f"no {RAY}: `make install` installs Ray (the [ray] extra)")
-    temp = tempfile.mkdtemp(prefix="pr", dir="/tmp")  # short: Ray's unix socket paths
-    home = Path(temp) / "home"
-    (home / ".ray").mkdir(parents=True)
-    if request.param == "token":
-        (home / ".ray" / "auth_token").write_text(secrets.token_hex(32))
-    elif request.param == "generated":
-        made = subprocess.run([str(RAY), "get-auth-token", "--generate"], env=_env(home),
-                              capture_output=True, text=True, timeout=120)
-        assert made.returncode == 0, made.stderr
-        assert (home / ".ray" / "auth_token").read_text().strip(), "no token written"
-    port = _free_port()
-    ports = [a for flag in ("--ray-client-server-port", "--dashboard-agent-listen-port",
-                            "--dashboard-agent-grpc-port", "--metrics-export-port",
-                            "--runtime-env-agent-port", "--node-manager-port",
-                            "--object-manager-port") for a in (flag, str(_free_port()))]
-    env = _env(home, disabled=request.param == "disabled")
-    # Without this Ray replaces 127.0.0.1 by the machine's network address (ray 2.x).
-    env["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
-    log = Path(temp) / "ray-start.log"
-    with log.open("w") as fh:
-        proc = subprocess.Popen(
-            [str(RAY), "start", "--head", "--node-ip-address", "127.0.0.1", "--port", str(port),
-             "--num-cpus", "2", "--include-dashboard=false", "--disable-usage-stats",
-             "--temp-dir", temp, "--block", *ports],
-            stdout=fh, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    try:
-        deadline = time.monotonic() + 180
-        while "Ray runtime started" not in log.read_text():
-            if proc.poll() is not None or time.monotonic() > deadline:
-                pytest.fail(f"ray start did not come up (exit {proc.poll()}):\n{log.read_text()}")
-            time.sleep(0.5)
-        yield Cluster(f"127.0.0.1:{port}", home, log, request.param == "disabled")
-    finally:
-        proc.terminate()  # ray start --block stops the processes it started
-        with contextlib.suppress(subprocess.TimeoutExpired):
-            proc.wait(timeout=90)
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)  # anything of its group still alive
-        proc.wait(timeout=30)
-        shutil.rmtree(temp, ignore_errors=True)
+    with ray_head(request.param) as c:
+        yield c
 
 
 def _table(out: str) -> list[dict]:

@@ -109,11 +109,9 @@ def test_generalised_schemas_take_the_thesis_figures_forms_on_9_of_10_seeds(writ
 #: experiments below the bar, each with its cause (docs/REPRODUCTION.md "Remaining misses").
 #: Not a floor: the test fails when one of them reaches the bar (remove it here) as when
 #: another falls below it, and the miss itself is printed in results/experiments.md.
-BELOW_BAR = {
-    "exp09_noisy_verbs": "told 'this is grasp' right after its first touch, the robot touches "
-                         "again: 'grasp' is also associated with what is perceived while "
-                         "grasping (the block, the touch), which touching predicts, so the "
-                         "touching instance is nearly as exciting as grasping",
+BELOW_BAR: dict[str, str] = {
+    # exp09_noisy_verbs reached the bar (15/20 -> 20/20, issue 22e): a word heard while acting
+    # is associated with the schema only (docs/ALGORITHMS.md, `words_while_acting`)
 }
 
 
