@@ -84,8 +84,9 @@ def test_exp09_action_word_outweighs_this_and_is(sweep: Callable[[str], Runs]) -
             assert d[verb] > d["this"] > 0 and d[verb] > d["is"], (seed, sent)
             matches += d["kind"] == lang.KIND[verb]
             differs += acts[d["step"]]["schema_kind"] != lang.KIND[verb]
-    # the sentence's act follows on (nearly) every seed; without the sentences it does not
-    assert matches >= 3 * len(SEEDS) - 1
+    # the sentence's act follows on every seed (a verb heard while acting excites its schema,
+    # not what it was heard with: docs/ALGORITHMS.md "Associations"); without them it does not
+    assert matches == 3 * len(SEEDS)
     assert differs >= len(SEEDS)
 
 
