@@ -11,3 +11,4 @@ mechanism:
   hand_when_holding: own_blob  # §4.2.2 the hand's own colour blob, holding or not
   vision_order: babble        # appendix A.1: vision lifted while babbling goes on
   spot_survey: at_effector    # §5.2 the hand's own place, unchecked
+  words_while_acting: schema_and_observations  # §3.2.4's two mechanisms for every word heard
