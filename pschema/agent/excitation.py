@@ -133,14 +133,79 @@ class PassTerms:
         self._assoc_of = memory.obs_assoc.associated_with
         self._post: dict[Observation, list[float]] = {}
         self._sim: dict[Observation, list[float]] = {}
+        self._by_elem: dict[object, list[int]] | None = None
         self._assoc: dict[Observation, list[tuple[list[float], float]]] = {}
+        #: the term lists as rows of one table (row 0 zeros) for :func:`excite_values`
+        self.rows: list[list[float]] = [[0.0] * len(self.world)]
+        self._post_row: dict[Observation, int] = {}
+        self._sim_row: dict[Observation, int] = {}
+        self._assoc_rows: dict[Observation, list[tuple[int, float]]] = {}
+
+    def row(self, terms: list[float]) -> int:
+        self.rows.append(terms)
+        return len(self.rows) - 1
+
+    def post_row(self, p: Observation) -> int:
+        """The row of :meth:`post_terms` ``(p)``."""
+        r = self._post_row.get(p)
+        if r is None:
+            r = self._post_row[p] = self.row(self.post_terms(p))
+        return r
+
+    def sims_row(self, a: Observation) -> int:
+        """The row of :meth:`sims` ``(a)``."""
+        r = self._sim_row.get(a)
+        if r is None:
+            r = self._sim_row[a] = self.row(self.sims(a))
+        return r
+
+    def assoc_rows(self, p: Observation) -> list[tuple[int, float]]:
+        """:meth:`assoc` ``(p)`` with rows for the similarity lists."""
+        t = self._assoc_rows.get(p)
+        if t is None:
+            t = self._assoc_rows[p] = [
+                (self.sims_row(a), ratio) for a, ratio in self._assoc_of(p)
+            ]
+        return t
+
+    def _shared(self, o: Observation) -> list[float]:
+        """``[sim(w, o) for w in world]`` from the world's elements: per world observation,
+        the count :func:`similarity` makes (its type, then each property of ``o`` it has with
+        the same value and type), divided as it divides."""
+        idx = self._by_elem
+        if idx is None:
+            idx = self._by_elem = {}
+            for i, w in enumerate(self.world):
+                idx.setdefault(w.type, []).append(i)
+                if w.type not in self.sym:
+                    for k, v in w.props:
+                        idx.setdefault((w.type, k, type(v), v), []).append(i)
+        same = idx.get(o.type)
+        out = [0.0] * len(self.world)
+        if same is None:
+            return out
+        t = o.type
+        if t in self.sym:
+            for i in same:
+                if self.world[i] == o:
+                    out[i] = 1.0
+            return out
+        counts = dict.fromkeys(same, 1)
+        for k, v in o.props:
+            for i in idx.get((t, k, type(v), v), ()):
+                counts[i] += 1
+        size = 1 + len(o.props)
+        for i, c in counts.items():
+            out[i] = c / size
+        return out
 
     def post_terms(self, p: Observation) -> list[float]:
         """``[sim(w, p) / N(w) for w in world]``."""
         t = self._post.get(p)
         if t is None:
+            # sim is 0.0 where the types differ, and 0.0 / N(w) is 0.0
             t = self._post[p] = [
-                similarity(w, p, self.sym) / n for w, n in zip(self.world, self.nw, strict=True)
+                s / n if s else 0.0 for s, n in zip(self._shared(p), self.nw, strict=True)
             ]
         return t
 
@@ -155,7 +220,7 @@ class PassTerms:
         """``[sim(w, a) for w in world]``."""
         t = self._sim.get(a)
         if t is None:
-            t = self._sim[a] = [similarity(w, a, self.sym) for w in self.world]
+            t = self._sim[a] = self._shared(a)
         return t
 
 
@@ -194,6 +259,126 @@ def excite_value(
     if distance <= 0:
         return 0.0, raw
     return raw / (max(1, s.executions_of(inst.binding)) * distance), raw
+
+
+class TermIds:
+    """Ids of the distinct observations instances predict, kept by the memory across
+    excitation passes, so an instance's post-conditions are looked up once (in
+    ``Instance.memo``), not once per pass."""
+
+    def __init__(self) -> None:
+        self._id: dict[Observation, int] = {}
+        self.obs: list[Observation] = []
+
+    def __len__(self) -> int:
+        return len(self.obs)
+
+    def ids(self, obs: Iterable[Observation]) -> tuple[int, ...]:
+        out = []
+        for o in obs:
+            i = self._id.get(o)
+            if i is None:
+                i = self._id[o] = len(self.obs)
+                self.obs.append(o)
+            out.append(i)
+        return tuple(out)
+
+
+#: below this many instances :func:`excite_values` scores them one by one (numpy's overhead)
+BATCH_MIN = 8
+
+
+def excite_values(
+    memory: SchemaMemory, items: Sequence[tuple[Instance, int]], terms: PassTerms
+) -> list[tuple[float, float]]:
+    """:func:`excite_value` of each ``(instance, distance)``, with numpy across instances.
+
+    Each instance's sums are the additions :func:`excite_value` makes, in the same order: one
+    array lane per instance, the post-conditions (and association terms) added column by
+    column and the world observations one by one. Instances with fewer terms are padded with
+    zeros, and adding ``+0.0`` leaves a sum of non-negative terms unchanged, so every number is
+    :func:`excite_value`'s bit for bit (tests/agent/test_incremental.py)."""
+    n = len(items)
+    n_world = len(terms.nw)
+    if n < BATCH_MIN or n_world == 0:
+        return [excite_value(memory, inst, terms, d) for inst, d in items]
+    word_totals = memory.schema_assoc_totals
+    oa_links = memory.obs_assoc
+    with_oa = bool(oa_links.by_first or oa_links.generalised)  # else no p has associations
+    term_ids = memory.term_ids
+    flat: list[int] = []  # every instance's post-conditions, as ids of distinct observations
+    lens: list[int] = []
+    oa_ix: list[list[tuple[int, float]]] = []
+    sa_ix: list[list[tuple[int, float]]] = []
+    schema_sa: dict[int, list[tuple[int, float]]] = {}
+    for inst, _ in items:
+        s = inst.schema
+        sa = schema_sa.get(s.id)
+        if sa is None:
+            sa = schema_sa[s.id] = [
+                (terms.sims_row(a), nn / word_totals[a])
+                for a, nn in s.associations.items() if word_totals.get(a)
+            ]
+        sa_ix.append(sa)
+        g = inst.memo.get("post_ids")
+        if g is None:  # an instance's post-conditions never change (a new one is made)
+            g = inst.memo["post_ids"] = term_ids.ids(inst.post)
+        flat += g
+        lens.append(len(g))
+        if with_oa:
+            oa: list[tuple[int, float]] = []
+            for p in inst.post:
+                oa += terms.assoc_rows(p)
+            oa_ix.append(oa)
+        else:
+            oa_ix.append([])
+    obs_of = term_ids.obs
+    row_of = {g: terms.post_row(obs_of[g]) for g in dict.fromkeys(flat)}
+    table = np.asarray(terms.rows, dtype=np.float64)  # row 0: zeros (the padding)
+    n_post = np.asarray(lens, dtype=np.int64)
+    pix = np.zeros((n, int(n_post.max()) if n else 0), dtype=np.int64)
+    if flat:
+        starts = np.repeat(np.cumsum(n_post) - n_post, n_post)
+        pix[np.repeat(np.arange(n), n_post), np.arange(len(flat)) - starts] = [
+            row_of[g] for g in flat]
+
+    def padded_pairs(lists: list[list[tuple[int, float]]]) -> tuple[np.ndarray, np.ndarray]:
+        k = max(map(len, lists), default=0)
+        ix = np.zeros((n, k), dtype=np.int64)
+        ratio = np.zeros((n, k), dtype=np.float64)
+        if k:
+            for j, li in enumerate(lists):
+                if li:
+                    ix[j, : len(li)] = [r for r, _ in li]
+                    ratio[j, : len(li)] = [q for _, q in li]
+        return ix, ratio
+
+    omega = terms.omega
+    nw = np.asarray(terms.nw, dtype=np.float64)  # an int count: exact as a float
+    c_post = np.zeros((n, n_world))
+    for k in range(pix.shape[1]):
+        c_post = c_post + table[pix[:, k]]
+    sums = []
+    for ix, ratio in (padded_pairs(oa_ix), padded_pairs(sa_ix)):
+        c = np.zeros((n, n_world))
+        for k in range(ix.shape[1]):
+            c = c + omega * table[ix[:, k]] * ratio[:, k : k + 1] / nw
+        sums.append(c)
+    post = np.zeros(n)
+    oa_sum = np.zeros(n)
+    sa_sum = np.zeros(n)
+    for i in range(n_world):
+        post = post + c_post[:, i]
+        oa_sum = oa_sum + sums[0][:, i]
+        sa_sum = sa_sum + sums[1][:, i]
+    raws = (post + oa_sum + sa_sum).tolist()
+    out = []
+    for (inst, d), raw in zip(items, raws, strict=True):
+        if d <= 0:
+            out.append((0.0, raw))
+        else:
+            out.append((raw / (max(1, inst.schema.executions_of(inst.binding)) * d), raw))
+    return out
 
 
 class _WorldWeights:

@@ -8,6 +8,7 @@ schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``per
 from __future__ import annotations
 
 import dataclasses
+import heapq
 from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -21,8 +22,9 @@ from pschema.agent.excitation import (
     DistanceFn,
     PassTerms,
     SpecificIndex,
+    TermIds,
     excite_direct,
-    excite_value,
+    excite_values,
     no_chains,
 )
 from pschema.agent.generalise import SatisfiesCache
@@ -135,14 +137,16 @@ class Excitation:
     @property
     def candidates(self) -> list[Candidate]:
         if self._all is None:
+            # by (-excitation, schema id, binding): the specific rows (binding (), one row
+            # per schema id) ordered by numpy, the generalised instances by sort, then merged;
+            # the order of one sort of them all (no two have the same schema id and binding)
+            order = np.lexsort((self._ids, -self._exc))
             # tolist(): the same Python ints and floats as int()/float() of each element
-            out = [
-                Candidate(i, (), e, r, d)
-                for i, e, r, d in zip(self._ids.tolist(), self._exc.tolist(),
-                                      self._raw.tolist(), self._dist.tolist(), strict=True)
-            ]
-            out += self._extra
-            out.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
+            out = _make_candidates(self._ids[order].tolist(), self._exc[order].tolist(),
+                                   self._raw[order].tolist(), self._dist[order].tolist())
+            if self._extra:
+                extra = sorted(self._extra, key=_rank)
+                out = list(heapq.merge(out, extra, key=_rank))
             self._all = out
         return self._all
 
@@ -160,6 +164,24 @@ class Excitation:
 
     def of(self, schema_id: int) -> list[Candidate]:
         return [c for c in self.candidates if c.schema_id == schema_id]
+
+
+def _rank(c: Candidate) -> tuple[float, int, tuple[tuple[str, Scalar], ...]]:
+    return (-c.excitation, c.schema_id, c.binding)
+
+
+def _make_candidates(
+    ids: list[int], exc: list[float], raw: list[float], dist: list[int]
+) -> list[Candidate]:
+    """``[Candidate(i, (), e, r, d) ...]`` for the specific rows, without the frozen
+    dataclass's per-field ``object.__setattr__`` calls (thousands per decision)."""
+    new = object.__new__
+    out = []
+    for i, e, r, d in zip(ids, exc, raw, dist, strict=True):
+        c = new(Candidate)
+        c.__dict__.update(schema_id=i, binding=(), excitation=e, raw=r, distance=d)
+        out.append(c)
+    return out
 
 
 class SchemaMemory:
@@ -191,6 +213,8 @@ class SchemaMemory:
         #: Alg. 7 answers kept across creations by the generaliser (exact: each is kept with the
         #: test schema's predicted outcome it was computed from)
         self.satisfies_cache = SatisfiesCache()
+        #: ids of the observations instances predict (the excitation pass's lookups)
+        self.term_ids = TermIds()
         #: bumped whenever any schema changes, so derived indexes know when to refresh
         self.version = 0
         # The change log derived indexes follow to update incrementally (:meth:`changes`):
@@ -393,9 +417,11 @@ class SchemaMemory:
         raw_k = raw[keep]
         with np.errstate(divide="ignore", invalid="ignore"):
             exc = np.where(d > 0, raw_k / (execs[keep] * np.maximum(d, 1)), 0.0)
-        extra: list[Candidate] = []
         excluded = set(exclude)
-        terms = PassTerms(self, wlist)
+        # the generalised instances, in the order their candidates are listed: those that
+        # apply now (distance 1), then those the planner reaches, scored in one batch
+        items: list[tuple[Instance, int]] = []
+        keys: list[tuple[int, tuple[tuple[str, Scalar], ...]]] = []
         for s in self._general:
             if s.id in excluded:
                 continue
@@ -404,17 +430,21 @@ class SchemaMemory:
             for inst in s.instances(cond):
                 if inst.pre in suppressed.get(s.id, ()):
                     continue  # a specific counter-example covers this context
-                e, r_sum = excite_value(self, inst, terms, 1)
-                extra.append(Candidate(s.id, inst.binding, e, r_sum, 1))
+                items.append((inst, 1))
+                keys.append((s.id, inst.binding))
         for (sid, binding), dd in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
             s = self.schemas[sid]
             if not s.generalised or sid in excluded:
                 continue
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
-            inst = s.instantiate(dict(binding))
-            e, r_sum = excite_value(self, inst, terms, dd)
-            extra.append(Candidate(sid, binding, e, r_sum, dd))
+            items.append((s.instantiate(dict(binding)), dd))
+            keys.append((sid, binding))
+        values = excite_values(self, items, PassTerms(self, wlist))
+        extra = [
+            Candidate(sid, binding, e, r_sum, dd)
+            for (sid, binding), (_, dd), (e, r_sum) in zip(keys, items, values, strict=True)
+        ]
         return Excitation(ids[keep], exc, raw_k, d, extra)
 
     def _exciting(self, world: WorldState | Iterable[Observation]) -> list[Observation]:

@@ -60,6 +60,9 @@ class Instance:
     pre: frozenset[Observation]
     action: AnyAction
     post: tuple[Observation, ...]
+    #: what derived computations keep per instance (e.g. excitation's observation ids); an
+    #: instance never changes (a schema that learns makes new ones)
+    memo: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def key(self) -> tuple[int, tuple[tuple[str, Scalar], ...]]:

@@ -19,8 +19,17 @@ from hypothesis import strategies as st
 from pschema.agent import Observation, WorldState
 from pschema.agent.chain import Planner, State, _Index
 from pschema.agent.controller import Agent
-from pschema.agent.excitation import SpecificIndex, excite_direct
+from pschema.agent import excitation
+from pschema.agent.excitation import (
+    Candidate,
+    PassTerms,
+    SpecificIndex,
+    excite_direct,
+    excite_value,
+    excite_values,
+)
 from pschema.agent.memory import MemoryConfig, SchemaMemory
+from pschema.agent.schema import Instance
 from tests.agent.toyworld import ToyAdept, obj, play_step
 
 
@@ -141,3 +150,56 @@ def test_a_changed_prediction_rewrites_only_that_row() -> None:
     fresh, _, _ = SpecificIndex().evaluate(m, world)
     assert after.tobytes() == fresh.tobytes()
     assert after[0] != before[0] and after[1] == before[1]
+
+
+def _check_batch(agent: Agent, world: WorldState, monkeypatch) -> int:
+    """Every instance scored in one batch (:func:`excite_values`) equals it scored alone
+    (:func:`excite_value`) and Alg. 1 transcribed (:func:`excite_direct`), bit for bit, at
+    distances 0-3; the ranked candidates are in the order of one plain sort."""
+    mem = agent.memory
+    wl = mem._exciting(world)
+    cond = world.conditions(mem.ontology)
+    dist = agent.planner.distances(frozenset(o for o in wl if mem.ontology.is_condition(o)))
+    items: list[tuple[Instance, int]] = []
+    for s in mem.schemas:
+        insts = s.instances(cond) if s.generalised else [s.instantiate()]
+        items += [(inst, (s.id + k) % 4) for k, inst in enumerate(insts)]
+    items += [(mem.schemas[sid].instantiate(dict(b)), d) for (sid, b), d in dist.items()]
+    monkeypatch.setattr(excitation, "BATCH_MIN", 1)
+    batched = excite_values(mem, items, PassTerms(mem, wl))
+    alone = [excite_value(mem, inst, PassTerms(mem, wl), d) for inst, d in items]
+    direct = [excite_direct(mem, inst, wl, d) for inst, d in items]
+    assert batched == alone
+    assert [(v[0].hex(), v[1].hex()) for v in batched] == [
+        (e.hex(), bd.raw.hex()) for e, bd in direct]
+    ex = agent.excite(world)
+    ranked = ex.candidates
+    plain = [Candidate(c.schema_id, c.binding, c.excitation, c.raw, c.distance) for c in ranked]
+    plain.sort(key=lambda c: (-c.excitation, c.schema_id, c.binding))
+    assert ranked == plain and all(type(c) is Candidate for c in ranked)
+    return len(items)
+
+
+@settings(max_examples=10, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 10_000), n_fields=st.integers(3, 6), with_words=st.booleans())
+def test_batched_excitation_equals_each_instance_alone(
+    seed: int, n_fields: int, with_words: bool, monkeypatch
+) -> None:
+    rng = np.random.default_rng(seed)
+    fields = [int(f) for f in rng.choice(np.arange(1, 40), size=n_fields, replace=False)]
+    world = ToyAdept(fields, far={fields[-1]}, fetch_to=[fields[0]])
+    for i in (1, 2):
+        world.objects[i] = int(rng.choice(fields))
+    world.colours[2] = "red"
+    agent = Agent(SchemaMemory(config=MemoryConfig()), max_expansions=200)
+    scored = 0
+    for step in range(40):
+        if rng.random() < 0.2:
+            world.objects[int(rng.integers(1, 3))] = int(rng.choice(fields))
+        world.words = [str(rng.choice(["touch", "blue", "red"]))] if (
+            with_words and rng.random() < 0.5) else []
+        if step % 4 == 3 or step > 34:
+            scored += _check_batch(agent, world.perceive(), monkeypatch)
+        play_step(agent, world)
+    assert scored > 0
