@@ -8,7 +8,6 @@ schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``per
 from __future__ import annotations
 
 import dataclasses
-import heapq
 from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -138,15 +137,15 @@ class Excitation:
     def candidates(self) -> list[Candidate]:
         if self._all is None:
             # by (-excitation, schema id, binding): the specific rows (binding (), one row
-            # per schema id) ordered by numpy, the generalised instances by sort, then merged;
-            # the order of one sort of them all (no two have the same schema id and binding)
+            # per schema id) put in that order by numpy first, so the one sort of them all
+            # (stable, as before) merges two runs
             order = np.lexsort((self._ids, -self._exc))
             # tolist(): the same Python ints and floats as int()/float() of each element
             out = _make_candidates(self._ids[order].tolist(), self._exc[order].tolist(),
                                    self._raw[order].tolist(), self._dist[order].tolist())
             if self._extra:
-                extra = sorted(self._extra, key=_rank)
-                out = list(heapq.merge(out, extra, key=_rank))
+                out += self._extra
+                out.sort(key=_rank)
             self._all = out
         return self._all
 
@@ -438,7 +437,7 @@ class SchemaMemory:
                 continue
             if actions is not None and isinstance(s.action, Action) and s.action.name not in actions:
                 continue
-            items.append((s.instantiate(dict(binding)), dd))
+            items.append((s.instance_for(binding), dd))
             keys.append((sid, binding))
         values = excite_values(self, items, PassTerms(self, wlist))
         extra = [

@@ -300,6 +300,12 @@ class Schema:
             inst = self._insts[key] = self._make_instance(dict(binding))
         return inst
 
+    def instance_for(self, binding: tuple[tuple[str, Scalar], ...]) -> Instance:
+        """``instantiate(dict(binding))``; a binding already in sorted order (as instances
+        and chain distances hold them) finds its cached instance without re-sorting."""
+        inst = self._insts.get(binding) if binding else None
+        return inst if inst is not None else self.instantiate(dict(binding))
+
     def _make_instance(self, b: dict[str, Scalar]) -> Instance:
         items = tuple(sorted(b.items()))
         pre = frozenset(o.bind(b) for o in self.pre)

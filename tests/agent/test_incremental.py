@@ -16,10 +16,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pschema.agent import Observation, WorldState
+from pschema.agent import Observation, WorldState, excitation
 from pschema.agent.chain import Planner, State, _Index
 from pschema.agent.controller import Agent
-from pschema.agent import excitation
 from pschema.agent.excitation import (
     Candidate,
     PassTerms,
