@@ -521,11 +521,69 @@ def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create:
           "its Alg. 3 search is quadratic in the similar set)")
 
 
+# -- the peer scenario: the full ranking after learn() at N = 800 (issue 28) ------------------
+def ranking_times(n: int, repeats: int, creations: int = 12) -> dict:
+    """The workload Dev-PSchema is timed on: ``n`` schemas, every one applicable, plus the
+    generalised schemas ``creations`` creation steps in new contexts make (~400 generalised
+    instances at n = 800, most reached by chains). Per repeat a learning step (an update) then
+    the full ranking: :meth:`Agent.excite` and its sorted :attr:`Excitation.candidates`
+    (median wall / CPU ms of each part and of both)."""
+    world = synthetic_world()
+    m, actions = step_memory(n)
+    agent = Agent(m)
+    for i in range(creations):
+        _learn_create_known(agent, actions, i)
+    assert agent.excite(world).candidates  # warm: every instance and sweep cached
+    parts: dict[str, tuple[list[float], list[float]]] = {
+        k: ([], []) for k in ("excite", "candidates", "ranking")}
+    n_cand = n_general = 0
+    for i in range(repeats):
+        _learn_update(agent, world, i)
+        t, c = time.perf_counter(), time.process_time()
+        ex = agent.excite(world)
+        t1, c1 = time.perf_counter(), time.process_time()
+        cands = ex.candidates
+        t2, c2 = time.perf_counter(), time.process_time()
+        for k, (w, cpu) in (("excite", (t1 - t, c1 - c)), ("candidates", (t2 - t1, c2 - c1)),
+                            ("ranking", (t2 - t, c2 - c))):
+            parts[k][0].append(w)
+            parts[k][1].append(cpu)
+        n_cand = len(cands)
+        n_general = sum(1 for x in cands if m.schemas[x.schema_id].generalised)
+    row: dict = {"n": len(m), "n_candidates": n_cand, "generalised_instances": n_general}
+    for k, (w, cpu) in parts.items():
+        row[k] = (median_ms(w), median_ms(cpu))
+    return row
+
+
+def ranking(n: int, repeats: int, baseline: Path | None) -> None:
+    import json
+    import subprocess
+
+    runs = [("this code", ranking_times(n, repeats))]
+    if baseline is not None:
+        r = subprocess.run(
+            [sys.executable, __file__, "ranking-json", "--code", str(baseline), "--sizes",
+             str(n), "--repeats", str(repeats)],
+            check=True, capture_output=True, text=True, cwd=baseline,
+        )
+        runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
+    print("Full ranking after learn(), every schema applicable: median ms, wall / CPU")
+    cols = [("excite", "excite()"), ("candidates", "sorted candidates"),
+            ("ranking", "full ranking")]
+    print(f"{'code':>24} | {'schemas':>7} | {'cands':>5} | {'gen.':>4} | "
+          + " | ".join(f"{c:>19}" for _, c in cols))
+    for name, row in runs:
+        cells = [f"{row[k][0]:>8.2f} / {row[k][1]:>8.2f}" for k, _ in cols]
+        print(f"{name[-24:]:>24} | {row['n']:>7} | {row['n_candidates']:>5} | "
+              f"{row['generalised_instances']:>4} | " + " | ".join(cells))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("part", nargs="?", default="step",
-                    choices=["synthetic", "replay", "thesis", "step", "rebuild", "all",
-                             "replay-json", "step-json", "rebuild-json"],
+                    choices=["synthetic", "replay", "thesis", "step", "rebuild", "ranking", "all",
+                             "replay-json", "step-json", "rebuild-json", "ranking-json"],
                     help="which benchmark (default: step, the whole agent step; `make bench`)")
     ap.add_argument("--sizes", default="1000,20000,100000")
     ap.add_argument("--repeats", type=int, default=9)
@@ -546,6 +604,15 @@ def main() -> None:
 
         cs = [int(x) for x in args.create_sizes.split(",")] if args.create_sizes else None
         print(json.dumps(step_times([int(x) for x in args.sizes.split(",")], args.repeats, cs)))
+        return
+    if args.part in ("ranking", "ranking-json"):
+        import json
+
+        n = int(args.sizes.split(",")[0]) if args.sizes != ap.get_default("sizes") else 800
+        if args.part == "ranking-json":
+            print(json.dumps(ranking_times(n, args.repeats)))
+        else:
+            ranking(n, args.repeats, args.baseline_code)
         return
     if args.part == "step":
         step([int(x) for x in args.sizes.split(",")], args.repeats, args.baseline_code,
