@@ -60,6 +60,9 @@ class Instance:
     pre: frozenset[Observation]
     action: AnyAction
     post: tuple[Observation, ...]
+    #: what derived computations keep per instance (e.g. excitation's observation ids); an
+    #: instance never changes (a schema that learns makes new ones)
+    memo: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def key(self) -> tuple[int, tuple[tuple[str, Scalar], ...]]:
@@ -296,6 +299,12 @@ class Schema:
         if inst is None:
             inst = self._insts[key] = self._make_instance(dict(binding))
         return inst
+
+    def instance_for(self, binding: tuple[tuple[str, Scalar], ...]) -> Instance:
+        """``instantiate(dict(binding))``; a binding already in sorted order (as instances
+        and chain distances hold them) finds its cached instance without re-sorting."""
+        inst = self._insts.get(binding) if binding else None
+        return inst if inst is not None else self.instantiate(dict(binding))
 
     def _make_instance(self, b: dict[str, Scalar]) -> Instance:
         items = tuple(sorted(b.items()))
