@@ -63,6 +63,14 @@ class Camera:
     def in_view(self, uv: np.ndarray) -> bool:
         return bool(0 <= uv[0] < self.width and 0 <= uv[1] < self.height)
 
+    def sees_whole(self, data: mujoco.MjData, outline: np.ndarray) -> bool:
+        """The shape whose outline points are ``outline`` is in the image and not cut by its
+        border: its projection covers no pixel centre of the border rows and columns, the rule
+        :func:`find_blobs` (``whole``) applies to a rendered blob (pixel centres at integers)."""
+        uv = self.project(data, outline)
+        return bool(uv[:, 0].min() > 0 and uv[:, 1].min() > 0
+                    and uv[:, 0].max() < self.width - 1 and uv[:, 1].max() < self.height - 1)
+
     def ray(self, data: mujoco.MjData, uv: Iterable[float]) -> tuple[np.ndarray, np.ndarray]:
         """Origin and unit direction (world) of the ray through pixel ``uv``."""
         u, v = uv
@@ -206,8 +214,12 @@ def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: 
     return out
 
 
-def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[float, float]]:
-    """Centroid (u, v) of every pixel of each named colour (one object per colour, §4.1)."""
+def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False) -> dict[str, tuple[float, float]]:
+    """Centroid (u, v) of every pixel of each named colour (one object per colour, §4.1).
+
+    ``whole``: a colour whose pixels reach the image's border is not seen — the frame cuts the
+    shape, so its centroid is not the shape's (:meth:`Camera.sees_whole` is the same rule for
+    projected shapes; the iCub's babbling, issue 30)."""
     hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
     sat_ok = cv2.inRange(hsv, (0, 120, 60), (180, 255, 255))
     out: dict[str, tuple[float, float]] = {}
@@ -218,6 +230,8 @@ def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[flo
         else:
             mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
         mask = cv2.bitwise_and(mask, sat_ok)
+        if whole and (mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()):
+            continue
         m = cv2.moments(mask, binaryImage=True)
         if m["m00"] >= MIN_BLOB_PX:
             out[name] = (m["m10"] / m["m00"], m["m01"] / m["m00"])

@@ -19,9 +19,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from pschema.body.camera import MARKER_GROUP, Camera, Renderer, find_blobs
+from pschema.body.camera import MARKER_GROUP, Camera, Renderer, find_blobs, robust_lookup, shape_outline
 
 HAND_COLOUR = "yellow"  # the iCub's hand marker (scenes/icub/robot.yaml body.effector.blob)
+#: horizontal offsets (m) of a reach's target, nearest first (``agree``, :meth:`Learner.link_reaches`)
+_NUDGES = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.02, 0.02, 17)
+                  for dy in np.linspace(-0.02, 0.02, 17)),
+                 key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
 class FieldMap:
@@ -183,8 +187,16 @@ class Learner:
 
     def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
                  renderer: Renderer | None = None, stimulus: str | None = None,
-                 names: GazeNames | None = None) -> None:
+                 names: GazeNames | None = None, agree: bool = False) -> None:
         self.names = names = names or GazeNames()
+        #: the rules that make rendered and state babbling agree (issue 30; the babble stages,
+        #: pschema/run/babble.py): a stimulus or hand cut by the image's border is not seen
+        #: (:meth:`Camera.sees_whole`, ``find_blobs(whole=True)``); a babbled hand seen within
+        #: a blob's tolerance of a gaze cell's edge is not noted (:meth:`hand_cell`); each stage
+        #: draws from its own stream of the seed (:meth:`stream`), so a stage that saturates a
+        #: step earlier in one mode does not change what the next one babbles. Off for
+        #: :func:`learn` (a body developed before the run: projections only, the same in both)
+        self.agree, self.seed = agree, seed
         self.head_rest = names.rest_deg
         self.m, self.d = model, mujoco.MjData(model)
         #: rendered babbling: stimulus and hand found as colour blobs in the left eye's image
@@ -210,6 +222,9 @@ class Learner:
         self.arm_lo = model.jnt_range[[model.joint(n).id for n in names.arm], 0]
         self.arm_hi = model.jnt_range[[model.joint(n).id for n in names.arm], 1]
         self.hand_body = model.body(names.hand).id
+        #: the hand's marker geoms (what ``rendered`` sees of the hand)
+        self.hand_geoms = [g for g in range(model.ngeom) if int(model.geom_group[g]) == MARKER_GROUP
+                           and int(model.geom_bodyid[g]) == self.hand_body]
         #: joints outside the arm that a lifted group moves (the torso): qpos address, range
         self.extra = {n: (j(n), model.jnt_range[model.joint(n).id].copy())
                       for _, js in names.groups for n in js if n not in names.arm}
@@ -218,6 +233,11 @@ class Learner:
         mujoco.mj_kinematics(model, self.d)
         self.shoulder = self.d.xpos[model.body(names.shoulder).id].copy()
         self.reach_len = float(sum(np.linalg.norm(model.body(b).pos) for b in names.reach_along))
+
+    def stream(self, *key: int) -> np.random.Generator:
+        """A babble stage's random draws: its own stream of the seed (``agree``), else the
+        learner's one stream (:func:`learn`)."""
+        return np.random.default_rng([self.seed, *key]) if self.agree else self.rng
 
     # -- kinematics helpers -------------------------------------------------------------------
     def pose(self, head_deg=None, eye_deg=(0.0, 0.0), arm=None) -> None:
@@ -243,6 +263,12 @@ class Learner:
         finds the block by its colour blob, as perception does (§4.2.2)."""
         if self.renderer is None:
             p = self.cam.project(self.d, x)[0]
+            if self.agree:  # the stimulus block seen whole, as a rendered blob must be
+                bh = self.block_half
+                box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([bh, bh, bh]),
+                                    np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
+                if not self.cam.sees_whole(self.d, box):
+                    return None
             return p if self.cam.in_view(p) else None
         adr = self.stimulus_adr
         self.d.qpos[adr:adr + 3] = x
@@ -250,7 +276,8 @@ class Learner:
         mujoco.mj_kinematics(self.m, self.d)
         colour = str(self.stimulus)
         # the stimulus alone (no table, floor or hand): the blob is the same, the render cheaper
-        blobs = find_blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), [colour])
+        blobs = find_blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), [colour],
+                           whole=self.agree)
         self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
         mujoco.mj_kinematics(self.m, self.d)
         return np.array(blobs[colour]) if colour in blobs else None
@@ -259,8 +286,12 @@ class Learner:
         """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""
         if self.renderer is None:
             p = self.cam.project(self.d, h)[0]
+            if self.agree and not all(self.cam.sees_whole(self.d, self.cam.outline(self.d, g))
+                                      for g in self.hand_geoms):
+                return None  # the hand seen whole, as a rendered blob must be
             return p if self.cam.in_view(p) else None
-        blobs = find_blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), [HAND_COLOUR])
+        blobs = find_blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), [HAND_COLOUR],
+                           whole=self.agree)
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
 
     def hand_at(self, q: np.ndarray) -> np.ndarray:
@@ -284,6 +315,30 @@ class Learner:
         if p is None or not self.cam.in_view(p) or len(eye) < eye.k:
             return None
         return rest + eye.lookup(p)
+
+    def robust_cell(self, eye: FieldMap, rest: np.ndarray, point: np.ndarray) -> tuple[float, float] | None:
+        """The gaze cell ``point`` projects to, if every point within a blob's tolerance of
+        its projection is in it too (else None)."""
+        q = self.cam.project(self.d, point)[0]
+        if not self.cam.in_view(q) or len(eye) < eye.k:
+            return None
+        p = self.p
+        step, az, el = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
+        return robust_lookup(lambda uv: quantise(rest + eye.lookup(np.asarray(uv)), step, az, el), q)  # type: ignore[return-value]
+
+    def hand_cell(self, eye: FieldMap, rest: np.ndarray, h: np.ndarray) -> tuple[float, float] | None:
+        """The gaze cell the babbled hand (at ``h``, arm posed) is seen in, or None. ``agree``:
+        only if every point within a blob's tolerance of where it is seen is in that cell
+        (:func:`~pschema.body.camera.robust_lookup`): a rendered blob is up to that far from the
+        hand's projection, so a sample on a cell's edge would be noted in different cells."""
+        p, q = self.p, self.sense_hand(h)
+        if q is None or not self.cam.in_view(q) or len(eye) < eye.k:
+            return None
+        step, az, el = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
+        cell = lambda uv: quantise(rest + eye.lookup(np.asarray(uv)), step, az, el)  # noqa: E731
+        if self.agree:
+            return robust_lookup(cell, q)  # type: ignore[return-value]
+        return cell(q)
 
     def ik(self, q0: np.ndarray, target: np.ndarray, iters: int = 30) -> tuple[np.ndarray, float]:
         """Correction on error: Gauss-Newton on a numerically estimated local linear map."""
@@ -339,12 +394,20 @@ class Learner:
                 if target[2] < self.hover + 0.02:
                     continue
             q0 = min(seen[cell], key=lambda q: float(np.linalg.norm(self.hand_at(q) - target)))
+            if self.agree and reachable:
+                # the hand where it is seen in the cell by a blob's tolerance (the nearest such
+                # point over the spot): on the cell's edge, a rendered blob of the hand a
+                # fraction of a pixel from its projection is seen in the next cell (issue 30)
+                target = next((t for t in (target + o for o in _NUDGES)
+                               if self.robust_cell(eye, rest, t) == cell), target)
             q, err = self.ik(q0, target)
             if err > 2e-3:
                 continue
             hand = self.hand_at(q)
             hg = self.gaze_of(eye, rest, hand)
             if hg is None or quantise(hg, step, (lo_az, hi_az), (lo_el, hi_el)) != cell:
+                continue
+            if self.agree and self.robust_cell(eye, rest, hand) != cell:
                 continue
             reaches.append(ReachField(cell, q, hand, spot, bool(reachable)))
         return reaches
@@ -397,6 +460,7 @@ class SaccadeStage:
         self.map = FieldMap(radius=5.0)
         self.samples: list[tuple[np.ndarray, np.ndarray]] = []
         self.steps = 0
+        self.rng = ln.stream(1 if joints == "eye" else 2)
 
     def _pose_for(self, m: np.ndarray) -> tuple[tuple, tuple]:
         rest = self.ln.head_rest
@@ -407,7 +471,7 @@ class SaccadeStage:
     def step(self) -> list[MapEvent]:
         ln = self.ln
         self.steps += 1
-        m = ln.rng.uniform(-1, 1, 2) * np.array(self.span)
+        m = self.rng.uniform(-1, 1, 2) * np.array(self.span)
         ln.pose(*self._pose_for(m))
         x = ln.fovea_point()
         ln.pose()
@@ -427,6 +491,8 @@ class SaccadeStage:
             m = fm.lookup(p)
             ln.pose(*self._pose_for(m))
             landed = ln.sense_point(x)
+            if landed is None and ln.agree:
+                continue  # not seen where the saccade landed: no error to correct
             if landed is None:
                 landed = ln.cam.project(ln.d, x)[0]
             fm.correct(p, ln.centre - landed, gain=-0.8)
@@ -452,6 +518,8 @@ class ArmStage:
         #: a constrained joint is held mid-range (the elbow bent: a straight arm is singular)
         self.held = (ln.arm_lo + ln.arm_hi) / 2
         self.moving: list[str] = []  # joints outside the arm babbled too (a lifted torso)
+        self.lifts = 0
+        self.rng = ln.stream(3, 0)
 
     def constrain(self, elbow: bool) -> None:
         """Hold the elbow bent mid-range (True) or let it move (False)."""
@@ -465,10 +533,12 @@ class ArmStage:
         held = {n for g, js in names.groups if groups is not None and g not in groups for n in js}
         self.free = np.array([n not in held for n in names.arm], bool)
         self.moving = [n for n in self.ln.extra if n not in held]
+        self.lifts += 1
+        self.rng = self.ln.stream(3, self.lifts)  # each arm stage its own draws (``agree``)
 
     def step(self) -> list[MapEvent]:
         ln = self.ln
-        q = ln.rng.uniform(ln.arm_lo, ln.arm_hi)
+        q = self.rng.uniform(ln.arm_lo, ln.arm_hi)
         if not self.free.all():
             q = np.where(self.free, q, self.held)
         if self.moving:
@@ -476,10 +546,7 @@ class ArmStage:
         h = ln.hand_at(q)
         if h[2] < ln.hover - 1e-3:
             return []  # the hand would be inside the table
-        g = ln.gaze_of(self.eye, self.rest, h, seen=True)
-        if g is None:
-            return []
-        return self._note(q, h, g)
+        return self._note(q, h, ln.hand_cell(self.eye, self.rest, h))
 
     def _step_moving(self, q: np.ndarray) -> list[MapEvent]:
         """A babble with the torso lifted: it moves the shoulder and the eyes with it; the hand
@@ -487,23 +554,21 @@ class ArmStage:
         ln = self.ln
         for n in self.moving:
             adr, (lo, hi) = ln.extra[n]
-            ln.d.qpos[adr] = ln.rng.uniform(lo, hi)
+            ln.d.qpos[adr] = self.rng.uniform(lo, hi)
         try:
             h = ln.hand_at(q)
             mujoco.mj_camlight(ln.m, ln.d)
             if h[2] < ln.hover - 1e-3:
                 return []
-            g = ln.gaze_of(self.eye, self.rest, h, seen=True)
+            cell = ln.hand_cell(self.eye, self.rest, h)
         finally:
             for n in self.moving:
                 ln.d.qpos[ln.extra[n][0]] = 0.0
             mujoco.mj_kinematics(ln.m, ln.d)
             mujoco.mj_camlight(ln.m, ln.d)
-        return [] if g is None else self._note(q, h, g)
+        return self._note(q, h, cell)
 
-    def _note(self, q: np.ndarray, h: np.ndarray, g: np.ndarray) -> list[MapEvent]:
-        p = self.ln.p
-        cell = quantise(g, float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"])
+    def _note(self, q: np.ndarray, h: np.ndarray, cell: tuple[float, float] | None) -> list[MapEvent]:
         if cell is None:
             return []
         new = cell not in self.seen

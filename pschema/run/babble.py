@@ -65,7 +65,7 @@ class Babbler:
                 stimulus = body.object_names()[0]
             self._ln = Learner(body.model, body.params, self.seed(), body.hover,
                                BLOCK_HALF, renderer=renderer, stimulus=stimulus,
-                               names=getattr(body, "gaze_names", None))
+                               names=getattr(body, "gaze_names", None), agree=True)
             self._ln.table = body.table
         return self._ln
 
