@@ -221,7 +221,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         # that is still seen in the block's gaze cell: the eyes look down obliquely, so right
         # above a block near a cell's edge the hand is seen in the next cell
         point = next((p for p in (over + off for off in _FOOTPRINT)
-                      if self._gaze_of_point(p) == r.gaze), over)
+                      if self._gaze_of_point(p, robust=True) == r.gaze), over)
         if not self._within_reach(float(point[0]), float(point[1])):
             return None
         return point, np.asarray(self._ik(self, r.q, point))

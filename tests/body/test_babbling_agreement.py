@@ -1,0 +1,159 @@
+"""The iCub's babble stages follow the same rules in rendered and state perception (issue 30):
+a shape cut by the image border is not seen in either mode, a babbled hand on a gaze cell's
+edge (within a blob's tolerance) is not noted, each stage draws from its own stream, and a reach
+puts the hand inside its cell by a blob's tolerance. So both modes develop the same reach map.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from pschema.body import smc
+from pschema.body.camera import BLOB_TOLERANCE_PX, Camera, Renderer, find_blobs, shape_outline
+from pschema.body.registry import make_embodiment
+from pschema.body.scene import BLOCK_HALF
+
+pytestmark = pytest.mark.rendered
+
+
+@pytest.fixture(scope="module")
+def icub():
+    return make_embodiment("icub", {}, "state", 0)
+
+
+def _learner(body, seed=0, rendered=False, agree=True, renderer=None):
+    r = (renderer or Renderer(body.model, 160, 120)) if rendered else None
+    ln = smc.Learner(body.model, body.params, seed, body.hover, BLOCK_HALF, renderer=r,
+                     stimulus="red" if rendered else None, names=body.gaze_names, agree=agree)
+    ln.table = body.table
+    ln.pose()  # the head at its rest gaze
+    return ln
+
+
+def _at_bottom_edge(ln, v):
+    """A table point (block height) seen at row ``v`` of the image's centre column."""
+    ln.pose()
+    o, d = ln.cam.ray(ln.d, (79.5, v))
+    return o + (BLOCK_HALF - o[2]) / d[2] * d
+
+
+def test_a_blob_reaching_the_image_border_is_not_seen_whole():
+    img = np.zeros((120, 160, 3), np.uint8)
+    img[110:120, 50:60] = (255, 0, 0)  # a red block cut by the bottom border
+    assert "red" in find_blobs(img, ["red"])
+    assert "red" not in find_blobs(img, ["red"], whole=True)
+    img[110:120] = 0
+    img[100:110, 50:60] = (255, 0, 0)  # inside the frame
+    assert find_blobs(img, ["red"], whole=True) == find_blobs(img, ["red"])
+
+
+def test_a_stimulus_cut_by_the_border_is_unseen_in_both_modes_and_whole_is_seen_in_both(icub):
+    state, rendered = _learner(icub), _learner(icub, rendered=True)
+    old = _learner(icub, rendered=True, agree=False)
+    cut = _at_bottom_edge(state, 117.0)  # its centre 3 px from the border: ~5 px of it cut off
+    # before: the rendered blob of the cut block was seen, its centroid pulled ~1 px inwards
+    p_old = old.sense_point(cut)
+    assert p_old is not None
+    assert np.linalg.norm(p_old - state.cam.project(state.d, cut)[0]) > BLOB_TOLERANCE_PX
+    assert state.sense_point(cut) is None
+    assert rendered.sense_point(cut) is None
+    inside = _at_bottom_edge(state, 100.0)
+    a, b = state.sense_point(inside), rendered.sense_point(inside)
+    assert a is not None and b is not None
+    assert np.linalg.norm(a - b) < BLOB_TOLERANCE_PX
+
+
+def test_sees_whole_is_the_rendered_border_rule_for_a_block_sweeping_across_the_border(icub):
+    ln = _learner(icub, rendered=True)
+    cam: Camera = ln.cam
+    agree = 0
+    for v in np.linspace(100.0, 125.0, 26):
+        x = _at_bottom_edge(ln, float(v))
+        box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.full(3, BLOCK_HALF), x, np.eye(3),
+                            ln.d.cam_xpos[cam.id])
+        low = float(cam.project(ln.d, box)[:, 1].max())
+        if abs(low - (cam.height - 1)) < 1.0:
+            continue  # within a pixel of the border row: pixel sampling decides
+        assert cam.sees_whole(ln.d, box) == (ln.sense_point(x) is not None), v
+        agree += 1
+    assert agree >= 20
+
+
+def test_a_babbled_hand_on_a_cell_edge_is_not_noted(icub):
+    ln = _learner(icub)
+    eye = smc.SaccadeStage(ln, "eye")
+    for _ in range(600):
+        eye.step()
+    rest = np.array(ln.head_rest)
+    step, el = float(ln.p["gaze_step_deg"]), ln.p["gaze_el_limits_deg"]
+    # walk down the centre column of the image until the gaze crosses a cell's edge
+    edge = None
+    prev = None
+    for v in np.linspace(60.0, 100.0, 801):
+        g = rest + eye.map.lookup(np.array([79.5, v]))
+        c = smc.quantise(g, step, ln.p["gaze_az_limits_deg"], el)
+        if prev is not None and c != prev and c is not None:
+            edge = v
+            break
+        prev = c
+    assert edge is not None
+    cell = lambda uv: smc.quantise(rest + eye.map.lookup(np.asarray(uv)), step,  # noqa: E731
+                                   ln.p["gaze_az_limits_deg"], el)
+    near = np.array([79.5, edge - 0.2])  # 0.2 px from the edge: a blob may be either side
+    far = np.array([79.5, edge - 3.0])
+    # the hand seen there (sense_hand: where the hand's blob / projection is)
+    ln.sense_hand = lambda h: h  # type: ignore[assignment,method-assign]
+    assert cell(near) is not None and ln.hand_cell(eye.map, rest, near) is None
+    assert ln.hand_cell(eye.map, rest, far) == cell(far)
+    old = _learner(icub, agree=False)
+    old.sense_hand = lambda h: h  # type: ignore[assignment,method-assign]
+    assert old.hand_cell(eye.map, rest, near) == cell(near)  # before: noted in either cell
+
+
+def test_a_stage_draws_the_same_whatever_the_length_of_the_one_before(icub):
+    got = []
+    for n in (300, 301):
+        ln = _learner(icub, seed=4)
+        eye = smc.SaccadeStage(ln, "eye")
+        for _ in range(n):
+            eye.step()
+        arm = smc.ArmStage(ln, eye.map, np.array(ln.head_rest))
+        got.append(arm.rng.uniform(size=5))
+    assert np.array_equal(got[0], got[1])
+    old = []
+    for n in (300, 301):
+        ln = _learner(icub, seed=4, agree=False)
+        eye = smc.SaccadeStage(ln, "eye")
+        for _ in range(n):
+            eye.step()
+        old.append(smc.ArmStage(ln, eye.map, np.array(ln.head_rest)).rng.uniform(size=5))
+    assert not np.array_equal(old[0], old[1])  # before: one stream for every stage
+
+
+def _babble(ln, eye_steps=1200, arm_steps=(700, 700)):
+    eye = smc.SaccadeStage(ln, "eye")
+    for _ in range(eye_steps):
+        eye.step()
+    eye.finish()
+    arm = smc.ArmStage(ln, eye.map, np.array(ln.head_rest))
+    arm.constrain(elbow=True)
+    for _ in range(arm_steps[0]):
+        arm.step()
+    arm.lift(None)
+    for _ in range(arm_steps[1]):
+        arm.step()
+    arm.finish()
+    return ln, eye, arm
+
+
+def test_rendered_and_state_babbling_develop_the_same_reach_map(icub):
+    (sl, se, sa), (rl, re, ra) = _babble(_learner(icub, seed=0)), _babble(_learner(icub, seed=0, rendered=True))
+    assert sorted(sa.seen) == sorted(ra.seen)
+    assert [r.gaze for r in sa.reaches] == [r.gaze for r in ra.reaches]
+    assert len(sa.reaches) > 30
+    for ln, eye, arm in ((sl, se, sa), (rl, re, ra)):
+        for r in arm.reaches:  # the hand inside its cell by a blob's tolerance
+            if r.reachable:
+                assert ln.robust_cell(eye.map, np.array(ln.head_rest), r.hand) == r.gaze
