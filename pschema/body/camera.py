@@ -63,13 +63,15 @@ class Camera:
     def in_view(self, uv: np.ndarray) -> bool:
         return bool(0 <= uv[0] < self.width and 0 <= uv[1] < self.height)
 
-    def sees_whole(self, data: mujoco.MjData, outline: np.ndarray) -> bool:
+    def sees_whole(self, data: mujoco.MjData, outline: np.ndarray, border: float = 0.0) -> bool:
         """The shape whose outline points are ``outline`` is in the image and not cut by its
-        border: its projection covers no pixel centre of the border rows and columns, the rule
+        border: its projection covers no pixel centre of the border rows and columns (those
+        ``border`` px in from the outer pixel centres: a supersampled image's ring), the rule
         :func:`find_blobs` (``whole``) applies to a rendered blob (pixel centres at integers)."""
         uv = self.project(data, outline)
-        return bool(uv[:, 0].min() > 0 and uv[:, 1].min() > 0
-                    and uv[:, 0].max() < self.width - 1 and uv[:, 1].max() < self.height - 1)
+        b = float(border)
+        return bool(uv[:, 0].min() > b and uv[:, 1].min() > b
+                    and uv[:, 0].max() < self.width - 1 - b and uv[:, 1].max() < self.height - 1 - b)
 
     def ray(self, data: mujoco.MjData, uv: Iterable[float]) -> tuple[np.ndarray, np.ndarray]:
         """Origin and unit direction (world) of the ray through pixel ``uv``."""
@@ -214,12 +216,13 @@ def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: 
     return out
 
 
-def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False) -> dict[str, tuple[float, float]]:
+def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False,
+               ring: int = 1) -> dict[str, tuple[float, float]]:
     """Centroid (u, v) of every pixel of each named colour (one object per colour, §4.1).
 
     ``whole``: a colour whose pixels reach the image's border is not seen — the frame cuts the
     shape, so its centroid is not the shape's (:meth:`Camera.sees_whole` is the same rule for
-    projected shapes; the iCub's babbling, issue 30)."""
+    projected shapes; the iCub's babbling, issue 30); ``ring``: the border's width in pixels."""
     hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
     sat_ok = cv2.inRange(hsv, (0, 120, 60), (180, 255, 255))
     out: dict[str, tuple[float, float]] = {}
@@ -230,7 +233,7 @@ def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False) -
         else:
             mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
         mask = cv2.bitwise_and(mask, sat_ok)
-        if whole and (mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()):
+        if whole and (mask[:ring].any() or mask[-ring:].any() or mask[:, :ring].any() or mask[:, -ring:].any()):
             continue
         m = cv2.moments(mask, binaryImage=True)
         if m["m00"] >= MIN_BLOB_PX:

@@ -22,6 +22,8 @@ import numpy as np
 from pschema.body.camera import MARKER_GROUP, Camera, Renderer, find_blobs, robust_lookup, shape_outline
 
 HAND_COLOUR = "yellow"  # the iCub's hand marker (scenes/icub/robot.yaml body.effector.blob)
+#: how many times the eye's image size a babble stage renders (``Learner.supersample``)
+BABBLE_SUPERSAMPLE = 4
 #: horizontal offsets (m) of a reach's target, nearest first (``agree``, :meth:`Learner.link_reaches`)
 _NUDGES = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.02, 0.02, 17)
                   for dy in np.linspace(-0.02, 0.02, 17)),
@@ -187,7 +189,7 @@ class Learner:
 
     def __init__(self, model: mujoco.MjModel, params: dict, seed: int, hover: float, block_half: float,
                  renderer: Renderer | None = None, stimulus: str | None = None,
-                 names: GazeNames | None = None, agree: bool = False) -> None:
+                 names: GazeNames | None = None, agree: bool = False, supersample: int = 1) -> None:
         self.names = names = names or GazeNames()
         #: the rules that make rendered and state babbling agree (issue 30; the babble stages,
         #: pschema/run/babble.py): a stimulus or hand cut by the image's border is not seen
@@ -197,6 +199,11 @@ class Learner:
         #: step earlier in one mode does not change what the next one babbles. Off for
         #: :func:`learn` (a body developed before the run: projections only, the same in both)
         self.agree, self.seed = agree, seed
+        #: rendered: the renderer's images are ``supersample`` times the eye's size, each blob's
+        #: centroid brought back to the eye's pixels (:meth:`_blob`): a blob is then within a
+        #: few hundredths of a pixel of the shape's projection, not ~0.45 px, so the maps learnt
+        #: from blobs and from projections differ less (issue 30); state: the same border rule
+        self.supersample = int(supersample)
         self.head_rest = names.rest_deg
         self.m, self.d = model, mujoco.MjData(model)
         #: rendered babbling: stimulus and hand found as colour blobs in the left eye's image
@@ -267,7 +274,7 @@ class Learner:
                 bh = self.block_half
                 box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([bh, bh, bh]),
                                     np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
-                if not self.cam.sees_whole(self.d, box):
+                if not self.cam.sees_whole(self.d, box, self._border()):
                     return None
             return p if self.cam.in_view(p) else None
         adr = self.stimulus_adr
@@ -276,8 +283,7 @@ class Learner:
         mujoco.mj_kinematics(self.m, self.d)
         colour = str(self.stimulus)
         # the stimulus alone (no table, floor or hand): the blob is the same, the render cheaper
-        blobs = find_blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), [colour],
-                           whole=self.agree)
+        blobs = self._blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), colour)
         self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
         mujoco.mj_kinematics(self.m, self.d)
         return np.array(blobs[colour]) if colour in blobs else None
@@ -286,13 +292,27 @@ class Learner:
         """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""
         if self.renderer is None:
             p = self.cam.project(self.d, h)[0]
-            if self.agree and not all(self.cam.sees_whole(self.d, self.cam.outline(self.d, g))
+            if self.agree and not all(self.cam.sees_whole(self.d, self.cam.outline(self.d, g), self._border())
                                       for g in self.hand_geoms):
                 return None  # the hand seen whole, as a rendered blob must be
             return p if self.cam.in_view(p) else None
-        blobs = find_blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), [HAND_COLOUR],
-                           whole=self.agree)
+        blobs = self._blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), HAND_COLOUR)
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
+
+    def _ring(self) -> int:
+        """The border ring (pixels of the supersampled image) a whole blob must not reach."""
+        return max(1, self.supersample // 2)
+
+    def _border(self) -> float:
+        """Where (eye pixels) that ring's innermost pixel centres are: a projected shape is
+        whole when it stays inside them (:meth:`Camera.sees_whole`)."""
+        return (self._ring() - 0.5) / self.supersample - 0.5
+
+    def _blobs(self, image: np.ndarray, colour: str) -> dict[str, tuple[float, float]]:
+        """``colour``'s blob in a (supersampled) image, in the eye's pixel coordinates."""
+        s = self.supersample
+        got = find_blobs(image, [colour], whole=self.agree, ring=self._ring())
+        return {k: ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5) for k, (u, v) in got.items()}
 
     def hand_at(self, q: np.ndarray) -> np.ndarray:
         self.d.qpos[self.arm_q] = q

@@ -58,14 +58,19 @@ class Babbler:
             from pschema.body.smc import Learner
 
             body: Any = self.body
+            from pschema.body.camera import Renderer
+            from pschema.body.smc import BABBLE_SUPERSAMPLE
+
             renderer, stimulus = None, None
             if body.perception == "rendered":
-                w, h = body.params["image_size"]
-                renderer = body.renderer(int(w), int(h))
+                # the eye's images rendered supersampled while babbling (issue 30, Learner)
+                w, h = (int(x) * BABBLE_SUPERSAMPLE for x in body.params["image_size"])
+                renderer = Renderer(body.model, w, h)
                 stimulus = body.object_names()[0]
             self._ln = Learner(body.model, body.params, self.seed(), body.hover,
                                BLOCK_HALF, renderer=renderer, stimulus=stimulus,
-                               names=getattr(body, "gaze_names", None), agree=True)
+                               names=getattr(body, "gaze_names", None), agree=True,
+                               supersample=BABBLE_SUPERSAMPLE)
             self._ln.table = body.table
         return self._ln
 
