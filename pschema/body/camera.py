@@ -32,8 +32,11 @@ def robust_lookup(lookup: Callable[[tuple[float, float]], object], uv: Iterable[
                   tol: float = BLOB_TOLERANCE_PX) -> object:
     """``lookup(uv)`` if every point within ``tol`` px of ``uv`` gives the same answer, else None."""
     u, v = (float(x) for x in uv)
-    got = {lookup((u + tol * du, v + tol * dv)) for du, dv in _AROUND}
-    return got.pop() if len(got) == 1 else None
+    first = lookup((u, v))
+    for du, dv in _AROUND[1:]:  # stops at the first point that differs
+        if lookup((u + tol * du, v + tol * dv)) != first:
+            return None
+    return first
 
 
 class Camera:

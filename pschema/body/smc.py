@@ -19,7 +19,14 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from pschema.body.camera import MARKER_GROUP, Camera, Renderer, find_blobs, robust_lookup, shape_outline
+from pschema.body.camera import (
+    MARKER_GROUP,
+    Camera,
+    Renderer,
+    find_blobs,
+    robust_lookup,
+    shape_outline,
+)
 
 HAND_COLOUR = "yellow"  # the iCub's hand marker (scenes/icub/robot.yaml body.effector.blob)
 #: how many times the eye's image size a babble stage renders (``Learner.supersample``)
