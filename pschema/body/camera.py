@@ -226,7 +226,17 @@ def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False,
     ``whole``: a colour whose pixels reach the image's border is not seen — the frame cuts the
     shape, so its centroid is not the shape's (:meth:`Camera.sees_whole` is the same rule for
     projected shapes; the iCub's babbling, issue 30); ``ring``: the border's width in pixels."""
-    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
+    # only the box around the pixels bright enough to be a blob (HSV value = max channel >= 60,
+    # as ``sat_ok`` requires) is looked at: the perception images hold the shapes on a black
+    # background, so this is a few hundred pixels of a 640x480 babbling frame, not all of them;
+    # the moments are taken back to the whole image's exactly (integer sums)
+    height, width = image.shape[:2]
+    c0, c1, c2 = cv2.split(image)
+    bright = cv2.findNonZero(cv2.inRange(cv2.max(cv2.max(c0, c1), c2), 60, 255))
+    if bright is None:
+        return {}
+    x0, y0, w, h = cv2.boundingRect(bright)
+    hsv = cv2.cvtColor(np.ascontiguousarray(image[y0:y0 + h, x0:x0 + w]), cv2.COLOR_RGB2HSV)
     sat_ok = cv2.inRange(hsv, (0, 120, 60), (180, 255, 255))
     out: dict[str, tuple[float, float]] = {}
     for name in colours:
@@ -236,9 +246,11 @@ def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False,
         else:
             mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
         mask = cv2.bitwise_and(mask, sat_ok)
-        if whole and (mask[:ring].any() or mask[-ring:].any() or mask[:, :ring].any() or mask[:, -ring:].any()):
+        if whole and (mask[:max(0, ring - y0)].any() or mask[max(0, height - ring - y0):].any()
+                      or mask[:, :max(0, ring - x0)].any() or mask[:, max(0, width - ring - x0):].any()):
             continue
         m = cv2.moments(mask, binaryImage=True)
-        if m["m00"] >= MIN_BLOB_PX:
-            out[name] = (m["m10"] / m["m00"], m["m01"] / m["m00"])
+        n = m["m00"]
+        if n >= MIN_BLOB_PX:
+            out[name] = ((m["m10"] + x0 * n) / n, (m["m01"] + y0 * n) / n)
     return out

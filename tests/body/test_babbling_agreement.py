@@ -157,3 +157,44 @@ def test_rendered_and_state_babbling_develop_the_same_reach_map(icub):
         for r in arm.reaches:  # the hand inside its cell by a blob's tolerance
             if r.reachable:
                 assert ln.robust_cell(eye.map, np.array(ln.head_rest), r.hand) == r.gaze
+
+
+def _blobs_whole_image(image, colours, whole=False, ring=1):
+    """find_blobs as it was: every pixel of the image converted and masked."""
+    import cv2
+
+    from pschema.body.colours import COLOURS
+
+    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
+    sat_ok = cv2.inRange(hsv, (0, 120, 60), (180, 255, 255))
+    out = {}
+    for name in colours:
+        lo, hi = COLOURS[name].hue
+        if lo <= hi:
+            mask = cv2.inRange(hsv[:, :, 0], lo, hi)
+        else:
+            mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
+        mask = cv2.bitwise_and(mask, sat_ok)
+        if whole and (mask[:ring].any() or mask[-ring:].any() or mask[:, :ring].any() or mask[:, -ring:].any()):
+            continue
+        m = cv2.moments(mask, binaryImage=True)
+        if m["m00"] >= 4:
+            out[name] = (m["m10"] / m["m00"], m["m01"] / m["m00"])
+    return out
+
+
+def test_find_blobs_looking_only_around_bright_pixels_gives_exactly_the_whole_image_answer():
+    from pschema.body.colours import COLOURS
+
+    rng = np.random.default_rng(0)
+    colours = list(COLOURS)
+    for _ in range(400):
+        img = np.zeros((120, 160, 3), np.uint8)
+        for _ in range(int(rng.integers(0, 4))):
+            x, y = int(rng.integers(-5, 160)), int(rng.integers(-5, 120))
+            w, h = (int(v) for v in rng.integers(1, 15, 2))
+            img[max(0, y):y + h, max(0, x):x + w] = rng.integers(0, 256, 3)
+        if rng.random() < 0.2:
+            img = rng.integers(0, 256, img.shape).astype(np.uint8)
+        for whole, ring in ((False, 1), (True, 1), (True, 2)):
+            assert find_blobs(img, colours, whole=whole, ring=ring) == _blobs_whole_image(img, colours, whole, ring)
