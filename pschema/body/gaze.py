@@ -237,7 +237,9 @@ class GazeEmbodiment(MujocoEmbodiment):
         x0, x1, y0, y1 = self.table
         if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
             return None
-        g = self._gaze_of_point(np.array(xyz))
+        # in its cell by a blob's tolerance: a block put on a cell's edge is seen in either cell,
+        # its rendered blob a fraction of a pixel from its projected centre (issue 30)
+        g = self._gaze_of_point(np.array(xyz), robust=True)
         if g is None:
             return None
         within = self._within_reach(xyz[0], xyz[1])
