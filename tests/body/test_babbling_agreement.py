@@ -198,3 +198,20 @@ def test_find_blobs_looking_only_around_bright_pixels_gives_exactly_the_whole_im
             img = rng.integers(0, 256, img.shape).astype(np.uint8)
         for whole, ring in ((False, 1), (True, 1), (True, 2)):
             assert find_blobs(img, colours, whole=whole, ring=ring) == _blobs_whole_image(img, colours, whole, ring)
+
+
+def test_a_continuous_place_on_a_gaze_cells_edge_is_not_used(icub):
+    # a block put there is seen in either cell (its blob a fraction of a pixel from its
+    # projected centre): state labelled it in one cell, rendered saw it in the next
+    ys = np.arange(0.15, 0.6, 0.0005)
+    found = 0
+    for x, a, b in ((x, a, b) for x in (-0.2, 0.2) for a, b in zip(ys, ys[1:], strict=False)):
+        ca = icub._gaze_of_point(np.array([x, a, BLOCK_HALF]))
+        cb = icub._gaze_of_point(np.array([x, b, BLOCK_HALF]))
+        if ca is None or cb is None or ca == cb:
+            continue
+        if icub.location_at(x, a - 0.01) is None or icub.location_at(x, b + 0.01) is None:
+            continue  # a cell without a reach of its kind: not a place anyway
+        assert icub.location_at(x, float(a)) is None and icub.location_at(x, float(b)) is None
+        found += 1
+    assert found >= 2
