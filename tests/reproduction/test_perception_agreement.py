@@ -37,16 +37,14 @@ def test_ci_agreement_file_is_what_the_code_produces_byte_for_byte(ci_sweep, tmp
         f"results/{name} differs from what the code produces now: run `make tables`")
 
 
-#: why the iCub progression's tables differ between the modes (docs/REPRODUCTION.md, "Rendered
-#: against state"): a strict xfail / an exact set, so the tests fail the day it is fixed, and
-#: results/ is byte-checked, so a further change fails too
+#: why the iCub progression's tables differ between the modes on a few of the 20 seeds
+#: (docs/REPRODUCTION.md, "Rendered against state"; the CI seeds 0-3 agree since the babbling
+#: follows the same rules in both modes): an exact set, so the test fails the day it is fixed
 BABBLED_MAPS = ("each run seed babbles its own iCub body (issue 22), in each mode from its own "
-                "perception: the eye map learnt from rendered blobs differs from the one learnt "
-                "from projections by fractions of a pixel near the grid's edge, so a hand is "
-                "seen one gaze cell apart and the tables differ (issue 30 left this open)")
+                "perception: the maps still differ by hundredths of a degree, so on a few seeds "
+                "a rare reach cell or a block on a cell's edge is decided apart (issue 30)")
 
 
-@pytest.mark.xfail(strict=True, reason=BABBLED_MAPS)
 def test_both_progressions_give_the_same_table_rendered_and_state_on_every_ci_seed(ci_sweep):
     got = {k: sorted(s for s, p in ag.pairs.items() if not p["same_table"]) for k, ag in ci_sweep.items()}
     assert got == {k: [] for k in agreement.CI_KEYS}
