@@ -62,8 +62,8 @@ def test_the_torso_moves_during_arm_babbling_only_when_its_group_is_lifted() -> 
     ln.pose()
     adr = [ln.extra[n][0] for n in ("torso_yaw", "torso_pitch")]
     torso: list[np.ndarray] = []
-    real = ln.gaze_of
-    ln.gaze_of = lambda *a, **k: (torso.append(ln.d.qpos[adr].copy()), real(*a, **k))[1]  # type: ignore[method-assign]
+    real = ln.hand_cell  # where a babble sees the hand (the torso posed for it)
+    ln.hand_cell = lambda *a, **k: (torso.append(ln.d.qpos[adr].copy()), real(*a, **k))[1]  # type: ignore[method-assign]
     st = ArmStage(ln, body.smc.eye, np.array(ln.head_rest))  # type: ignore[attr-defined]
     st.lift(["shoulder", "elbow"])  # the torso constrained
     for _ in range(30):
