@@ -32,8 +32,11 @@ def robust_lookup(lookup: Callable[[tuple[float, float]], object], uv: Iterable[
                   tol: float = BLOB_TOLERANCE_PX) -> object:
     """``lookup(uv)`` if every point within ``tol`` px of ``uv`` gives the same answer, else None."""
     u, v = (float(x) for x in uv)
-    got = {lookup((u + tol * du, v + tol * dv)) for du, dv in _AROUND}
-    return got.pop() if len(got) == 1 else None
+    first = lookup((u, v))
+    for du, dv in _AROUND[1:]:  # stops at the first point that differs
+        if lookup((u + tol * du, v + tol * dv)) != first:
+            return None
+    return first
 
 
 class Camera:
@@ -62,6 +65,16 @@ class Camera:
 
     def in_view(self, uv: np.ndarray) -> bool:
         return bool(0 <= uv[0] < self.width and 0 <= uv[1] < self.height)
+
+    def sees_whole(self, data: mujoco.MjData, outline: np.ndarray, border: float = 0.0) -> bool:
+        """The shape whose outline points are ``outline`` is in the image and not cut by its
+        border: its projection covers no pixel centre of the border rows and columns (those
+        ``border`` px in from the outer pixel centres: a supersampled image's ring), the rule
+        :func:`find_blobs` (``whole``) applies to a rendered blob (pixel centres at integers)."""
+        uv = self.project(data, outline)
+        b = float(border)
+        return bool(uv[:, 0].min() > b and uv[:, 1].min() > b
+                    and uv[:, 0].max() < self.width - 1 - b and uv[:, 1].max() < self.height - 1 - b)
 
     def ray(self, data: mujoco.MjData, uv: Iterable[float]) -> tuple[np.ndarray, np.ndarray]:
         """Origin and unit direction (world) of the ray through pixel ``uv``."""
@@ -206,9 +219,24 @@ def layered_blobs(renderer: Renderer, cam: Camera, data: mujoco.MjData, blocks: 
     return out
 
 
-def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[float, float]]:
-    """Centroid (u, v) of every pixel of each named colour (one object per colour, §4.1)."""
-    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
+def find_blobs(image: np.ndarray, colours: Iterable[str], whole: bool = False,
+               ring: int = 1) -> dict[str, tuple[float, float]]:
+    """Centroid (u, v) of every pixel of each named colour (one object per colour, §4.1).
+
+    ``whole``: a colour whose pixels reach the image's border is not seen — the frame cuts the
+    shape, so its centroid is not the shape's (:meth:`Camera.sees_whole` is the same rule for
+    projected shapes; the iCub's babbling, issue 30); ``ring``: the border's width in pixels."""
+    # only the box around the pixels bright enough to be a blob (HSV value = max channel >= 60,
+    # as ``sat_ok`` requires) is looked at: the perception images hold the shapes on a black
+    # background, so this is a few hundred pixels of a 640x480 babbling frame, not all of them;
+    # the moments are taken back to the whole image's exactly (integer sums)
+    height, width = image.shape[:2]
+    c0, c1, c2 = cv2.split(image)
+    bright = cv2.findNonZero(cv2.inRange(cv2.max(cv2.max(c0, c1), c2), 60, 255))
+    if bright is None:
+        return {}
+    x0, y0, w, h = cv2.boundingRect(bright)
+    hsv = cv2.cvtColor(np.ascontiguousarray(image[y0:y0 + h, x0:x0 + w]), cv2.COLOR_RGB2HSV)
     sat_ok = cv2.inRange(hsv, (0, 120, 60), (180, 255, 255))
     out: dict[str, tuple[float, float]] = {}
     for name in colours:
@@ -218,7 +246,11 @@ def find_blobs(image: np.ndarray, colours: Iterable[str]) -> dict[str, tuple[flo
         else:
             mask = cv2.bitwise_or(cv2.inRange(hsv[:, :, 0], lo, 180), cv2.inRange(hsv[:, :, 0], 0, hi))
         mask = cv2.bitwise_and(mask, sat_ok)
+        if whole and (mask[:max(0, ring - y0)].any() or mask[max(0, height - ring - y0):].any()
+                      or mask[:, :max(0, ring - x0)].any() or mask[:, max(0, width - ring - x0):].any()):
+            continue
         m = cv2.moments(mask, binaryImage=True)
-        if m["m00"] >= MIN_BLOB_PX:
-            out[name] = (m["m10"] / m["m00"], m["m01"] / m["m00"])
+        n = m["m00"]
+        if n >= MIN_BLOB_PX:
+            out[name] = ((m["m10"] + x0 * n) / n, (m["m01"] + y0 * n) / n)
     return out

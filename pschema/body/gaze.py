@@ -225,7 +225,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         # that is still seen in the block's gaze cell: the eyes look down obliquely, so right
         # above a block near a cell's edge the hand is seen in the next cell
         point = next((p for p in (over + off for off in _FOOTPRINT)
-                      if self._gaze_of_point(p) == r.gaze), over)
+                      if self._gaze_of_point(p, robust=True) == r.gaze), over)
         if not self._within_reach(float(point[0]), float(point[1])):
             return None
         return point, np.asarray(self._ik(self, r.q, point))
@@ -249,7 +249,9 @@ class GazeEmbodiment(MujocoEmbodiment):
         x0, x1, y0, y1 = self.table
         if not (x0 + BLOCK_HALF <= x <= x1 - BLOCK_HALF and y0 + BLOCK_HALF <= y <= y1 - BLOCK_HALF):
             return None
-        g = self._gaze_of_point(np.array(xyz))
+        # in its cell by a blob's tolerance: a block put on a cell's edge is seen in either cell,
+        # its rendered blob a fraction of a pixel from its projected centre (issue 30)
+        g = self._gaze_of_point(np.array(xyz), robust=True)
         if g is None:
             return None
         within = self._within_reach(xyz[0], xyz[1])
