@@ -37,14 +37,6 @@ def test_ci_agreement_file_is_what_the_code_produces_byte_for_byte(ci_sweep, tmp
         f"results/{name} differs from what the code produces now: run `make tables`")
 
 
-#: why the iCub progression's tables differ between the modes on a few of the 20 seeds
-#: (docs/REPRODUCTION.md, "Rendered against state"; the CI seeds 0-3 agree since the babbling
-#: follows the same rules in both modes): an exact set, so the test fails the day it is fixed
-BABBLED_MAPS = ("each run seed babbles its own iCub body (issue 22), in each mode from its own "
-                "perception: the maps still differ by hundredths of a degree, so on a few seeds "
-                "a rare reach cell or a block on a cell's edge is decided apart (issue 30)")
-
-
 def test_both_progressions_give_the_same_table_rendered_and_state_on_every_ci_seed(ci_sweep):
     got = {k: sorted(s for s, p in ag.pairs.items() if not p["same_table"]) for k, ag in ci_sweep.items()}
     assert got == {k: [] for k in agreement.CI_KEYS}
@@ -85,7 +77,7 @@ def test_committed_full_agreement_meets_the_bars():
             same, n = _count(cells[3])
             if same < (n - 2 if n >= 10 else n):  # 18/20; on the few seeds make tables runs: all
                 low[key] = cells
-    assert set(low) == {"table_5_4"}, low  # BABBLED_MAPS: exactly the iCub progression
+    assert low == {}, low
 
 
 @pytest.mark.skipif(not os.environ.get("PSCHEMA_FULL_AGREEMENT"),

@@ -62,14 +62,6 @@ def test_every_run_of_the_sweep_completed(sweeps):
     assert {k: v for k, v in failed.items() if v} == {}
 
 
-#: why Table 5.4's stack misses the bar (docs/REPRODUCTION.md, "Table 5.4"): a strict xfail, so
-#: the test fails the day it passes; results/ is byte-checked, so a further fall fails too
-NO_STACK = ("carrying a block over another, the held block (where the hand is seen while "
-            "holding, §5.6.1) is 4 cm above the lower one; at places near a gaze cell's far "
-            "edge every point over the lower block is seen one 8-degree cell further, a "
-            "counter-example to touching that 'drop' does not outweigh: no release, no stack")
-
-
 @pytest.mark.parametrize("table", ["table_5_3", "table_5_4"])
 def test_progression_follows_the_thesis_per_stage_pattern_on_18_of_20_seeds(written, table):
     # stages end on saturation and each seed babbles its own body, so the counts are outcomes:
@@ -80,7 +72,6 @@ def test_progression_follows_the_thesis_per_stage_pattern_on_18_of_20_seeds(writ
     assert s["pattern"] >= 18, s
 
 
-@pytest.mark.xfail(strict=True, reason=NO_STACK)
 def test_table_5_4_forms_a_stack_with_blocks_at_continuous_places_on_18_of_20_seeds(written):
     _, summary = written
     assert summary["table_5_4"]["stack_formed"] >= 18, summary["table_5_4"]
@@ -101,9 +92,8 @@ def test_generalised_schemas_take_the_thesis_figures_forms_on_9_of_10_seeds(writ
     forms = {(t, k): v for t in ("table_5_3", "table_5_4") for k, v in summary[t].items()
              if k.startswith("form ")}
     assert len(forms) == 5
-    # below the bar, exactly: the stacking schema (NO_STACK)
     low = {k for k, v in forms.items() if v < 18}
-    assert low == {("table_5_4", "form stacking (Fig. 5.44)")}, forms
+    assert low == set(), forms
 
 
 #: experiments below the bar, each with its cause (docs/REPRODUCTION.md "Remaining misses").
