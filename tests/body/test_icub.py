@@ -118,6 +118,23 @@ def _carry_to(e, lb, lr, raised: str):
     return float(np.hypot(a[0] - b[0], a[1] - b[1])), e._gaze_of_point(e._hand())
 
 
+def _places_gaze_cell_leaves_off(e):
+    """(lower place, place reached to, the hand's cell) at continuous random places where
+    raising the hand inside the gaze cell (``gaze_cell``) leaves the held block over 3 cm off
+    the other (elsewhere the cell's point is over the block: the switches agree)."""
+    rng = np.random.default_rng(0)
+    x0, x1, y0, y1 = e.table
+    lb = next(loc for loc in e.locations("reachable"))
+    for _ in range(400):
+        lr = e.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
+        if lr is None or not lr.reachable or lr.label == lb.label or np.hypot(
+                lr.xyz[0] - lb.xyz[0], lr.xyz[1] - lb.xyz[1]) < 0.08:
+            continue
+        off_cell, hand_cell = _carry_to(e, lb, lr, "gaze_cell")
+        if off_cell > 0.03:
+            yield lb, lr, hand_cell
+
+
 def test_carrying_a_block_over_another_raised_reach_switch(icubs):
     # continuous places where raising the hand inside the gaze cell leaves the held block
     # 2-5 cm towards the eye (the eyes look down obliquely): over_block brings it over the
@@ -126,18 +143,8 @@ def test_carrying_a_block_over_another_raised_reach_switch(icubs):
     from pschema.body.gaze import OVER_TOLERANCE
 
     e = icubs["state"]
-    rng = np.random.default_rng(0)
-    x0, x1, y0, y1 = e.table
-    lb = next(loc for loc in e.locations("reachable"))
     found = 0
-    for _ in range(400):
-        lr = e.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
-        if lr is None or not lr.reachable or lr.label == lb.label or np.hypot(
-                lr.xyz[0] - lb.xyz[0], lr.xyz[1] - lb.xyz[1]) < 0.08:
-            continue
-        off_cell, hand_cell = _carry_to(e, lb, lr, "gaze_cell")
-        if off_cell <= 0.03:
-            continue  # the cell's point is over the block here: both switches agree
+    for lb, lr, hand_cell in _places_gaze_cell_leaves_off(e):
         assert hand_cell == lr.label  # gaze_cell: the hand stays in the cell reached to
         over, _ = _carry_to(e, lb, lr, "over_block")
         assert over <= OVER_TOLERANCE + 0.003, (lr, over)
@@ -158,18 +165,8 @@ def test_carrying_over_seen_puts_the_held_block_over_the_other_where_the_hand_is
     from pschema.body.gaze import OVER_TOLERANCE
 
     e = icubs["state"]
-    rng = np.random.default_rng(0)
-    x0, x1, y0, y1 = e.table
-    lb = next(loc for loc in e.locations("reachable"))
     found = 0
-    for _ in range(400):
-        lr = e.location_at(float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
-        if lr is None or not lr.reachable or lr.label == lb.label or np.hypot(
-                lr.xyz[0] - lb.xyz[0], lr.xyz[1] - lb.xyz[1]) < 0.08:
-            continue
-        off_cell, _ = _carry_to(e, lb, lr, "gaze_cell")
-        if off_cell <= 0.03:
-            continue
+    for lb, lr, _ in _places_gaze_cell_leaves_off(e):
         e.hand_when_holding = "own_blob"
         over, _ = _carry_to(e, lb, lr, "over_seen")
         assert over <= OVER_TOLERANCE + 0.003, (lr, over)
