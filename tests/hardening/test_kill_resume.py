@@ -31,7 +31,11 @@ from pschema.run.api import RESUME_BASE, execute, prepare
 from pschema.run.rundir import read_manifest
 from tests.spawn import Message, icub_play, messages, pschema_env, reaped, spawn, wait_for
 
-CURRICULUM = icub_play("killed", 120)
+#: the play stage long enough that every moment (steps 0-169) falls well inside the run: the
+#: babbling stage ends once the body's repertoire is tried (46-51 actions: each run seed
+#: babbles its own body), and with 120 the run had 170 steps, so the kill at step 166 raced
+#: the run's end under load (the manifest already said COMPLETED); the reference asserts it
+CURRICULUM = icub_play("killed", 140)
 
 _rng = random.Random(27)
 #: (steps finished, extra seconds into the next step) at which the run is killed
@@ -56,6 +60,8 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> list[Message]:
     (d / "killed.yaml").write_text(CURRICULUM)
     res = execute(prepare(d / "killed.yaml"), d / "runs")
     assert res.status == "COMPLETED"
+    man = read_manifest(res.run_dir)
+    assert man is not None and int(man["steps"]) > max(s for s, _ in MOMENTS) + 1, man
     return _messages(res.run_dir / "log.mcap")
 
 

@@ -18,8 +18,11 @@ from pschema.report import tables
 from pschema.run.launchers import shared_runs
 
 
-@pytest.fixture(scope="session", autouse=True)
+@pytest.fixture(scope="package", autouse=True)
 def _shared_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    # package scope: the context ends with this folder's last test; session-scoped, it stayed
+    # active for every later test of the session (tests/run's sweeps then ran into the shared
+    # folder and reused its runs)
     with shared_runs(tmp_path_factory.mktemp("shared-runs")):
         yield
 
