@@ -14,22 +14,20 @@ reach fields: reachable ones under the hand, unreachable ones where the gaze mee
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from pschema.agent.observation import Action, Observation, Ontology, WorldState
-from pschema.body.base import MujocoEmbodiment
+from pschema.agent.observation import Action, Observation, WorldState
 from pschema.body.camera import Camera, layered_blobs, robust_lookup
+from pschema.body.hand import OTHER_COLOUR, HandEmbodiment
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
 from pschema.body.smc import names_of, quantise
-from pschema.body.spec import Body, Gaze, GazeReach, RobotSpec, SceneDir, resolve_value, spec_error
+from pschema.body.spec import Gaze, GazeReach, RobotSpec, SceneDir
 
-OTHER_COLOUR = "cyan"
 #: offsets over a block's top face (within 4 mm of its edges), nearest its centre first
 _FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016, 9)
                      for dy in np.linspace(-0.016, 0.016, 9)),
@@ -48,28 +46,18 @@ _OVER_DISC = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.01, 0.01, 
                     key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
-class GazeEmbodiment(MujocoEmbodiment):
-    """A robot that sees in gaze coordinates and reaches to them, driven by its spec."""
+class GazeEmbodiment(HandEmbodiment):
+    """A robot that sees in gaze coordinates and reaches to them, driven by its spec (the gaze
+    strategy of :class:`~pschema.body.hand.HandEmbodiment`)."""
 
     def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
-        assert spec.actions is not None and spec.perception is not None and spec.body is not None
-        self.spec, self.scene_dir = spec, scene
-        self.name = spec.name
-        self.scene_xml = scene.xml
-        params = dict(params)
-        params["table_size"] = [float(resolve_value(x, params)) for x in resolve_value(spec.table.size, params)]
-        super().__init__(params, perception, seed)
-        perc, acts, body = spec.perception, spec.actions, spec.body
+        super().__init__(spec, scene, params, perception, seed)
+        perc, acts, body = self.perc, self.acts, self.bodyspec
         assert acts.reach is not None and perc.gaze is not None
         self.reach_spec: GazeReach = acts.reach
         self.gaze_spec: Gaze = perc.gaze
-        self.bodyspec: Body = body
         eff = body.effector
-        self.effector_id, self.blob = eff.id, eff.blob
-        self.reported_colour = eff.colour or eff.blob
-        self.ontology = Ontology(self_ids=frozenset({("visual", "id", self.effector_id)}))
-        w, h = (int(self.v(x)) for x in self.v(perc.image_size))
-        self.image_size = (w, h)
+        w, h = self.image_size
         eyes = [perc.camera] + ([perc.stereo.camera] if perc.stereo is not None else [])
         self.eyes = tuple(Camera(self.model, c, w, h) for c in eyes)
         self.stereo = perc.stereo is not None and bool(self.v(perc.stereo.reachable))
@@ -77,8 +65,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         j = lambda n: int(self.model.joint(n).qposadr[0])  # noqa: E731
         self.head_q = np.array([j(n) for n in self.gaze_spec.joints])
         self.arm_q = np.array([j(n) for n in self.reach_spec.joints])
+        # the hand's gripper actions hold the arm still (its joints have no free joint before them)
+        self.qadr = self.vadr = self.arm_q
         self.rest_arm = np.radians([float(self.v(body.rest_deg.get(n, 0.0))) for n in self.reach_spec.joints])
-        self.hand_geom = self.model.geom(eff.geom).id
+        self.hand_geom = self.effector_geom
         self.hand_body = self.model.body(eff.body).id if eff.body is not None else None
         self.hand_r = float(self.v(self.reach_spec.hand_radius))
         #: §4.2: the hand reaches slightly above an object
@@ -87,8 +77,8 @@ class GazeEmbodiment(MujocoEmbodiment):
         self._ik = self._hook(self.reach_spec.ik, ("actions", "reach", "ik"))
         self._maps_cls = self._hook(self.gaze_spec.maps, ("perception", "gaze", "maps"))
         learner = self._hook(self.gaze_spec.learner, ("perception", "gaze", "learner"))
-        self.gaze_names = names_of(spec, params)  # what the learner babbles, from the spec
-        self.smc: Any = learner(self.model, params, int(self.v(self.gaze_spec.seed)), self.hover,
+        self.gaze_names = names_of(spec, self.params)  # what the learner babbles, from the spec
+        self.smc: Any = learner(self.model, self.params, int(self.v(self.gaze_spec.seed)), self.hover,
                                 BLOCK_HALF, self.table, names=self.gaze_names)
         self.step = float(self.v(self.gaze_spec.step_deg))
         self.az_limits = self.v(self.gaze_spec.az_limits_deg)
@@ -104,28 +94,10 @@ class GazeEmbodiment(MujocoEmbodiment):
         self.reset(seed)
         self._locs = self._survey()
 
-    # -- spec values and hooks -------------------------------------------------------------
-    def v(self, value: Any) -> Any:
-        return resolve_value(value, self.params)
-
-    def _hook(self, ref: str, path: tuple[Any, ...]) -> Any:
-        module, _, attr = ref.partition(":")
-        try:
-            return getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError, ValueError) as exc:
-            raise spec_error(self.scene_dir.spec_file, path, f"cannot load hook {ref!r} ({exc}); "
-                             "write it as module:name") from None
-
     def _set_reaches(self, reaches: list[Any]) -> None:
         name = self.reach_spec.action
         self._reach = {Action.of(name, x=r.gaze[0], y=r.gaze[1]): r for r in reaches}
-        gr = self.spec.actions.gripper if self.spec.actions is not None else None
-        extra = []
-        if gr is not None:
-            extra += [Action.of("press")] if gr.press else []
-            extra += [Action.of("grasp")] if gr.grasp is not None else []
-            extra += [Action.of("release")] if gr.release else []
-        self._actions = [*self._reach, *extra]
+        self._actions = [*self._reach, *self._gripper_acts]
 
     #: mechanism switches (pschema.run.loop.apply_body_switches, docs/ALGORITHMS.md)
     raised_reach = "over_seen"  # or "gaze_cell", "over_block", "line_of_sight"
@@ -164,9 +136,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         # the arm starts at its rest pose (the iCub's lowered at the side, out of both eyes'
         # view, so the first reach of initial learning is seen to move the hand, §5.1.2)
         self.data.qpos[self.arm_q] = self.rest_arm
-        self._held: str | None = None
-        self._offset = np.zeros(3)
-        self._grasp_empty = False
+        self._reset_hand()
         self._memory: dict[str, tuple[Observation, float]] = {}
         self._reach_now = self.smc.reaches[0]
         mujoco.mj_forward(self.model, self.data)
@@ -186,23 +156,8 @@ class GazeEmbodiment(MujocoEmbodiment):
                 target = self._lifted(r, None if aim is None else aim[0])
             self._step_motion(self.arm_q, start, target, steps, during, self._carry)
             self._reach_now = r
-        elif action.name == "press":  # no effect (§5.1.2): a small dip and back
-            self._step_motion(self.arm_q, start, start, steps, during, self._carry)
-        elif action.name == "grasp":
-            hits = self.physics.touching(self.hand_geom, self.present_objects())
-            if self._held is None and hits:
-                self._held = hits[0]
-                self._offset = self.physics.object_pos(hits[0]) - self._hand()
-                self._collide(hits[0], False)
-            elif self._held is None:
-                self._grasp_empty = True  # the hand closes on itself (§5.1.2)
-            self._step_motion(self.arm_q, start, start, steps, during, self._carry)
-        elif action.name == "release":
-            held, self._held = self._held, None
-            if held is not None:
-                self._collide(held, True)
-                self._where.pop(held, None)
-            self._step_motion(self.arm_q, start, start, steps, during)
+        else:
+            self._hand_act(action, start, steps, during)
 
     def _aim(self, r: Any) -> tuple[np.ndarray, np.ndarray] | None:
         """Reach what is seen (§4.2.3, appendix A.3): the eyes fixate the block seen in ``r``'s
@@ -372,21 +327,9 @@ class GazeEmbodiment(MujocoEmbodiment):
     def _do_place(self, name: str, location: Location) -> None:
         x, y, z = (float(v) for v in location.xyz)
         xyz = (x, y, max(z, BLOCK_HALF))
-        if self._held == name:
-            self._held = None
-            self._collide(name, True)
+        self._drop(name)
         self._put(name, Location(location.name, xyz, location.label, self._within_reach(x, y)))
         self.physics.settle()
-
-    def remove(self, name: str) -> None:
-        """Take an object away — out of the hand too, if it is being held."""
-        if self._held == name:
-            self._held = None
-            self._collide(name, True)
-        super().remove(name)
-
-    def held(self) -> str | None:
-        return self._held
 
     def cameras(self) -> list[Any]:
         return list(self.eyes)
@@ -401,12 +344,12 @@ class GazeEmbodiment(MujocoEmbodiment):
 
     def touching(self) -> str | None:
         """The block the hand is touching (not the one it holds), without perceiving."""
-        hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects())
+        hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects(), self.within)
                 if n != self._held]
         return hits[0] if hits else None
 
     def pointed_at(self) -> str | None:
-        if self._reach_now.reachable or self.physics.touching(self.hand_geom, self.present_objects()):
+        if self._reach_now.reachable or self.physics.touching(self.hand_geom, self.present_objects(), self.within):
             return None
         for n in self.present_objects():
             if n != self._held and self._gaze_of_point(self.physics.object_pos(n)) == self._reach_now.gaze:
@@ -504,7 +447,7 @@ class GazeEmbodiment(MujocoEmbodiment):
                 del self._memory[n]
         if self._held is not None:
             obs.append(Observation("holding", id=self.ids[self._held]))
-        for n in self.physics.touching(self.hand_geom, self.present_objects()):
+        for n in self.physics.touching(self.hand_geom, self.present_objects(), self.within):
             if n != self._held:
                 obs.append(Observation("touch", id=self.ids[n]))
         if self._grasp_empty:
@@ -525,19 +468,3 @@ class GazeEmbodiment(MujocoEmbodiment):
 
     def _other_blob(self) -> dict[str, tuple[float, float]]:
         return layered_blobs(self.renderer(*self.image_size), self.eyes[0], self.data, {}, [OTHER_COLOUR])
-
-    def _stacks(self) -> list[Observation]:
-        """``stacked`` from resting contact between two blocks (§5.13)."""
-        out = []
-        geoms = {self.physics.geom[n]: n for n in self.present_objects() if n != self._held}
-        pairs = set()
-        for c in self.data.contact[: self.data.ncon]:
-            a, b = geoms.get(int(c.geom1)), geoms.get(int(c.geom2))
-            if a and b and a != b:
-                pairs.add(tuple(sorted((a, b))))
-        for a, b in sorted(pairs):
-            pa, pb = self.physics.object_pos(a), self.physics.object_pos(b)
-            top, bottom = (a, b) if pa[2] > pb[2] else (b, a)
-            if abs(pa[2] - pb[2]) > BLOCK_HALF:
-                out.append(Observation("stacked", top=self.ids[top], bottom=self.ids[bottom]))
-        return out

@@ -1,10 +1,11 @@
 """A robot from its spec alone (``scene.xml`` + ``robot.yaml``, docs/ROBOTS.md).
 
-The Adept's machinery (§4.1) generalised to any arm: a joint grid over named joints (plus named
-poses and an optional pointing plane), one camera whose image is covered lazily by visual fields
-(§4.1.2), the effector seen as a colour blob, touch sensing by distance, and, when the spec has
-a gripper, the iCub's press / virtual grasp / release with ``holding`` and ``stacked`` (§5.1.2,
-§5.13). Placement spots are surveyed from the repertoire (one reachable spot per field a grid
+The Adept's machinery (§4.1) generalised to any arm, the grid strategy of
+:class:`pschema.body.hand.HandEmbodiment`: a joint grid over named joints (plus named poses and an
+optional pointing plane), one camera whose image is covered lazily by visual fields (§4.1.2), the
+effector seen as a colour blob, touch sensing by distance, and, when the spec has a gripper, the
+hand's press / virtual grasp / release with ``holding`` and ``stacked`` (§5.1.2, §5.13; the
+grasp lifts the held block, ``gripper.lift: grasp``). Placement spots are surveyed from the repertoire (one reachable spot per field a grid
 configuration makes, §5.2; unreachable ones from the pointing plane or a table grid).
 """
 
@@ -19,24 +20,14 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from pschema.agent.observation import Action, Observation, Ontology, WorldState
-from pschema.body.base import MujocoEmbodiment
+from pschema.agent.observation import Action, Observation, WorldState
 from pschema.body.camera import Camera, layered_blobs, robust_lookup
-from pschema.body.colours import COLOURS
 from pschema.body.fields import VisualFields
+from pschema.body.hand import OTHER_COLOUR, HandEmbodiment
 from pschema.body.protocol import Location
-from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
-from pschema.body.spec import (
-    Grid,
-    RobotSpec,
-    SceneDir,
-    check_joint_ranges,
-    resolve_value,
-    spec_error,
-)
-from pschema.errors import EmbodimentError, UnknownNameError, suggest
-
-OTHER_COLOUR = "cyan"
+from pschema.body.scene import BLOCK_HALF
+from pschema.body.spec import Grid, RobotSpec, SceneDir, check_joint_ranges
+from pschema.errors import EmbodimentError, UnknownNameError
 
 
 @dataclass(frozen=True)
@@ -49,38 +40,16 @@ class Config:
     grid: bool = True  # a grid configuration (poses are not surveyed for placement spots)
 
 
-class SpecEmbodiment(MujocoEmbodiment):
-    """Any arm over a table, driven by its :class:`~pschema.body.spec.RobotSpec`."""
-
-    #: ``pschema scene check`` builds robots leniently: problems are listed, not raised
-    lenient = False
+class SpecEmbodiment(HandEmbodiment):
+    """Any arm over a table, driven by its :class:`~pschema.body.spec.RobotSpec`: a joint grid
+    and visual fields (the grid strategy of :class:`~pschema.body.hand.HandEmbodiment`)."""
 
     def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
-        assert spec.actions is not None and spec.perception is not None and spec.body is not None
-        self.spec, self.scene_dir = spec, scene
-        self.name = spec.name
-        self.scene_xml = scene.xml
-        params = dict(params)
-        params["table_size"] = [float(self._v(x, params)) for x in self._v(spec.table.size, params)]
-        super().__init__(params, perception, seed)
-        self.acts, self.perc, self.bodyspec = spec.actions, spec.perception, spec.body
+        super().__init__(spec, scene, params, perception, seed)
         assert self.acts.grid is not None  # a gaze robot is pschema.body.gaze.GazeEmbodiment
         self.grid: Grid = self.acts.grid
-        eff = self.bodyspec.effector
-        self.effector_id, self.blob = eff.id, eff.blob
-        self.reported_colour = eff.colour or eff.blob
-        if self.blob not in COLOURS or self.blob in BLOCK_COLOURS or self.blob == OTHER_COLOUR:
-            raise spec_error(scene.spec_file, ("body", "effector", "blob"),
-                             f"the effector's blob colour {self.blob!r} must be a colour of "
-                             "pschema/body/colours.py that is not a block's nor the other agent's (cyan)"
-                             f"{suggest(self.blob, [c for c in COLOURS if c not in (*BLOCK_COLOURS, OTHER_COLOUR)])}")
-        self.ontology = Ontology(self_ids=frozenset({("visual", "id", self.effector_id)}))
-        w, h = (int(self.v(x)) for x in self.v(self.perc.image_size))
-        self.image_size = (w, h)
-        self.camera = self._named(Camera, self.perc.camera, "camera", w, h)
-        self.effector_geom = self._id(mujoco.mjtObj.mjOBJ_GEOM, eff.geom, "geom", ("body", "effector", "geom"))
+        self.camera = self._named(Camera, self.perc.camera, "camera", *self.image_size)
         self._id(mujoco.mjtObj.mjOBJ_BODY, self.bodyspec.base, "body", ("body", "base"))
-        self.within = float(self.v(self.bodyspec.touch.within))
         self._object_fields = bool(self.v(self.perc.fields.object_fields))
         self._touch_by_object = self.bodyspec.touch.report == "object"
         self.joint_names = self._driven()
@@ -93,31 +62,12 @@ class SpecEmbodiment(MujocoEmbodiment):
         self._by_action = {c.action: c for c in self.configs}
         if len(self._by_action) != len(self.configs):
             raise EmbodimentError(f"{self.name}: two configurations round to the same action (2 dp radians)")
-        self._extra = self._gripper_actions()
-        self._actions = [c.action for c in self.configs] + self._extra
+        self._actions = [c.action for c in self.configs] + self._gripper_acts
         self.rest = Config(Action.of("rest"), self._pose(self.bodyspec.rest_deg), False, False)
         self.problems: list[str] = []
         self.reach = self._reach()
         self._locs = self._survey()
         self.reset(seed)
-
-    # -- spec values -------------------------------------------------------------------------
-    def v(self, value: Any) -> Any:
-        return resolve_value(value, self.params)
-
-    @staticmethod
-    def _v(value: Any, params: dict[str, Any]) -> Any:
-        return resolve_value(value, params)
-
-    def _id(self, kind: Any, name: str, what: str, path: tuple[Any, ...] = ()) -> int:
-        i = mujoco.mj_name2id(self.model, kind, name)
-        if i < 0:
-            names = [mujoco.mj_id2name(self.model, kind, k) for k in range(_count(self.model, kind))]
-            msg = f"no {what} {name!r} in {self.scene_dir.xml.name}{suggest(name, [n for n in names if n])}"
-            if path:
-                raise spec_error(self.scene_dir.spec_file, path, msg)
-            raise UnknownNameError(f"{what} in {self.scene_dir.xml.name}", name, [n for n in names if n])
-        return int(i)
 
     def _named(self, cls: Any, name: str, what: str, *args: Any) -> Any:
         self._id(mujoco.mjtObj.mjOBJ_CAMERA, name, what, ("perception", "camera"))
@@ -223,19 +173,6 @@ class SpecEmbodiment(MujocoEmbodiment):
             if bound is not None and sign * (p[i] - float(self.v(bound))) < 0:
                 return False
         return True
-
-    def _gripper_actions(self) -> list[Action]:
-        gr = self.acts.gripper
-        if gr is None:
-            return []
-        out = []
-        if gr.press:
-            out.append(Action.of("press"))
-        if gr.grasp is not None:
-            out.append(Action.of("grasp"))
-        if gr.release:
-            out.append(Action.of("release"))
-        return out
 
     def actions(self) -> list[Action]:
         return list(self._actions)
@@ -377,15 +314,13 @@ class SpecEmbodiment(MujocoEmbodiment):
         self.fields = self._fields()
         self._reset_world()
         self.config = self.rest
-        self._held: str | None = None
-        self._offset = np.zeros(3)
-        self._grasp_empty = False
+        self._reset_hand()
         self.data.qpos[self.qadr] = self.rest.joints
         self._gripper(False)
         mujoco.mj_forward(self.model, self.data)
 
     def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
-        if action not in self._by_action and action not in self._extra:
+        if action not in self._by_action and action not in self._gripper_acts:
             raise self._unknown_action(action)
         self._clear_other()
         self._grasp_empty = False
@@ -396,34 +331,8 @@ class SpecEmbodiment(MujocoEmbodiment):
             carry = self._carry if self._held is not None else None
             self._step_motion(self.qadr, start, np.array(c.joints), steps, during, carry, self.vadr)
             self.config = c
-        elif action.name == "grasp":
-            hits = self.physics.touching(self.effector_geom, self.present_objects(), self.within)
-            if self._held is None and hits:
-                self._held = hits[0]
-                self._offset = self.physics.object_pos(hits[0]) - self.end_effector()
-                self._offset[2] = max(self._offset[2], 0.0) + 2 * BLOCK_HALF + 0.003  # lift clear
-                self._collide(hits[0], False)
-            elif self._held is None:
-                self._grasp_empty = True  # the gripper closes on itself (§5.1.2)
-            self._gripper(True)
-            self._step_motion(self.qadr, start, start, steps, during, self._carry, self.vadr)
-        elif action.name == "release":
-            held, self._held = self._held, None
-            if held is not None:
-                self._collide(held, True)
-                self._where.pop(held, None)
-            self._gripper(False)
-            self._step_motion(self.qadr, start, start, steps, during, vadr=self.vadr)
-        else:  # press: no effect (§5.1.2)
-            carry = self._carry if self._held is not None else None
-            self._step_motion(self.qadr, start, start, steps, during, carry, self.vadr)
-
-    def _gripper(self, closed: bool) -> None:
-        gr = self.acts.gripper
-        if gr is None or gr.actuator is None:
-            return
-        a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator", ("actions", "gripper", "actuator"))
-        self.data.ctrl[a] = float(self.v(gr.closed if closed else gr.open))
+        else:
+            self._hand_act(action, start, steps, during)
 
     # -- world API -----------------------------------------------------------------------------
     def place_problem(self, name: str, location: Location) -> str | None:
@@ -445,26 +354,15 @@ class SpecEmbodiment(MujocoEmbodiment):
     def _do_place(self, name: str, location: Location) -> None:
         x, y, z = (float(v) for v in location.xyz)
         xyz = (x, y, max(z, BLOCK_HALF))
-        if self._held == name:
-            self._held = None
-            self._collide(name, True)
+        self._drop(name)
         # placed at rest on the table: the next action's settling (§4.3) does the physics
         self._put(name, Location(location.name, xyz, location.label, self._reachable(xyz)))
-
-    def remove(self, name: str) -> None:
-        if getattr(self, "_held", None) == name:
-            self._held = None
-            self._collide(name, True)
-        super().remove(name)
 
     def _reachable(self, xyz: tuple[float, float, float]) -> bool:
         return math.hypot(xyz[0] - self.base[0], xyz[1] - self.base[1]) <= self.reach + BLOCK_HALF
 
     def _relabel(self, loc: Location) -> Location:
         return Location(loc.name, loc.xyz, loc.label, self._reachable(loc.xyz))
-
-    def held(self) -> str | None:
-        return self._held
 
     def cameras(self) -> list[Any]:
         return [self.camera]
@@ -563,32 +461,6 @@ class SpecEmbodiment(MujocoEmbodiment):
                 obs.append(Observation("visual", id="other_hand", field=f))
             obs.extend(self._other_felt(other))  # touch (+ holding), by="other"
         return WorldState(obs)
-
-    def _stacks(self) -> list[Observation]:
-        """``stacked`` from resting contact between two blocks (§5.13)."""
-        if self.acts.gripper is None:
-            return []
-        geoms = {self.physics.geom[n]: n for n in self.present_objects() if n != self._held}
-        pairs = set()
-        for c in self.data.contact[: self.data.ncon]:
-            a, b = geoms.get(int(c.geom1)), geoms.get(int(c.geom2))
-            if a and b and a != b:
-                pairs.add(tuple(sorted((a, b))))
-        out = []
-        for a, b in sorted(pairs):
-            pa, pb = self.physics.object_pos(a), self.physics.object_pos(b)
-            top, bottom = (a, b) if pa[2] > pb[2] else (b, a)
-            if abs(pa[2] - pb[2]) > BLOCK_HALF:
-                out.append(Observation("stacked", top=self.ids[top], bottom=self.ids[bottom]))
-        return out
-
-
-def _count(model: mujoco.MjModel, kind: Any) -> int:
-    return {
-        mujoco.mjtObj.mjOBJ_GEOM: model.ngeom, mujoco.mjtObj.mjOBJ_BODY: model.nbody,
-        mujoco.mjtObj.mjOBJ_JOINT: model.njnt, mujoco.mjtObj.mjOBJ_CAMERA: model.ncam,
-        mujoco.mjtObj.mjOBJ_ACTUATOR: model.nu,
-    }.get(kind, 0)
 
 
 def _r3(v: Any) -> tuple[float, float, float]:

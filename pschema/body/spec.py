@@ -115,6 +115,12 @@ class Gripper(StrictModel):
     actuator: Name | None = None
     closed: Num = 0.0
     open: Num = 0.0
+    #: what carries a held block clear of the blocks on the table (§5.13): ``grasp`` — the
+    #: grasp hangs it one block height (+ 3 mm) above where it was taken, so any move carries
+    #: it clear (a joint-grid robot); ``reach`` — the reach that carries it is raised
+    #: (``actions.reach.lift_gap``, the lifted carry of §4.2.3; a gaze robot). Default: ``reach``
+    #: with ``actions.reach``, else ``grasp``.
+    lift: Literal["grasp", "reach"] | None = None
 
 
 class GazeReach(StrictModel):
@@ -695,6 +701,10 @@ def _check_refs(spec: RobotSpec, root: Node) -> None:
             _, src, path = locate(root, ("actions",))
             raise fail(src, path, "declare exactly one of actions.grid (a joint grid) or "
                        "actions.reach (reaches in gaze coordinates, with perception.gaze)")
+        if acts.gripper is not None and acts.gripper.lift == "reach" and acts.reach is None:
+            _, src, path = locate(root, ("actions", "gripper", "lift"))
+            raise fail(src, path, "gripper.lift: reach needs actions.reach (a raised reach "
+                       "carries the block); a joint-grid robot lifts at the grasp (lift: grasp)")
         if (acts.reach is None) != (perc.gaze is None):
             _, src, path = locate(root, ("actions", "reach") if acts.reach is not None else ("perception", "gaze"))
             raise fail(src, path, "actions.reach and perception.gaze go together: reaches are "
