@@ -123,9 +123,6 @@ class GazeEmbodiment(HandEmbodiment):
         self.develop(self._maps_cls.from_json(data))
 
     # -- actions (§5.1.2) -----------------------------------------------------------------------
-    def actions(self) -> list[Action]:
-        return list(self._actions)
-
     def reset(self, seed: int) -> None:
         self.seed = seed
         for n in self.physics.objects:
@@ -141,23 +138,17 @@ class GazeEmbodiment(HandEmbodiment):
         self._reach_now = self.smc.reaches[0]
         mujoco.mj_forward(self.model, self.data)
 
-    def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
-        if action not in self._actions:
-            raise self._unknown_action(action)
-        self._clear_other()
-        self._grasp_empty = False
-        steps = int(self.params["motion_steps"])
-        start = self.data.qpos[self.arm_q].copy()
-        if action.name == self.reach_spec.action and action in self._reach:
-            r = self._reach[action]
-            aim = self._aim(r)
-            target = r.q if aim is None else aim[1]
-            if self._held is not None:  # carry the held block above the table and other blocks
-                target = self._lifted(r, None if aim is None else aim[0])
-            self._step_motion(self.arm_q, start, target, steps, during, self._carry)
-            self._reach_now = r
-        else:
-            self._hand_act(action, start, steps, during)
+    def _move(self, action: Action, start: np.ndarray, steps: int, during: Callable[[float], None] | None) -> bool:
+        if action.name != self.reach_spec.action or action not in self._reach:
+            return False
+        r = self._reach[action]
+        aim = self._aim(r)
+        target = r.q if aim is None else aim[1]
+        if self._held is not None:  # carry the held block above the table and other blocks
+            target = self._lifted(r, None if aim is None else aim[0])
+        self._step_motion(self.arm_q, start, target, steps, during, self._carry)
+        self._reach_now = r
+        return True
 
     def _aim(self, r: Any) -> tuple[np.ndarray, np.ndarray] | None:
         """Reach what is seen (§4.2.3, appendix A.3): the eyes fixate the block seen in ``r``'s

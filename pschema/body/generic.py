@@ -174,9 +174,6 @@ class SpecEmbodiment(HandEmbodiment):
                 return False
         return True
 
-    def actions(self) -> list[Action]:
-        return list(self._actions)
-
     # -- survey (§5.2) -------------------------------------------------------------------------
     #: mechanism switch (pschema.run.loop.apply_body_switches): "seen_in_field" keeps a spot
     #: only where a block is seen in the field of the configuration that touches it (ours);
@@ -319,20 +316,14 @@ class SpecEmbodiment(HandEmbodiment):
         self._gripper(False)
         mujoco.mj_forward(self.model, self.data)
 
-    def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
-        if action not in self._by_action and action not in self._gripper_acts:
-            raise self._unknown_action(action)
-        self._clear_other()
-        self._grasp_empty = False
-        steps = int(self.params["motion_steps"])
-        start = self.data.qpos[self.qadr].copy()
+    def _move(self, action: Action, start: np.ndarray, steps: int, during: Callable[[float], None] | None) -> bool:
         c = self._by_action.get(action)
-        if c is not None:
-            carry = self._carry if self._held is not None else None
-            self._step_motion(self.qadr, start, np.array(c.joints), steps, during, carry, self.vadr)
-            self.config = c
-        else:
-            self._hand_act(action, start, steps, during)
+        if c is None:
+            return False
+        carry = self._carry if self._held is not None else None
+        self._step_motion(self.qadr, start, np.array(c.joints), steps, during, carry, self.vadr)
+        self.config = c
+        return True
 
     # -- world API -----------------------------------------------------------------------------
     def place_problem(self, name: str, location: Location) -> str | None:

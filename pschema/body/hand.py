@@ -43,12 +43,14 @@ class HandEmbodiment(MujocoEmbodiment):
     presses, grasps and releases (the strategies add how it moves and perceives).
 
     A strategy sets ``qadr`` / ``vadr`` (the qpos / dof addresses of the joints its actions
-    drive) before acting: the gripper actions hold those joints still while the hand acts."""
+    drive; the gripper actions hold them still while the hand acts) and ``_actions`` (its
+    repertoire, ending with :meth:`_gripper_actions`), and implements :meth:`_move`."""
 
     #: ``pschema scene check`` builds robots leniently: problems are listed, not raised
     lenient = False
     qadr: np.ndarray
     vadr: np.ndarray
+    _actions: list[Action]
 
     def __init__(self, spec: RobotSpec, scene: SceneDir, params: dict[str, Any], perception: str, seed: int) -> None:
         assert spec.actions is not None and spec.perception is not None and spec.body is not None
@@ -128,6 +130,25 @@ class HandEmbodiment(MujocoEmbodiment):
         self._held = None
         self._offset = np.zeros(3)
         self._grasp_empty = False
+
+    def actions(self) -> list[Action]:
+        return list(self._actions)
+
+    def execute(self, action: Action, during: Callable[[float], None] | None = None) -> None:
+        """One action (§4.3): the strategy's move (:meth:`_move`) or a gripper action."""
+        if action not in self._actions:
+            raise self._unknown_action(action)
+        self._clear_other()
+        self._grasp_empty = False
+        steps = int(self.params["motion_steps"])
+        start = self.data.qpos[self.qadr].copy()
+        if not self._move(action, start, steps, during):
+            self._hand_act(action, start, steps, during)
+
+    def _move(self, action: Action, start: np.ndarray, steps: int, during: Callable[[float], None] | None) -> bool:
+        """The strategy's moving action from ``start`` (the driven joints' positions); False
+        when ``action`` is not one (a gripper action)."""
+        raise NotImplementedError
 
     def _hand_act(self, action: Action, start: np.ndarray, steps: int, during: Callable[[float], None] | None) -> None:
         """A gripper action: the driven joints stay at ``start`` while the hand acts.
