@@ -3,8 +3,9 @@
 The iCub's machinery (§4.2, §5.1.2) generalised to a spec: objects are located by the gaze that
 would fixate them, quantised to a grid (§4.2.2), through maps learnt by sensorimotor babbling
 (the spec's ``gaze.learner`` hook; babble stages replace them as they are learnt, :meth:`develop`).
-The actions are one reach per reach field of those maps, and press / virtual grasp / release
-(§5.1.2); carrying a block, a reach is raised clear of the blocks on the table and takes the
+The gaze strategy of :class:`pschema.body.hand.HandEmbodiment` (which has the press / virtual
+grasp / release, §5.1.2): the actions are one reach per reach field of those maps, then the
+gripper's; carrying a block (``gripper.lift: reach``), a reach is raised clear of the blocks on the table and takes the
 held block to its gaze cell, over a block seen there, the hand seen with the block it holds
 (the lifted carry, §4.2.3, §5.6.1, through the ``actions.reach.ik`` hook). A second camera
 gives a stereo ``reachable`` flag (``perception.stereo``, §5.3) and a short-term memory keeps
