@@ -298,29 +298,25 @@ class GazeEmbodiment(HandEmbodiment):
                 return True
         return any(np.hypot(x - float(self.v(k.x)), y - float(self.v(k.y))) < float(self.v(k.r)) for k in b.keep_out)
 
-    def place_problem(self, name: str, location: Location) -> str | None:
-        x, y, z = (float(v) for v in location.xyz)
-        xyz = (x, y, max(z, BLOCK_HALF))
-        if self._inside(x, y):
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({self.bodyspec.inside})"
-        problem = self._table_problem(name, xyz)
-        if problem is not None:
-            return problem
+    def _in_robot(self, xyz: tuple[float, float, float]) -> bool:
+        return self._inside(xyz[0], xyz[1])
+
+    def _effector_in_the_way(self, xyz: tuple[float, float, float]) -> str | None:
         h = self._hand()
         r = self.hand_r
-        if abs(h[0] - x) < BLOCK_HALF + r and abs(h[1] - y) < BLOCK_HALF + r and h[2] - r < xyz[2] + BLOCK_HALF:
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (its {self.effector_id} is there)"
+        if abs(h[0] - xyz[0]) < BLOCK_HALF + r and abs(h[1] - xyz[1]) < BLOCK_HALF + r and h[2] - r < xyz[2] + BLOCK_HALF:
+            return f"its {self.effector_id} is there"
         return None
+
+    def _spot_reachable(self, xyz: tuple[float, float, float]) -> bool:
+        return self._within_reach(xyz[0], xyz[1])
 
     def _within_reach(self, x: float, y: float) -> bool:
         """The hand can get above (x, y): hovering there is within the arm's reach."""
         return bool(np.linalg.norm(np.array([x, y, self.hover]) - self.shoulder) <= self.reach_fraction * self.reach_len)
 
     def _do_place(self, name: str, location: Location) -> None:
-        x, y, z = (float(v) for v in location.xyz)
-        xyz = (x, y, max(z, BLOCK_HALF))
-        self._drop(name)
-        self._put(name, Location(location.name, xyz, location.label, self._within_reach(x, y)))
+        super()._do_place(name, location)
         self.physics.settle()
 
     def cameras(self) -> list[Any]:

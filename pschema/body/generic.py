@@ -326,28 +326,20 @@ class SpecEmbodiment(HandEmbodiment):
         return True
 
     # -- world API -----------------------------------------------------------------------------
-    def place_problem(self, name: str, location: Location) -> str | None:
-        x, y, z = (float(v) for v in location.xyz)
-        xyz = (x, y, max(z, BLOCK_HALF))
-        where = self._spot_problem(xyz)
-        if where == "inside the robot":
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({self.bodyspec.inside})"
-        problem = self._table_problem(name, xyz)
-        if problem is not None:
-            return problem
+    def _in_robot(self, xyz: tuple[float, float, float]) -> bool:
+        return self._spot_problem(xyz) == "inside the robot"
+
+    def _effector_in_the_way(self, xyz: tuple[float, float, float]) -> str | None:
         f = self.end_effector()
         cl = self.bodyspec.clearance
         xy, z_ = float(self.v(cl.xy)), float(self.v(cl.z))
-        if abs(f[0] - x) < BLOCK_HALF + xy and abs(f[1] - y) < BLOCK_HALF + xy and f[2] < xyz[2] + BLOCK_HALF + z_:
-            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot (under its {self.effector_id})"
+        if abs(f[0] - xyz[0]) < BLOCK_HALF + xy and abs(f[1] - xyz[1]) < BLOCK_HALF + xy and f[2] < xyz[2] + BLOCK_HALF + z_:
+            return f"under its {self.effector_id}"
         return None
 
-    def _do_place(self, name: str, location: Location) -> None:
-        x, y, z = (float(v) for v in location.xyz)
-        xyz = (x, y, max(z, BLOCK_HALF))
-        self._drop(name)
-        # placed at rest on the table: the next action's settling (§4.3) does the physics
-        self._put(name, Location(location.name, xyz, location.label, self._reachable(xyz)))
+    def _spot_reachable(self, xyz: tuple[float, float, float]) -> bool:
+        # a block is placed at rest on the table: the next action's settling (§4.3) does the physics
+        return self._reachable(xyz)
 
     def _reachable(self, xyz: tuple[float, float, float]) -> bool:
         return math.hypot(xyz[0] - self.base[0], xyz[1] - self.base[1]) <= self.reach + BLOCK_HALF

@@ -27,6 +27,7 @@ import numpy as np
 from pschema.agent.observation import Action, Observation, Ontology
 from pschema.body.base import MujocoEmbodiment
 from pschema.body.colours import COLOURS
+from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_COLOURS, BLOCK_HALF
 from pschema.body.spec import RobotSpec, SceneDir, resolve_value, spec_error
 from pschema.errors import UnknownNameError, suggest
@@ -186,6 +187,38 @@ class HandEmbodiment(MujocoEmbodiment):
             return
         a = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, gr.actuator, "actuator", ("actions", "gripper", "actuator"))
         self.data.ctrl[a] = float(self.v(gr.closed if closed else gr.open))
+
+    # -- placing (the caregiver's world API) ----------------------------------------------------
+    def place_problem(self, name: str, location: Location) -> str | None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        if self._in_robot(xyz):
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({self.bodyspec.inside})"
+        problem = self._table_problem(name, xyz)
+        if problem is not None:
+            return problem
+        at = self._effector_in_the_way(xyz)
+        if at is not None:
+            return f"cannot place {name} at ({x:.3f}, {y:.3f}): inside the robot ({at})"
+        return None
+
+    def _do_place(self, name: str, location: Location) -> None:
+        x, y, z = (float(v) for v in location.xyz)
+        xyz = (x, y, max(z, BLOCK_HALF))
+        self._drop(name)
+        self._put(name, Location(location.name, xyz, location.label, self._spot_reachable(xyz)))
+
+    def _in_robot(self, xyz: tuple[float, float, float]) -> bool:
+        """``xyz`` is on the robot's side of the table or in one of its keep-out regions."""
+        raise NotImplementedError
+
+    def _effector_in_the_way(self, xyz: tuple[float, float, float]) -> str | None:
+        """Where the effector is in the way of a block put at ``xyz`` (e.g. "under its hand"), or None."""
+        raise NotImplementedError
+
+    def _spot_reachable(self, xyz: tuple[float, float, float]) -> bool:
+        """The robot can touch a block at ``xyz``."""
+        raise NotImplementedError
 
     def _drop(self, name: str) -> None:
         """``name`` is no longer held (placed or taken away by the caregiver)."""
