@@ -378,3 +378,45 @@ def test_a_spec_with_both_a_grid_and_gaze_reaches_is_refused_at_its_line(tmp_pat
           "  grid: {joints: [{joint: elbow, limits_deg: [0, 10], step_deg: 10}]}\n  gripper: {press: true")
     with pytest.raises(CurriculumError, match=r"robot\.yaml:\d+:\d+: actions: declare exactly one of actions\.grid"):
         load_robot_spec(d / "robot.yaml")
+
+
+# -- the hand: what lifts a held block is the spec's choice (gripper.lift) ---------------------
+
+
+def _grasp_offset(e) -> float:
+    """The held block's height over the effector right after a grasp on a placed block."""
+    from pschema.agent.observation import Action
+
+    loc = e.locations("reachable")[0]
+    e.place("blue", loc)
+    next(a for a in e.actions() if a.name in ("move", "reach")  # the first move touching it
+         and (e.execute(a) or e.touching() == "blue"))
+    e.execute(Action.of("grasp"))
+    assert e.held() == "blue"
+    return float(e.physics.object_pos("blue")[2] - e.end_effector()[2])
+
+
+def test_gripper_lift_grasp_hangs_the_held_block_a_block_height_up_and_reach_does_not(tmp_path):
+    """``lift: grasp`` (a grid robot's default) hangs the grasped block one block height (+ 3 mm)
+    over where it was taken; ``lift: reach`` is refused without a raised reach to lift it."""
+    from pschema.body.scene import BLOCK_HALF
+
+    lifted = _grasp_offset(make_embodiment("planar3", {}, "state", 0))
+    d = _user_robot(tmp_path, "flat", "planar3")
+    _edit(d / "robot.yaml", "grasp: virtual,", "grasp: virtual, lift: reach,")
+    with pytest.raises(CurriculumError, match=r"robot\.yaml:\d+:\d+: actions\.gripper\.lift: gripper\.lift: reach needs actions\.reach"):
+        load_robot_spec(d / "robot.yaml")
+    _edit(d / "robot.yaml", "lift: reach,", "lift: grasp,")
+    assert _grasp_offset(make_embodiment(str(d), {}, "state", 0)) == pytest.approx(lifted)
+    assert lifted > 2 * BLOCK_HALF - 0.005  # not where it was taken, at the effector
+
+
+def test_a_gaze_robot_lifts_with_its_reach_unless_its_spec_says_grasp(tmp_path):
+    at_hand = _grasp_offset(make_embodiment("icub", {}, "state", 0))
+    d = _user_robot(tmp_path, "grasp_lift", "icub")
+    _edit(d / "robot.yaml", "grasp: virtual,", "grasp: virtual, lift: grasp,")
+    hung = _grasp_offset(make_embodiment(str(d), {}, "state", 0))
+    from pschema.body.hand import GRASP_LIFT_GAP
+    from pschema.body.scene import BLOCK_HALF
+
+    assert hung - max(at_hand, 0.0) == pytest.approx(2 * BLOCK_HALF + GRASP_LIFT_GAP, abs=1e-6)
