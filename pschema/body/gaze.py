@@ -330,11 +330,10 @@ class GazeEmbodiment(HandEmbodiment):
     def end_effector(self) -> np.ndarray:
         return np.asarray(self._hand()).copy()
 
-    def touching(self) -> str | None:
-        """The block the hand is touching (not the one it holds), without perceiving."""
-        hits = [n for n in self.physics.touching(self.hand_geom, self.present_objects(), self.within)
+    def _felt(self) -> list[str]:
+        """The blocks the hand touches, not the one it holds."""
+        return [n for n in self.physics.touching(self.hand_geom, self.present_objects(), self.within)
                 if n != self._held]
-        return hits[0] if hits else None
 
     def pointed_at(self) -> str | None:
         if self._reach_now.reachable or self.physics.touching(self.hand_geom, self.present_objects(), self.within):
@@ -435,9 +434,8 @@ class GazeEmbodiment(HandEmbodiment):
                 del self._memory[n]
         if self._held is not None:
             obs.append(Observation("holding", id=self.ids[self._held]))
-        for n in self.physics.touching(self.hand_geom, self.present_objects(), self.within):
-            if n != self._held:
-                obs.append(Observation("touch", id=self.ids[n]))
+        for n in self._felt():
+            obs.append(Observation("touch", id=self.ids[n]))
         if self._grasp_empty:
             # felt once as the empty grasp closes (§5.1.2); the hand then relaxes open, so the
             # sensation is not a standing context for whatever the robot does next (Fig. 5.42)

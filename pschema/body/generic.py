@@ -353,10 +353,6 @@ class SpecEmbodiment(HandEmbodiment):
     def end_effector(self) -> np.ndarray:
         return np.asarray(self.data.geom_xpos[self.effector_geom]).copy()
 
-    def touching(self) -> str | None:
-        hits = self._felt()
-        return hits[0] if hits else None
-
     def _felt(self) -> list[str]:
         """The blocks the effector touches. While it holds a block it feels no other: the held
         block is carried clear of the blocks on the table (lifted one block height) and the

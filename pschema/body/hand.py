@@ -234,6 +234,15 @@ class HandEmbodiment(MujocoEmbodiment):
     def held(self) -> str | None:
         return self._held
 
+    def touching(self) -> str | None:
+        """The block the effector is touching, without perceiving (:meth:`_felt`'s first)."""
+        hits = self._felt()
+        return hits[0] if hits else None
+
+    def _felt(self) -> list[str]:
+        """The blocks the effector feels now (the strategy says how holding a block changes it)."""
+        raise NotImplementedError
+
     def _stacks(self) -> list[Observation]:
         """``stacked`` from resting contact between two blocks (§5.13), for a robot with a gripper."""
         if self.acts.gripper is None:
