@@ -40,12 +40,14 @@ _FOOTPRINT = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.016, 0.016
 #: carrying it goes to (``raised_reach: over_block``): half a block's half-width, so the released
 #: block rests on the other's top face (measured: released 2.1-2.9 cm off, it slid off)
 OVER_TOLERANCE = BLOCK_HALF / 2
-#: the held block's centre over the lower block's (``raised_reach: over_seen``): offsets
-#: within :data:`OVER_TOLERANCE` on a 2 mm grid, nearest straight above first
-_OVER_DISC = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.01, 0.01, 11)
-                     for dy in np.linspace(-0.01, 0.01, 11)
-                     if np.hypot(dx, dy) <= OVER_TOLERANCE + 1e-9),
-                    key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
+#: where a reach carrying a block may put the held block's centre over the block seen in the
+#: cell it reaches to (``raised_reach: over_seen``): the lower block's top face within 4 mm of
+#: its edges, on a 4 mm grid, nearest straight above first — the set :meth:`GazeEmbodiment._aim`
+#: searches for the empty hand over a block. A block released with its centre over the other's
+#: top face rests on it, its centre of mass over the support (measured, 3 place pairs: released
+#: at each corner and edge midpoint of this set it stays stacked; 2 cm off, at the edge, it
+#: slides off)
+_OVER_TOP_FACE = _FOOTPRINT
 
 
 class GazeEmbodiment(MujocoEmbodiment):
@@ -275,13 +277,18 @@ class GazeEmbodiment(MujocoEmbodiment):
         ``raised_reach: over_seen`` (ours): what goes to the gaze cell is the held block — the
         hand and the object it holds are "in the same location" (§5.6.1; Fig. 5.44: "Obj. 3 at
         -3.64, 80.09 … Hand at -3.64, 80.09"), which is where perception sees the hand while
-        holding (``hand_when_holding: with_object``). Over a block seen in the cell, the held
-        block goes over it (§5.13 "when the robot holds the first object over the second"): its
-        centre within :data:`OVER_TOLERANCE` of the other's, at the point nearest straight above
-        where it is still seen in the cell; where there is none (the eyes look down at 40-70°
-        and a gaze cell is 8°, so near a cell's far edge every such point is seen in the next
-        cell) straight over it, seen one cell further. With no block seen in the cell, the
-        held block at the clearance height in the cell, as ``gaze_cell`` does for the hand.
+        holding (``hand_when_holding: with_object``), and the robot reaches what it sees
+        (chapter 4): the eyes fixate the block seen in the cell and the arm brings the hand —
+        seen where the held block is — to it. Over a block seen in the cell, the held block goes
+        over it (§5.13 "when the robot holds the first object over the second"): its centre over
+        the other's top face (:data:`_OVER_TOP_FACE`), at the point nearest straight above where
+        it is still seen in the cell — what the robot sees confirms "over it". The eyes look down
+        at 40-70° and a gaze cell is 8°, so the held block, a block's height above the other, is
+        seen up to ~2.5° further than the block under it; near a cell's far edge the point must
+        move towards the eye over the top face. Where no point on the top face is seen in the
+        cell (the lower block within ~1° of the cell's far edge, ~5% of random places), straight
+        over it, seen one cell further. With no block seen in the cell, the held block at the
+        clearance height in the cell, as ``gaze_cell`` does for the hand.
 
         ``over_block``: the hand's point in the cell, unless the held block would then not be
         over the block the reach goes to — its centre more than :data:`OVER_TOLERANCE` from the
@@ -303,7 +310,7 @@ class GazeEmbodiment(MujocoEmbodiment):
         off = np.array([float(self._offset[0]), float(self._offset[1]), 0.0])
         if self.raised_reach == "over_seen" and (below := self._seen_in(r)) is not None:
             above = np.array([float(below[0]), float(below[1]), float(up[2])]) - off
-            for d in _OVER_DISC:
+            for d in _OVER_TOP_FACE:
                 if self._gaze_of_point(above + d + held, robust=True) == r.gaze:
                     return np.asarray(self._ik(self, r.q, above + d))
             return np.asarray(self._ik(self, r.q, above))
