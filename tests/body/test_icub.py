@@ -160,16 +160,16 @@ def test_carrying_a_block_over_another_raised_reach_switch(icubs):
 def test_carrying_over_seen_puts_the_held_block_over_the_other_where_the_hand_is_seen(icubs):
     # ours (over_seen + with_object, §5.6.1 "the hand and object in the same location", §5.13
     # "holds the first object over the second"): at the places where the hand's point in the
-    # cell leaves the held block off the other, the held block goes over it, and the hand —
-    # perceived with the block it holds — is seen in the lower block's cell, as in Fig. 5.44
-    from pschema.body.gaze import OVER_TOLERANCE
+    # cell leaves the held block off the other, the held block goes over its top face, and the
+    # hand — perceived with the block it holds — is seen in the lower block's cell, as in Fig. 5.44
+    from pschema.body.scene import BLOCK_HALF
 
     e = icubs["state"]
     found = 0
     for lb, lr, _ in _places_gaze_cell_leaves_off(e):
         e.hand_when_holding = "own_blob"
         over, _ = _carry_to(e, lb, lr, "over_seen")
-        assert over <= OVER_TOLERANCE + 0.003, (lr, over)
+        assert over <= np.hypot(BLOCK_HALF, BLOCK_HALF) - 0.004, (lr, over)  # over its top face
         if e._gaze_of_point(e.physics.object_pos("blue")) != lr.label:
             continue  # every point over the other is seen in the next cell here
         e.hand_when_holding = "with_object"
