@@ -172,6 +172,9 @@ class GazeNames:
     groups: tuple[tuple[str, tuple[str, ...]], ...] = (("elbow", ("elbow",)),)
     #: saccade babbling within the joints' limits (the spec's ``gaze.babble_range: limits``)
     within_limits: bool = False
+    #: arm babbling near the last babble whose hand was seen, every other babble (the spec's
+    #: ``gaze.arm_babble: around_seen``; :meth:`ArmStage.step`)
+    around_seen: bool = False
 
 
 def names_of(spec: Any, params: dict) -> GazeNames:
@@ -188,7 +191,7 @@ def names_of(spec: Any, params: dict) -> GazeNames:
                      hand=hand, shoulder=body.base, reach_along=along, arm_rest=rest,
                      rest_deg=(float(g.rest_deg[0]), float(g.rest_deg[1])),
                      groups=tuple((k, tuple(v)) for k, v in g.joint_groups.items()),
-                     within_limits=g.babble_range == "limits")
+                     within_limits=g.babble_range == "limits", around_seen=g.arm_babble == "around_seen")
 
 
 class Learner:
@@ -387,6 +390,29 @@ class Learner:
         err = float(np.linalg.norm(target - self.hand_at(q)))
         return q, err
 
+    def _point_within_limits(self, q: np.ndarray, o: np.ndarray, d: np.ndarray,
+                             target: np.ndarray) -> tuple[np.ndarray, float]:
+        """§4.2.3: a pointing reach goes "as far as the arm allows along the gaze direction".
+        The arm's length (the links' offsets, :attr:`reach_len`) is how far it reaches only in
+        a few directions when its joints have real limits: the official iCub's elbow does not
+        straighten (15 deg), its shoulder roll stops at 0 and its shoulder axes do not meet at
+        one point, so the hand gets to ~0.98 of that length only sideways and the IK to the
+        point at 0.97 of it along most gaze lines ends 2-57 mm short (22 of its pointing cells
+        lost). Correction on error along the line of sight instead: the farthest point on it,
+        back from ``target`` in 1 cm steps, the arm places the hand at (from where the last
+        attempt ended), still above the pointing height; ``(q, err)`` of the last try."""
+        err = float("inf")
+        t = float((target - o) @ d)
+        while t > 0.0:
+            t -= 0.01
+            p = o + t * d
+            if np.linalg.norm(p - self.shoulder) > 0.97 * self.reach_len or p[2] < self.hover + 0.02:
+                continue
+            q, err = self.ik(q, p)
+            if err <= 2e-3:
+                break
+        return q, err
+
     def gaze_ray(self, gaze: np.ndarray, rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The left eye's optical axis when fixating ``gaze`` with the eyes alone."""
         self.pose(eye_deg=tuple(gaze - rest))
@@ -431,6 +457,8 @@ class Learner:
                 target = next((t for t in (target + o for o in _NUDGES)
                                if self.robust_cell(eye, rest, t) == cell), target)
             q, err = self.ik(q0, target)
+            if err > 2e-3 and not reachable:
+                q, err = self._point_within_limits(q, o, d, target)
             if err > 2e-3:
                 continue
             hand = self.hand_at(q)
@@ -544,6 +572,11 @@ class SaccadeStage:
         return out
 
 
+#: :meth:`ArmStage.step` with ``around_seen``: the spread of a babble near the last seen one,
+#: per joint, as a fraction of the joint's range
+AROUND_SEEN_SD = 0.1
+
+
 class ArmStage:
     """Stepwise arm babbling (appendix A.3): each :meth:`step` moves the free arm joints at
     random (the elbow held straight while it is constrained) and, by hand regard, notes the gaze
@@ -580,7 +613,15 @@ class ArmStage:
 
     def step(self) -> list[MapEvent]:
         ln = self.ln
-        q = self.rng.uniform(ln.arm_lo, ln.arm_hi)
+        if ln.names.around_seen and self.last is not None and self.rng.random() < 0.5:
+            # babbling "relating previous action to current and new" (appendix A, ICDL paper):
+            # a movement near the last one whose hand was seen, so the hand stays in view and
+            # its edges, which uniform babbling of the official arm's wide joint ranges
+            # reaches once in thousands of babbles, are found (the map then saturates, §2.2)
+            q = np.clip(self.last[0] + self.rng.normal(0.0, AROUND_SEEN_SD, len(ln.arm_q)) * (ln.arm_hi - ln.arm_lo),
+                        ln.arm_lo, ln.arm_hi)
+        else:
+            q = self.rng.uniform(ln.arm_lo, ln.arm_hi)
         if not self.free.all():
             q = np.where(self.free, q, self.held)
         if self.moving:

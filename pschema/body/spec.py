@@ -179,6 +179,12 @@ class Gaze(StrictModel):
     #: default: our iCub's, whose head tilt then goes 8 deg past its limit, applied
     #: kinematically) or only within the joint's limits (``limits``: the official iCub's neck)
     babble_range: Literal["span", "limits"] = "span"
+    #: arm babbling draws each configuration over the free joints' ranges (``uniform``, the
+    #: default: our iCub's) or, every other babble, near the last one whose hand was seen
+    #: (``around_seen``: the official iCub, whose wide joint ranges leave the hand unseen in
+    #: ~78 % of uniform babbles and some gaze cells seen once in 10 000, so its reach map
+    #: never stops growing; pschema.body.smc.ArmStage)
+    arm_babble: Literal["uniform", "around_seen"] = "uniform"
 
 
 class Stereo(StrictModel):

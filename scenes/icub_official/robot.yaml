@@ -60,6 +60,10 @@ perception:
     el_limits_deg: $gaze_el_limits_deg
     joint_groups: {elbow: [r_elbow], torso: [torso_yaw, torso_pitch]}
     babble_range: limits  # the head babbles within the neck's real limits (pitch -40..22 deg)
+    # arm babbling near the last babble whose hand was seen, every other babble: uniform over
+    # its wide joint ranges the hand is unseen in ~78 % of babbles and some gaze cells are seen
+    # once in 10 000, so the reach map never stops growing (docs/BODY.md "icub_official")
+    arm_babble: around_seen
   stereo: {camera: right_eye, reachable: $depth}
   memory: {forget_after: $forget_after}
 body:
