@@ -175,6 +175,9 @@ class GazeNames:
     #: arm babbling near the last babble whose hand was seen, every other babble (the spec's
     #: ``gaze.arm_babble: around_seen``; :meth:`ArmStage.step`)
     around_seen: bool = False
+    #: a reach within reach is linked only where the arm also raises the hand a block's height
+    #: above it (the spec's ``gaze.reach_raised``; :meth:`Learner.link_reaches`)
+    reach_raised: bool = False
 
 
 def names_of(spec: Any, params: dict) -> GazeNames:
@@ -191,7 +194,8 @@ def names_of(spec: Any, params: dict) -> GazeNames:
                      hand=hand, shoulder=body.base, reach_along=along, arm_rest=rest,
                      rest_deg=(float(g.rest_deg[0]), float(g.rest_deg[1])),
                      groups=tuple((k, tuple(v)) for k, v in g.joint_groups.items()),
-                     within_limits=g.babble_range == "limits", around_seen=g.arm_babble == "around_seen")
+                     within_limits=g.babble_range == "limits", around_seen=g.arm_babble == "around_seen",
+                     reach_raised=g.reach_raised)
 
 
 class Learner:
@@ -390,6 +394,14 @@ class Learner:
         err = float(np.linalg.norm(target - self.hand_at(q)))
         return q, err
 
+    def _raises(self, q: np.ndarray, target: np.ndarray) -> bool:
+        """The arm, from ``q`` at ``target``, also puts the hand a block's height above it —
+        where a reach carrying a block over another goes (§5.13; ``gaze.reach_raised``). The
+        official iCub reaches the table nearest its body with the elbow near its 106 deg limit
+        and cannot raise the hand there: the held block was pushed against the other."""
+        _, err = self.ik(q, target + np.array([0.0, 0.0, 2 * self.block_half]))
+        return err <= 2e-3
+
     def _point_within_limits(self, q: np.ndarray, o: np.ndarray, d: np.ndarray,
                              target: np.ndarray) -> tuple[np.ndarray, float]:
         """§4.2.3: a pointing reach goes "as far as the arm allows along the gaze direction".
@@ -461,6 +473,8 @@ class Learner:
                 q, err = self._point_within_limits(q, o, d, target)
             if err > 2e-3:
                 continue
+            if reachable and self.names.reach_raised and not self._raises(q, target):
+                continue  # the hand gets there, but cannot carry a block over one there
             hand = self.hand_at(q)
             hg = self.gaze_of(eye, rest, hand)
             if hg is None or quantise(hg, step, (lo_az, hi_az), (lo_el, hi_el)) != cell:

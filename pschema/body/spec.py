@@ -185,6 +185,11 @@ class Gaze(StrictModel):
     #: ~78 % of uniform babbles and some gaze cells seen once in 10 000, so its reach map
     #: never stops growing; pschema.body.smc.ArmStage)
     arm_babble: Literal["uniform", "around_seen"] = "uniform"
+    #: a gaze cell within reach is linked to a reach only where the arm can also raise the hand
+    #: a block's height above it (carrying a block over another, §5.13): the official iCub's
+    #: elbow (at most 106 deg) does not bend far enough over the table nearest its body
+    #: (pschema.body.smc.Learner.link_reaches); false (ours): every cell the hand reaches
+    reach_raised: bool = False
 
 
 class Stereo(StrictModel):

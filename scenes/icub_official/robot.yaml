@@ -64,6 +64,9 @@ perception:
     # its wide joint ranges the hand is unseen in ~78 % of babbles and some gaze cells are seen
     # once in 10 000, so the reach map never stops growing (docs/BODY.md "icub_official")
     arm_babble: around_seen
+    # no reach within reach where the arm cannot raise the hand a block's height above it: nearest
+    # its body the elbow is at its 106 deg limit, and a block carried there was pushed, not lifted
+    reach_raised: true
   stereo: {camera: right_eye, reachable: $depth}
   memory: {forget_after: $forget_after}
 body:

@@ -187,3 +187,107 @@ def test_the_official_icub_touches_blocks_put_at_continuous_places_over_its_reac
     assert len(cells[True]) >= 6 and len(cells[False]) >= 2, {k: len(v) for k, v in cells.items()}
     assert tried == 30 and touched >= 27, f"touched {touched} of {tried}"
 
+
+
+def _pointing_cells(ln, eye, rest) -> dict:
+    """Gaze cells whose line of sight meets the table beyond the arm's reach but passes
+    through it above the pointing height, each with the arm's rest as the babbled sample."""
+    import math
+
+    p = ln.p
+    step, (a0, a1), (e0, e1) = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
+    x0, x1, y0, y1 = ln.table
+    out = {}
+    for az in np.arange(a0, a1 + 1e-9, step):
+        for el in np.arange(e0, e1 + 1e-9, step):
+            cell = (round(float(az), 2), round(float(el), 2))
+            o, d = ln.gaze_ray(np.array(cell), rest)
+            if d[2] >= -1e-3:
+                continue
+            spot = o + (ln.block_half - o[2]) / d[2] * d
+            over = spot + np.array([0.0, 0.0, ln.hover - ln.block_half])
+            if not (x0 + 0.03 <= spot[0] <= x1 - 0.03 and y0 + 0.05 <= spot[1] <= y1 - 0.03) \
+                    or np.linalg.norm(over - ln.shoulder) <= 0.97 * ln.reach_len:
+                continue
+            rel = o - ln.shoulder
+            b = rel @ d
+            disc = b * b - (rel @ rel - (0.97 * ln.reach_len) ** 2)
+            if disc > 0 and (o + (-b + math.sqrt(disc)) * d)[2] >= ln.hover + 0.02:
+                out[cell] = [np.array(ln.names.arm_rest)]
+    return out
+
+
+def test_the_official_icub_points_along_every_gaze_line_its_arm_reaches_into() -> None:
+    """§4.2.3: a pointing reach goes as far as the arm allows along the gaze direction. The
+    official arm's joint limits (elbow >= 15 deg, shoulder roll >= 0, shoulder axes not meeting
+    at one point) let the hand get to the arm's length (0.97 of its links' offsets) only in a
+    few directions: before, the IK to that point ended 2-57 mm short and the cell got no
+    pointing reach (22 of 34 on seed 0); now the hand goes to the farthest point on the gaze
+    line it reaches, and is seen in the cell."""
+    from pschema.body.scene import BLOCK_HALF
+    from pschema.body.smc import Learner
+
+    body = _official_body()
+    ln = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF, names=body.gaze_names)  # type: ignore[attr-defined]
+    ln.table = body.table  # type: ignore[attr-defined]
+    eye, rest = body.smc.eye, body.smc.rest  # type: ignore[attr-defined]
+    cells = _pointing_cells(ln, eye, rest)
+    assert len(cells) >= 20
+    reaches = {r.gaze: r for r in ln.link_reaches(eye, rest, cells)}
+    assert all(not r.reachable for r in reaches.values())
+    missing = sorted(set(cells) - set(reaches))
+    assert len(missing) <= len(cells) // 10, missing
+    for cell, r in reaches.items():
+        o, d = ln.gaze_ray(np.array(cell), rest)
+        off = (r.hand - o) - ((r.hand - o) @ d) * d
+        assert np.linalg.norm(off) < 0.003, cell  # on the gaze line
+        assert np.linalg.norm(r.hand - ln.shoulder) <= 0.97 * ln.reach_len + 0.003
+
+
+@pytest.mark.parametrize("seed", [0, 8])
+def test_the_official_icubs_arm_babbling_saturates_within_its_budgets(seed: int) -> None:
+    """LCAS §2.2: each arm stage ends when little novel input is found — no new gaze cell in
+    900 babbles (curricula/icub_official_stacking.yaml) — before its budget (4500, 6000).
+    Uniform over the official arm's wide joint ranges the hand is unseen in ~78 % of babbles
+    and some cells are seen once in 10 000, so the map kept growing and a stage ran to its
+    budget (seed 0's first stage, seed 8's second); ``gaze.arm_babble: around_seen`` babbles
+    every other movement near the last one whose hand was seen."""
+    from pschema.body.scene import BLOCK_HALF
+    from pschema.body.smc import ArmStage, Learner, SaccadeStage
+
+    body = _official_body()
+    ln = Learner(body.model, body.params, seed, body.hover, BLOCK_HALF, names=body.gaze_names, agree=True)  # type: ignore[attr-defined]
+    ln.table = body.table  # type: ignore[attr-defined]
+    eye = SaccadeStage(ln, "eye")
+    for _ in range(2000):
+        eye.step()
+    eye.finish()
+    arm = ArmStage(ln, eye.map, np.array(ln.head_rest))
+    for joints, budget in ((["eyes", "head", "shoulder"], 4500), (["eyes", "head", "shoulder", "elbow"], 6000)):
+        arm.lift(joints)
+        growth: list[bool] = []
+        while len(growth) < budget and (len(growth) < 900 or any(growth[-900:])):
+            growth.append(any(e.kind == "field" for e in arm.step()))
+        assert len(growth) < budget, f"{joints}: still growing after {budget} babbles ({len(arm.seen)} cells)"
+        arm.finish()
+    assert sum(r.reachable for r in arm.reaches) >= 20
+
+
+def test_the_official_icub_links_reaches_only_where_its_arm_can_carry_a_block_over_another() -> None:
+    """``gaze.reach_raised`` (the official iCub): nearest its body the arm reaches the table
+    with the elbow near its 106 deg limit and cannot raise the hand a block's height above it;
+    before, those cells were reachable places, and a block carried to one was pushed against
+    the other (the held block 2-3 cm off, not lifted: no stack). Now every reach within reach
+    also raises; our iCub links every cell its hand reaches, as before."""
+    from pschema.body.scene import BLOCK_HALF
+    from pschema.body.smc import Learner
+
+    body = _official_body()
+    assert body.gaze_names.reach_raised  # type: ignore[attr-defined]
+    ln = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF, names=body.gaze_names)  # type: ignore[attr-defined]
+    near = [r for r in body.smc.reaches if r.reachable]  # type: ignore[attr-defined]
+    assert len(near) >= 15
+    for r in near:
+        _, err = ln.ik(r.q, r.hand + np.array([0.0, 0.0, 2 * BLOCK_HALF]))
+        assert err <= 2e-3, (r.gaze, err)
+    assert not make_embodiment("icub", {}, "state", 0).gaze_names.reach_raised  # type: ignore[attr-defined]

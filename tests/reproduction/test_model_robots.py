@@ -36,6 +36,17 @@ def test_the_official_icub_generalises_touching_pointing_and_grasping(official_r
     assert len(misses) <= 1, misses
 
 
+BABBLE_STAGES = ("eye saccades", "head movements", "reaching, elbow constrained", "reaching, elbow released")
+
+
+def test_the_official_icubs_babble_stages_end_by_saturation(official_runs) -> None:
+    # LCAS §2.2: each sensorimotor stage ends when little novel input is found, not at its
+    # budget (before arm_babble: around_seen the arm stages ran to it on 6 and 4 of 20 seeds)
+    budget = {r.summary["seed"]: [s for s in BABBLE_STAGES if r.stage_rows()[s]["end_reason"] != "saturation"]
+              for r in official_runs}
+    assert not any(budget.values()), budget
+
+
 def test_the_official_icub_forms_a_stack(official_runs) -> None:
     stacked = [r.summary["seed"] for r in official_runs
                if any(s.action_name == "release" and any(o.type == "stacked" for o in s.predicted())
