@@ -24,7 +24,8 @@ Reading of the algorithms (the decisions are listed in docs/ALGORITHMS.md):
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from pschema.agent.associate import _var_name
 from pschema.agent.matching import bind_all, first_binding
@@ -268,10 +269,27 @@ class SatisfiesCache:
         self._by_sig: dict[tuple, dict[int, tuple[tuple[Observation, ...], bool]]] = {}
         #: per schema id, the (type, property name) pairs of its pre-conditions (never change)
         self.pre_names: dict[int, frozenset[tuple[str, str]]] = {}
+        #: per generalised pre-condition tuple, the first binding (``first_binding``) of it in
+        #: each other schema's context, by that context (pre-conditions never change, so an
+        #: answer never goes stale); least recently used patterns dropped beyond ``max_trials``
+        self._first: dict[tuple[Observation, ...], dict[frozenset[Observation], Any]] = {}
 
     def clear(self) -> None:
         self._by_sig.clear()
         self.pre_names.clear()
+        self._first.clear()
+
+    def first_bindings(self, pre: Sequence[Observation]) -> dict[frozenset[Observation], Any]:
+        """The memo of ``first_binding(pre, context)`` by context, kept across creations
+        (:func:`keep_relations_fast` fills it)."""
+        key = tuple(pre)
+        memo = self._first.pop(key, None)
+        if memo is None:
+            memo = {}
+            while len(self._first) >= self.max_trials:
+                del self._first[next(iter(self._first))]
+        self._first[key] = memo  # most recently used last
+        return memo
 
     def count(self, sig: tuple, trial: Schema, similar_set: list[Schema]) -> int:
         """How many of ``similar_set`` ``trial`` (whose signature is ``sig``) satisfies."""
@@ -324,13 +342,34 @@ def satisfies_fast(general: Schema, test: Schema,
 
 def _post_plan(post: list[Observation], concrete: tuple[Observation, ...]) -> tuple:
     """What :func:`keep_relations_fast` needs of the generalised post-conditions, once per
-    trial: per post-condition, the positions of its variables and their concrete values."""
-    plan = []
+    trial: whether any has a variable; per post-condition, the positions of its variables with
+    their names and concrete values; and a memo of the bound post-conditions by context."""
+    entries = []
     for og, oc in zip(post, concrete, strict=True):
-        vars_at = [(i, k, oc.properties[k]) for i, (k, v) in enumerate(og.props)
-                   if is_variable(v)]
-        plan.append((og, vars_at))
-    return tuple(plan)
+        vars_at = tuple((i, k, v, oc.properties[k]) for i, (k, v) in enumerate(og.props)
+                        if is_variable(v))
+        entries.append((og, vars_at))
+    return (any(vars_at for _, vars_at in entries), tuple(entries), {})
+
+
+def _bound_entries(entries: tuple, b: dict) -> tuple:
+    """Per post-condition: itself, bound by ``b`` (None without variables), and the bound
+    forms with one variable put back to its concrete value, in the order tried."""
+    out = []
+    for og, vars_at in entries:
+        if not vars_at:
+            out.append((og, None, ()))
+            continue
+        props = list(og.props)
+        for i, k, v, _ in vars_at:
+            props[i] = (k, b.get(v, v))
+        alts = []
+        for i, k, _, c in vars_at:
+            one = list(props)
+            one[i] = (k, c)
+            alts.append((k, c, Observation(og.type, dict(one))))
+        out.append((og, Observation(og.type, dict(props)), tuple(alts)))
+    return tuple(out)
 
 
 def keep_relations_fast(
@@ -338,37 +377,39 @@ def keep_relations_fast(
     other: Schema, plan: tuple | None = None, bindings: dict | None = None,
 ) -> list[Observation]:
     """:func:`keep_relations`, binding only when a post-condition is generalised (with the
-    first binding only, all it uses), comparing bound property tuples instead of building
-    bound observations."""
+    first binding only, all it uses); the bound post-conditions are made once per context
+    (the binding depends on nothing else of the other schema) and looked up among the other
+    schema's predictions. ``post`` itself is returned when nothing is put back."""
     if plan is None:
         plan = _post_plan(post, concrete)
-    if not any(vars_at for _, vars_at in plan):
+    has_vars, entries, by_ctx = plan
+    if not has_vars:
         return post  # nothing to put back, whatever the binding
-    if bindings is None:
-        b = first_binding(pre, other.pre_set)
-    else:  # the first binding of these pre-conditions, by the other schema's context
-        b = bindings.get(other.pre_set, False)
-        if b is False:
-            b = bindings[other.pre_set] = first_binding(pre, other.pre_set)
-    if b is None:
+    ctx = other.pre_set
+    hit = by_ctx.get(ctx)
+    if hit is None or hit[0] is not pre:
+        if bindings is None:
+            b = first_binding(pre, ctx)
+        else:  # the first binding of these pre-conditions, by the other schema's context
+            b = bindings.get(ctx, False)
+            if b is False:
+                b = bindings[ctx] = first_binding(pre, ctx)
+        hit = by_ctx[ctx] = (pre, None if b is None else _bound_entries(entries, b))
+    bound = hit[1]
+    if bound is None:
         return post
-    seen = {(o.type, o.props) for o in other.predicted()}
-
-    def bound(t: str, props: tuple) -> bool:
-        return (t, tuple((k, b.get(v, v) if is_variable(v) else v) for k, v in props)) in seen
-
-    out: list[Observation] = []
-    for og, vars_at in plan:
-        if not vars_at or bound(og.type, og.props):
-            out.append(og)
+    seen = set(other.predicted())
+    out: list[Observation] | None = None
+    for j, (og, bog, alts) in enumerate(bound):
+        if bog is None or bog in seen:
             continue
-        fixed = og
-        for i, k, c in vars_at:
-            if bound(og.type, og.props[:i] + ((k, c),) + og.props[i + 1:]):
-                fixed = og.replace(**{k: c})
+        for k, c, alt in alts:  # put one variable back to its concrete value
+            if alt in seen:
+                if out is None:
+                    out = list(post)
+                out[j] = og.replace(**{k: c})
                 break
-        out.append(fixed)
-    return out
+    return post if out is None else out
 
 
 class _Search:
@@ -376,11 +417,11 @@ class _Search:
     pre-condition property names."""
 
     def __init__(self, new: Schema, target: tuple[Observation, ...] | None,
-                 pre_names: dict[int, frozenset[tuple[str, str]]],
-                 lift_booleans: bool = False) -> None:
+                 cache: SatisfiesCache, lift_booleans: bool = False) -> None:
         self.new = new
         self.lift_booleans = lift_booleans  # switch (Alg. 6 literal: lift them too)
-        self.pre_names = pre_names
+        self.cache = cache
+        self.pre_names = cache.pre_names
         self.target = target
         self.concrete = new.predicted()
         post_values: set[VarKey] = set()
@@ -414,7 +455,13 @@ class _Search:
                 else:
                     action = self.new.action
                 post = generalise_state(self.concrete, variables)
-                out = (pre, frozenset(pre), action, post, _post_plan(post, self.concrete), {})
+                pre_set = frozenset(pre)
+                # the trial's signature when keep_relations puts nothing back, made once;
+                # [False]: not yet known to be in ``existing`` or ``rejected`` (both only grow
+                # during one search, so once it is, it stays)
+                sig = (pre_set, action, frozenset(post))
+                out = (pre, pre_set, action, post, _post_plan(post, self.concrete),
+                       self.cache.first_bindings(pre), sig, [False])
         self._lifted[key] = out
         return out
 
@@ -443,7 +490,7 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
     rejected: set[tuple] = set()
     threshold = memory.satisfaction_threshold()
     cache = memory.satisfies_cache
-    search = _Search(new, target, cache.pre_names, memory.config.lift_booleans)
+    search = _Search(new, target, cache, memory.config.lift_booleans)
     made: list[Schema] = []
     for other in similar_set:
         if other is new:
@@ -451,12 +498,19 @@ def generalise(memory: SchemaMemory, new: Schema) -> list[Schema]:
         lifted = search.lifted(other)
         if lifted is None:
             continue
-        pre, pre_set, action, post_g, plan, bindings = lifted
+        pre, pre_set, action, post_g, plan, bindings, sig_g, dead_g = lifted
         post = post_g
         if memory.config.keep_relations:  # switch: not in Alg. 3-7 (literal: off)
             post = keep_relations_fast(post_g, search.concrete, pre, other, plan, bindings)
-        sig = (pre_set, action, frozenset(post))
+        if post is post_g:  # nothing put back: the signature made with the trial
+            if dead_g[0]:
+                continue
+            sig = sig_g
+        else:
+            sig = (pre_set, action, frozenset(post))
         if sig in existing or sig in rejected:
+            if sig is sig_g:
+                dead_g[0] = True
             continue
         from pschema.agent.schema import Schema as _Schema
 
