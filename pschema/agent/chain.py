@@ -151,6 +151,9 @@ class _Index:
         if rebuild:
             self.__init__()  # type: ignore[misc]
             self.epoch = memory.change_epoch
+            self.cursor = len(memory.changes)
+            self._rebuild(memory)
+            return
         self.cursor = len(memory.changes)
         onto = memory.ontology
         is_self: dict[Observation, bool] = {}  # per observation, asked once per sync
@@ -179,6 +182,66 @@ class _Index:
                 effects.append((key, p))
                 self._post(key, p, sid)
             self._effects[sid] = effects
+
+    def _rebuild(self, memory: SchemaMemory) -> None:
+        """What :meth:`sync` does for every schema of a new epoch (:meth:`_add`, then the
+        effects as :meth:`_post` files them), the same operations in the same order, with
+        the per-schema calls inlined (a full rebuild visits every schema)."""
+        is_self_of = memory.ontology.is_self
+        is_self: dict[Observation, bool] = {}
+        structural, general, general_pre = self.structural, self.general, self.general_pre
+        no_pre, by_pre, suppressed = self.no_pre, self.by_pre, self.suppressed
+        known, posts, predicted_of, effects_of = (self.known_types, self.posts,
+                                                  self._predicted, self._effects)
+        gen_key, gen_posts = self._gen_key, self.gen_posts
+        for sid, s in enumerate(memory.schemas):
+            # _add
+            structural.append((sid, True))
+            pre = s.pre
+            if s.generalised:
+                general.append(sid)
+                general_pre.extend(pre)
+            elif not pre:
+                no_pre.append(sid)
+            else:
+                for o in pre:
+                    ids = by_pre.get(o)
+                    if ids is None:
+                        by_pre[o] = [sid]
+                    else:
+                        ids.append(sid)
+            if s.kind == "counter_example" and s.parent is not None:
+                suppressed.setdefault(s.parent, set()).add(frozenset(pre))
+            # the effects (nothing is filed for a fresh index yet)
+            predicted = s.predicted()
+            structural.append((sid, False))
+            predicted_of[sid] = predicted
+            pre_set = s.pre_set
+            effects = []
+            for p in predicted:
+                known.add(p.type)
+                if p in pre_set:
+                    continue  # unchanged context is not an effect of the schema
+                me = is_self.get(p)
+                if me is None:
+                    me = is_self[p] = is_self_of(p)
+                key = p.type if not me else "__self__"
+                effects.append((key, p))
+                pool = posts.get(key)
+                if pool is None:
+                    pool = posts[key] = {}
+                ids_p = pool.get(p)
+                if ids_p is None:
+                    pool[p] = {sid: None}
+                else:
+                    ids_p[sid] = None
+                if p.generalised:
+                    shape, names, vals = gen_key(key, p)
+                    gids = gen_posts.setdefault(shape, {}).setdefault(names, {}).setdefault(
+                        vals, {})
+                    gids[sid] = gids.get(sid, 0) + 1
+            effects_of[sid] = effects
+        self.n_ids = len(memory.schemas)
 
     @property
     def structure(self) -> int:
@@ -549,19 +612,20 @@ class Planner:
                             nxt_frontier.append((nxt, s.instantiate()))
                         continue
                     sup = suppressed.get(s.id, ())
+                    keyed: Iterable[tuple[BindingKey, dict[str, Any]]]
                     if memo.single.get(s.id) is not None:  # one pattern: memoised
                         if cond2_by_type is None:
                             cond2_by_type = {}
                             for o in sorted(cond2, key=Observation.sort_key):
                                 cond2_by_type.setdefault(o.type, []).append(o)
-                        bindings = memo.bindings(s, cond2_by_type)
+                        keyed = memo.binding_keys(s, cond2_by_type)
                     else:
-                        bindings = s.bindings(cond2)
-                    for b in bindings:
-                        k = (s.id, tuple(sorted(b.items())))
+                        keyed = [(tuple(sorted(b.items())), b) for b in s.bindings(cond2)]
+                    for kb, b in keyed:
+                        k = (s.id, kb)
                         if k in out or k in applicable_general:
                             continue  # known already: no instance needed
-                        inst2 = s.instantiate(b)
+                        inst2 = s.instance_for(kb)
                         if inst2.pre in sup:
                             continue
                         out[k] = depth
@@ -592,6 +656,8 @@ class _SweepMemo:
         self._unifying: dict[Observation, frozenset[int]] = {}
         self._base: dict[Observation, bool] = {}
         self._match: dict[int, dict[Observation, Any]] = {}
+        self._keyed: dict[State, list[tuple[Any, Observation]]] = {}
+        self._post_keys: dict[int, tuple[Any, list[Observation], set[Any]]] = {}
         #: generalised schema id -> its one pre-condition pattern (None: use Schema.bindings)
         self.single: dict[int, Observation | None] = {
             g.id: (g.pre[0] if len(g.pre) == 1 and not g.conditions and g.variables
@@ -600,10 +666,18 @@ class _SweepMemo:
         }
 
     def successor(self, state: State, post: Iterable[Observation]) -> State:
+        """:func:`apply_prediction`; the identities of a state's observations kept per state
+        (many instances are expanded from one state) and of a prediction per tuple."""
         key = self.onto.identity_key
-        post = list(post)
-        keys = {key(p) for p in post}
-        return frozenset([o for o in state if key(o) not in keys] + post)
+        keyed = self._keyed.get(state)
+        if keyed is None:
+            keyed = self._keyed[state] = [(key(o), o) for o in state]
+        hit = self._post_keys.get(id(post))
+        if hit is None or hit[0] is not post:
+            lst = list(post)
+            hit = self._post_keys[id(post)] = (post, lst, {key(p) for p in lst})
+        _, lst, keys = hit
+        return frozenset([o for k, o in keyed if k not in keys] + lst)
 
     def conditions(self, state: State) -> State:
         onto = self.onto
@@ -633,12 +707,19 @@ class _SweepMemo:
     ) -> list[dict[str, Any]]:
         """``s.bindings(state)`` for a one-pattern schema; ``by_type``: the state's
         observations by type, each list in sorted order (as :func:`bind_all` groups them)."""
+        return [dict(b) for _, b in self.binding_keys(s, by_type)]
+
+    def binding_keys(
+        self, s: Schema, by_type: Mapping[str, Sequence[Observation]]
+    ) -> list[tuple[BindingKey, dict[str, Any]]]:
+        """:meth:`bindings`, each with its sorted items (the key of its instance); the
+        dictionaries are the memo's own (not to be changed)."""
         pat = self.single[s.id]
         assert pat is not None
         memo = self._match.get(s.id)
         if memo is None:
             memo = self._match[s.id] = {}
-        out: list[dict[str, Any]] = []
+        out: list[tuple[BindingKey, dict[str, Any]]] = []
         seen: set[tuple[tuple[str, Any], ...]] = set()
         for o in by_type.get(pat.type, ()):
             hit = memo.get(o, False)
@@ -647,7 +728,7 @@ class _SweepMemo:
                 hit = memo[o] = None if b is None else (b, tuple(sorted(b.items())))
             if hit is not None and hit[1] not in seen:
                 seen.add(hit[1])
-                out.append(dict(hit[0]))
+                out.append((hit[1], hit[0]))
         return out
 
 

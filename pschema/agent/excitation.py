@@ -17,6 +17,7 @@ specific schemas at once with numpy, since the memory grows to ~20,000 schemas (
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -577,57 +578,48 @@ class SpecificIndex:
 
     def _add_rows(self, new: Sequence[Schema]) -> None:
         """:meth:`_add_row` for each of ``new`` in order, with one array append per column:
-        the same entries in the same order (a full rebuild)."""
+        the same entries in the same order (a full rebuild). Observation ids are given in
+        order of first appearance (each schema's predictions, pre-conditions, associations),
+        as :meth:`_oid` gives them one by one; the columns are mapped at C speed."""
         if not new:
             return
         row0 = len(self.action_names)
-        oid = self._oid
-        ids: list[int] = []
-        execs: list[int] = []
-        pre_len: list[int] = []
-        post_rows: list[int] = []
-        post_cols: list[int] = []
-        pre_rows: list[int] = []
-        pre_cols: list[int] = []
-        a_rows: list[int] = []
-        a_cols: list[int] = []
-        a_n: list[float] = []
-        row_post: list[tuple[tuple[Observation, ...], int]] = []
-        row_assoc: list[tuple[tuple[tuple[Observation, int], ...], int]] = []
-        p_first, a_first = self._post_rows.n, self._assoc_rows.n
-        for k, s in enumerate(new):
-            row = row0 + k
-            self.row_of[s.id] = row
-            ids.append(s.id)
-            execs.append(max(1, s.repeats))
-            pre_len.append(len(s.pre))
-            self.action_names.append(s.action_name)
-            predicted = s.predicted()
-            row_post.append((predicted, p_first + len(post_rows)))
-            post_rows.extend([row + 1] * len(predicted))
-            post_cols.extend([oid(o) for o in predicted])
-            pre_rows.extend([row + 1] * len(s.pre))
-            pre_cols.extend([oid(o) for o in s.pre])
-            items = tuple(s.associations.items())
-            row_assoc.append((items, a_first + len(a_rows)))
-            if items:
-                a_rows.extend([row + 1] * len(items))
-                a_cols.extend([oid(a) for a, _ in items])
-                a_n.extend([float(n) for _, n in items])
-        self._ids.extend(ids)
-        self._exec.extend(execs)
-        self._pre_len.extend(pre_len)
-        self._post_rows.extend(post_rows)
-        self._post_cols.extend(post_cols)
-        self._pre_rows.extend(pre_rows)
-        self._pre_cols.extend(pre_cols)
-        if a_rows:
-            self._assoc_rows.extend(a_rows)
-            self._assoc_cols.extend(a_cols)
-            self._assoc_n.extend(a_n)
+        n = len(new)
+        chain = itertools.chain.from_iterable
+        preds = [s.predicted() for s in new]
+        pres = [s.pre for s in new]
+        assocs = [tuple(s.associations.items()) for s in new]
+        a_obs = [tuple(a for a, _ in items) for items in assocs]
+        ids = self.obs_ids
+        order = dict.fromkeys(chain(itertools.chain(p, q, a)
+                                    for p, q, a in zip(preds, pres, a_obs, strict=True)))
+        fresh = [o for o in order if o not in ids]
+        ids.update(zip(fresh, range(len(self.obs), len(self.obs) + len(fresh))))
+        self.obs.extend(fresh)
+        get = ids.__getitem__
+        rows = np.arange(row0 + 1, row0 + n + 1, dtype=np.int64)
+        post_lens = np.fromiter(map(len, preds), dtype=np.int64, count=n)
+        pre_lens = np.fromiter(map(len, pres), dtype=np.int64, count=n)
+        a_lens = np.fromiter(map(len, assocs), dtype=np.int64, count=n)
+        sids = [s.id for s in new]
+        self.row_of.update(zip(sids, range(row0, row0 + n)))
+        self.action_names.extend([s.action_name for s in new])
+        self._ids.extend(sids)
+        self._exec.extend([max(1, s.repeats) for s in new])
+        self._pre_len.extend(pre_lens)
+        p_first = self._post_rows.n + np.cumsum(post_lens) - post_lens
+        a_first = self._assoc_rows.n + np.cumsum(a_lens) - a_lens
+        self._post_rows.extend(np.repeat(rows, post_lens))
+        self._post_cols.extend(list(map(get, chain(preds))))
+        self._pre_rows.extend(np.repeat(rows, pre_lens))
+        self._pre_cols.extend(list(map(get, chain(pres))))
+        if a_lens.any():
+            self._assoc_rows.extend(np.repeat(rows, a_lens))
+            self._assoc_cols.extend(list(map(get, chain(a_obs))))
+            self._assoc_n.extend([float(k) for _, k in chain(assocs)])
         assert len(self._row_post) == row0 and len(self._row_assoc) == row0
-        self._row_post.extend(row_post)
-        self._row_assoc.extend(row_assoc)
+        self._row_post.extend(zip(preds, p_first.tolist(), strict=True))
+        self._row_assoc.extend(zip(assocs, a_first.tolist(), strict=True))
 
     def _update_row(self, s: Schema) -> None:
         row = self.row_of[s.id]

@@ -8,11 +8,18 @@ counters of eq. 3.1–3.2, the step counter, the recorded useful chains and the 
 A file is validated in full before anything is rebuilt (:class:`MemoryFile`, pydantic): a
 missing or mistyped field, or a ``parent`` naming no schema, is one error line with the JSON
 path (``memory.json: schemas[3].post: missing``).
+
+A file this code wrote carries a checksum of its own text (:func:`save_memory`): when the text
+read back still has it (:func:`load_memory_file`), the file is the one written, already valid,
+and pydantic's validation — half of loading a 20,000-schema memory — is skipped (issue 28).
+Any edit to the file breaks the checksum, and the file is then validated in full as before.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -27,6 +34,11 @@ from pschema.errors import MemoryFileError, PschemaError
 
 FORMAT = "pschema.memory"
 VERSION = 1
+#: the checksum's field: sha256 of the file's text with the digest itself written as zeros
+CHECKSUM = "checksum"
+_ZERO = "0" * 64
+_CHECKSUM_AT = re.compile(r'\A\{\s*"format": "pschema\.memory",\s*"version": \d+,\s*'
+                          r'"checksum": "([0-9a-f]{64})"')
 
 
 Scalar = StrictBool | StrictInt | StrictFloat | StrictStr
@@ -124,16 +136,7 @@ def _message(err: Any) -> str:
 
 def validate_memory_json(data: Any, source: str) -> MemoryFile:
     """Check the whole file's shape and its internal references; MemoryFileError if wrong."""
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise MemoryFileError(f"{source}: not a pschema memory file (no format: {FORMAT!r})")
-    version = data.get("version")
-    if not isinstance(version, int) or isinstance(version, bool):
-        raise MemoryFileError(f"{source}: version: missing or not an integer")
-    if version > VERSION:
-        raise MemoryFileError(
-            f"{source}: memory format version {version} is newer than this pschema "
-            f"understands ({VERSION}); upgrade pschema"
-        )
+    _check_head(data, source)
     try:
         doc = MemoryFile.model_validate(data)
     except _ValidationError as exc:
@@ -169,6 +172,42 @@ def validate_memory_json(data: Any, source: str) -> MemoryFile:
                 raise MemoryFileError(
                     f"{source}: useful_chains[{ci}][{k}]: no schema {sid}")
     return doc
+
+
+def _check_head(data: Any, source: str) -> None:
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise MemoryFileError(f"{source}: not a pschema memory file (no format: {FORMAT!r})")
+    version = data.get("version")
+    if not isinstance(version, int) or isinstance(version, bool):
+        raise MemoryFileError(f"{source}: version: missing or not an integer")
+    if version > VERSION:
+        raise MemoryFileError(
+            f"{source}: memory format version {version} is newer than this pschema "
+            f"understands ({VERSION}); upgrade pschema"
+        )
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def memory_text(data: dict[str, Any]) -> str:
+    """The text :func:`save_memory` writes for ``data`` (from :func:`memory_to_json`), with its
+    checksum: the sha256 of the text with the digest written as zeros."""
+    head = {"format": data["format"], "version": data["version"], CHECKSUM: _ZERO}
+    rest = {k: v for k, v in data.items() if k not in head}
+    text = json.dumps({**head, **rest}, indent=1, sort_keys=False) + "\n"
+    m = _CHECKSUM_AT.match(text)
+    assert m is not None and m.group(1) == _ZERO
+    return text[: m.start(1)] + _digest(text) + text[m.end(1):]
+
+
+def written_by_pschema(text: str, data: Any) -> bool:
+    """Is ``text`` (parsed: ``data``) a memory file :func:`save_memory` wrote, unchanged?"""
+    m = _CHECKSUM_AT.match(text)
+    if m is None or not isinstance(data, dict) or data.get(CHECKSUM) != m.group(1):
+        return False
+    return _digest(text[: m.start(1)] + _ZERO + text[m.end(1):]) == m.group(1)
 
 
 def _at(data: Any, loc: tuple[Any, ...]) -> Any:
@@ -210,9 +249,16 @@ def memory_to_json(
     }
 
 
-def memory_from_json(data: Any, source: str = "<memory>") -> SchemaMemory:
-    """Rebuild a memory; malformed or newer-version data raises MemoryFileError."""
-    validate_memory_json(data, source)
+def memory_from_json(data: Any, source: str = "<memory>", *, trusted: bool = False) -> SchemaMemory:
+    """Rebuild a memory; malformed or newer-version data raises MemoryFileError.
+
+    ``trusted``: the data is a file this code wrote, unchanged (its checksum holds,
+    :func:`load_memory_file`): only the format and version are checked, not the whole shape
+    (anything malformed that slips through still ends in a MemoryFileError)."""
+    if trusted:
+        _check_head(data, source)
+    else:
+        validate_memory_json(data, source)
     try:
         onto = Ontology.from_json(data["ontology"])
         cfg = MemoryConfig(**data.get("config", {}))
@@ -246,7 +292,7 @@ def save_memory(
 ) -> None:
     """Write atomically (a temporary file renamed): an interrupt never leaves half a file."""
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(memory_to_json(memory, robot, body), indent=1, sort_keys=False) + "\n")
+    tmp.write_text(memory_text(memory_to_json(memory, robot, body)), encoding="utf-8")
     tmp.replace(path)
 
 
@@ -269,7 +315,7 @@ def load_memory_file(path: Path) -> tuple[SchemaMemory, str | None]:
         raise MemoryFileError(
             f"{path}:{exc.lineno}:{exc.colno}: invalid JSON ({exc.msg})"
         ) from None
-    memory = memory_from_json(data, str(path))
+    memory = memory_from_json(data, str(path), trusted=written_by_pschema(text, data))
     return memory, data.get("robot")
 
 
