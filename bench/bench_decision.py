@@ -385,26 +385,26 @@ def _step_row(n: int, repeats: int, with_create: bool) -> dict:
 
 def _load_times(m: SchemaMemory, decide: Callable[[Agent], object], k: int,
                 agent_kw: dict | None = None) -> tuple[float, float]:
-    """Median CPU ms of loading ``m`` from its saved JSON (parsed already) into a memory, and
-    of the first decision on it: every object new, nothing cached."""
-    import json
+    """Median CPU ms of loading ``m`` from the file the code saves (``persist.load_memory``:
+    read, parse, check — the checksum of a file this code wrote, where the code has one, else
+    the whole validation — and make the memory), and of the first decision on it: every object
+    new, nothing cached."""
     import tempfile
 
     from pschema.agent import persist
 
+    objs, first = [], []
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "memory.json"
         persist.save_memory(m, path)
-        data = json.loads(path.read_text())
-    objs, first = [], []
-    for _ in range(k):
-        c = time.process_time()
-        agent = Agent(persist.memory_from_json(data), **(agent_kw or {}))
-        c1 = time.process_time()
-        decide(agent)
-        objs.append(c1 - c)
-        first.append(time.process_time() - c1)
-    # CPU: the schemas made from JSON / the first decision (every index built from scratch)
+        for _ in range(k):
+            c = time.process_time()
+            agent = Agent(persist.load_memory(path), **(agent_kw or {}))
+            c1 = time.process_time()
+            decide(agent)
+            objs.append(c1 - c)
+            first.append(time.process_time() - c1)
+    # CPU: the file to a memory / the first decision (every index built from scratch)
     return median_ms(objs), median_ms(first)
 
 
@@ -483,7 +483,7 @@ def rebuild(run_dir: Path, repeats: int, baseline: Path | None) -> None:
         runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
     print(f"A real run's memory ({runs[0][1]['n']} schemas, {run_dir}): median ms, wall / CPU")
     cols = [("warm", "warm decision"), ("learnt", "decision after learning"),
-            ("rebuild", "touched() + decision"), ("load", "load: JSON->memory / 1st (CPU)")]
+            ("rebuild", "touched() + decision"), ("load", "load: file->memory / 1st (CPU)")]
     print(f"{'code':>24} | " + " | ".join(f"{c:>25}" for _, c in cols))
     print("-" * (27 + 28 * len(cols)))
     for name, row in runs:
@@ -507,7 +507,7 @@ def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create:
     print("Whole step (learn + decide), every schema applicable: median ms, wall / CPU")
     cols = [("warm", "warm decision"), ("update", "step: update"),
             ("create", "step: creation, known action"), ("rebuild", "full rebuild + decision"),
-            ("load", "load: JSON->memory / 1st decision (CPU)")]
+            ("load", "load: file->memory / 1st decision (CPU)")]
     print(f"{'code':>24} | {'schemas':>7} | " + " | ".join(f"{c:>29}" for _, c in cols))
     print("-" * (38 + 32 * len(cols)))
     for name, rows in runs:

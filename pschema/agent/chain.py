@@ -155,6 +155,10 @@ class _Index:
             self._rebuild(memory)
             return
         self.cursor = len(memory.changes)
+        self._apply(memory, changed)
+
+    def _apply(self, memory: SchemaMemory, changed: Iterable[int]) -> None:
+        """Index the schemas ``changed`` (new ones added, changed ones' effects moved)."""
         onto = memory.ontology
         is_self: dict[Observation, bool] = {}  # per observation, asked once per sync
         for sid in changed:

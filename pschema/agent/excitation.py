@@ -591,12 +591,24 @@ class SpecificIndex:
         assocs = [tuple(s.associations.items()) for s in new]
         a_obs = [tuple(a for a, _ in items) for items in assocs]
         ids = self.obs_ids
-        order = dict.fromkeys(chain(itertools.chain(p, q, a)
-                                    for p, q, a in zip(preds, pres, a_obs, strict=True)))
-        fresh = [o for o in order if o not in ids]
-        ids.update(zip(fresh, range(len(self.obs), len(self.obs) + len(fresh))))
-        self.obs.extend(fresh)
-        get = ids.__getitem__
+        # the distinct objects first (by identity: C-speed hashing; a memory shares one object
+        # among equal observations where it can), in order of first appearance, then their
+        # values: the first object of each new value gives its id
+        flat = list(chain(itertools.chain(p, q, a)
+                          for p, q, a in zip(preds, pres, a_obs, strict=True)))
+        objs = dict(zip(map(id, flat), flat))
+        col_of: dict[int, int] = {}
+        obs = self.obs
+        for i, o in objs.items():
+            c = ids.get(o)
+            if c is None:
+                c = ids[o] = len(obs)
+                obs.append(o)
+            col_of[i] = c
+        by_id = col_of.__getitem__
+
+        def get_cols(seq: Iterable[Observation]) -> list[int]:
+            return list(map(by_id, map(id, seq)))
         rows = np.arange(row0 + 1, row0 + n + 1, dtype=np.int64)
         post_lens = np.fromiter(map(len, preds), dtype=np.int64, count=n)
         pre_lens = np.fromiter(map(len, pres), dtype=np.int64, count=n)
@@ -610,12 +622,12 @@ class SpecificIndex:
         p_first = self._post_rows.n + np.cumsum(post_lens) - post_lens
         a_first = self._assoc_rows.n + np.cumsum(a_lens) - a_lens
         self._post_rows.extend(np.repeat(rows, post_lens))
-        self._post_cols.extend(list(map(get, chain(preds))))
+        self._post_cols.extend(get_cols(chain(preds)))
         self._pre_rows.extend(np.repeat(rows, pre_lens))
-        self._pre_cols.extend(list(map(get, chain(pres))))
+        self._pre_cols.extend(get_cols(chain(pres)))
         if a_lens.any():
             self._assoc_rows.extend(np.repeat(rows, a_lens))
-            self._assoc_cols.extend(list(map(get, chain(a_obs))))
+            self._assoc_cols.extend(get_cols(chain(a_obs)))
             self._assoc_n.extend([float(k) for _, k in chain(assocs)])
         assert len(self._row_post) == row0 and len(self._row_assoc) == row0
         self._row_post.extend(zip(preds, p_first.tolist(), strict=True))

@@ -192,13 +192,15 @@ def test_keep_relations_fast_equals_keep_relations() -> None:
     rng = np.random.default_rng(5)
     pat = Observation("visual", id="$a", colour="$c", field="$f")
     onto = SchemaMemory().ontology
-    put_back = 0
+    pat2 = Observation("visual", id="$a", colour="blue", field="$f")
+    put_back = differ = 0
     for _ in range(30):
         f = int(rng.integers(1, 6))
         concrete = (obj(1, f, "red"), finger(f + 10))
         post = [pat, finger(f + 10)]
         plan = gen._post_plan(post, concrete)
         bindings: dict = {}
+        bindings2: dict = {}
         for j in range(20):
             oid, g = int(rng.integers(1, 4)), int(rng.integers(1, 6))
             lands = [g, f, int(rng.integers(1, 6))][int(rng.integers(3))]
@@ -208,5 +210,12 @@ def test_keep_relations_fast_equals_keep_relations() -> None:
             want = gen.keep_relations(post, concrete, [pat], other)
             assert gen.keep_relations_fast(post, concrete, [pat], other, plan, bindings) == want
             assert gen.keep_relations_fast(post, concrete, [pat], other) == want
+            # the plan's memo by context is kept for one set of pre-conditions: other
+            # pre-conditions with the same plan are bound afresh
+            want2 = gen.keep_relations(post, concrete, [pat2], other)
+            assert gen.keep_relations_fast(post, concrete, [pat2], other, plan, bindings2) == want2
+            assert gen.keep_relations_fast(post, concrete, [pat], other, plan, bindings) == want
             put_back += want != post
+            differ += want2 != want
     assert put_back > 0, "the case where a value is put back must occur"
+    assert differ > 0, "the two sets of pre-conditions must give different answers"

@@ -202,3 +202,75 @@ def test_batched_excitation_equals_each_instance_alone(
             scored += _check_batch(agent, world.perceive(), monkeypatch)
         play_step(agent, world)
     assert scored > 0
+
+
+def _spec_arrays(idx: SpecificIndex) -> dict[str, object]:
+    out: dict[str, object] = {
+        k: (getattr(idx, k).view.dtype.str, getattr(idx, k).view.tobytes())
+        for k in ("_ids", "_exec", "_pre_len", "_post_rows", "_post_cols", "_pre_rows",
+                  "_pre_cols", "_assoc_rows", "_assoc_cols", "_assoc_n")
+    }
+    out.update(obs=list(idx.obs), obs_ids=list(idx.obs_ids.items()), row_of=idx.row_of,
+               names=idx.action_names, row_post=list(idx._row_post),
+               row_assoc=list(idx._row_assoc))
+    return out
+
+
+def _chain_index(idx: _Index) -> dict[str, object]:
+    """Everything an _Index holds, in its order (lists, dict insertion orders)."""
+    return {
+        "by_pre": [(o, list(ids)) for o, ids in idx.by_pre.items()],
+        "no_pre": list(idx.no_pre), "general": list(idx.general),
+        "posts": [(k, [(p, list(ids)) for p, ids in pool.items()])
+                  for k, pool in idx.posts.items()],
+        "gen_posts": [(shape, [(names, [(vals, list(ids.items())) for vals, ids in bv.items()])
+                               for names, bv in bn.items()])
+                      for shape, bn in idx.gen_posts.items()],
+        "known_types": idx.known_types, "structural": list(idx.structural),
+        "general_pre": list(idx.general_pre), "suppressed": idx.suppressed,
+        "predicted": list(idx._predicted.items()), "effects": list(idx._effects.items()),
+        "n_ids": idx.n_ids,
+    }
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), n_fields=st.integers(3, 7), with_words=st.booleans())
+def test_full_rebuilds_equal_schema_by_schema_indexing(
+    seed: int, n_fields: int, with_words: bool
+) -> None:
+    """The full rebuilds made in one pass (:meth:`SpecificIndex._add_rows`, columns mapped by
+    object identity first; :meth:`_Index._rebuild`, the per-schema calls inlined) hold exactly
+    what indexing the schemas one by one holds — every array byte for byte, every id and
+    observation order, every list and dict in its order — at every few steps of randomised
+    play (objects moved, words heard, generalisation on), split into two appends or not."""
+    rng = np.random.default_rng(seed)
+    fields = [int(f) for f in rng.choice(np.arange(1, 40), size=n_fields, replace=False)]
+    world = ToyAdept(fields, far={fields[-1]}, fetch_to=[fields[0]])
+    world.objects[1] = int(rng.choice(fields))
+    agent = Agent(SchemaMemory(config=MemoryConfig()))
+    checked = 0
+    for step in range(40):
+        if rng.random() < 0.2:
+            world.objects[1] = int(rng.choice(fields))
+        world.words = [str(rng.choice(["touch", "blue"]))] if (
+            with_words and rng.random() < 0.4) else []
+        play_step(agent, world)
+        if step % 5 != 4:
+            continue
+        mem = agent.memory
+        spec = [s for s in mem.schemas if not s.generalised]
+        one_by_one = SpecificIndex()
+        for s in spec:
+            one_by_one._add_row(s)
+        whole, split = SpecificIndex(), SpecificIndex()
+        whole._add_rows(spec)
+        k = int(rng.integers(0, len(spec) + 1))
+        split._add_rows(spec[:k])
+        split._add_rows(spec[k:])
+        assert _spec_arrays(whole) == _spec_arrays(one_by_one) == _spec_arrays(split)
+        rebuilt, applied = _Index(), _Index()
+        rebuilt._rebuild(mem)
+        applied._apply(mem, range(len(mem.schemas)))
+        assert _chain_index(rebuilt) == _chain_index(applied)
+        checked += 1
+    assert checked == 8

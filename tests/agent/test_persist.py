@@ -167,3 +167,45 @@ def test_loading_shares_equal_observations_and_keeps_their_value_types():
     assert [type(o.get("id")) for o in pre] == [int, float, bool, int]
     assert pre[0] is pre[3] and pre[0] is not pre[1] and pre[0] is not pre[2]
     assert loaded.schemas[0].predicted()[0] is loaded.schemas[3].predicted()[0]
+
+
+def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validated(
+    tmp_path: Path, monkeypatch
+):
+    """A saved memory carries a checksum of its text: read back unchanged, it is trusted (the
+    pydantic validation is skipped) and gives the same memory; any edit breaks the checksum,
+    and the file is validated in full (the same clear error as before)."""
+    import pschema.agent.persist as persist
+
+    m = _developed()
+    p = tmp_path / "memory.json"
+    save_memory(m, p)
+    text = p.read_text()
+    data = json.loads(text)
+    assert persist.written_by_pschema(text, data)
+    calls: list[str] = []
+    real = persist.validate_memory_json
+
+    def counted(d, source):
+        calls.append(source)
+        return real(d, source)
+
+    monkeypatch.setattr(persist, "validate_memory_json", counted)
+    trusted = load_memory(p)
+    assert calls == [] and memory_to_json(trusted) == memory_to_json(m)
+    # the same file edited by hand (a value changed, the checksum kept): validated, and wrong
+    edited = text.replace('"upsilon": ', '"upsilon": -', 1)
+    assert not persist.written_by_pschema(edited, json.loads(edited))
+    p.write_text(edited)
+    with pytest.raises(MemoryFileError, match=r"memory\.json: upsilon: input should be greater"):
+        load_memory(p)
+    assert calls == [str(p)]
+    # an edit that keeps the file valid is validated too, and loads
+    p.write_text(text.replace('"step": ', '"step":  ', 1))
+    assert memory_to_json(load_memory(p)) == memory_to_json(m)
+    assert len(calls) == 2
+    # a file without a checksum (an older pschema's) is validated
+    del data["checksum"]
+    p.write_text(json.dumps(data, indent=1))
+    assert memory_to_json(load_memory(p)) == memory_to_json(m)
+    assert len(calls) == 3
