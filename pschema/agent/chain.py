@@ -625,7 +625,7 @@ class Planner:
                         keyed = memo.binding_keys(s, cond2_by_type)
                     else:
                         keyed = [(tuple(sorted(b.items())), b) for b in s.bindings(cond2)]
-                    for kb, b in keyed:
+                    for kb, _ in keyed:
                         k = (s.id, kb)
                         if k in out or k in applicable_general:
                             continue  # known already: no instance needed

@@ -424,7 +424,7 @@ class _Grow:
         self.a: np.ndarray = np.zeros(64, dtype=dtype)
         self.n = 0
 
-    def extend(self, values: Sequence[float] | Sequence[int]) -> int:
+    def extend(self, values: Sequence[float] | Sequence[int] | np.ndarray) -> int:
         """Append ``values``; return the index of the first one."""
         k = len(values)
         first = self.n
@@ -596,7 +596,7 @@ class SpecificIndex:
         # values: the first object of each new value gives its id
         flat = list(chain(itertools.chain(p, q, a)
                           for p, q, a in zip(preds, pres, a_obs, strict=True)))
-        objs = dict(zip(map(id, flat), flat))
+        objs = dict(zip(map(id, flat), flat, strict=True))
         col_of: dict[int, int] = {}
         obs = self.obs
         for i, o in objs.items():
@@ -614,7 +614,7 @@ class SpecificIndex:
         pre_lens = np.fromiter(map(len, pres), dtype=np.int64, count=n)
         a_lens = np.fromiter(map(len, assocs), dtype=np.int64, count=n)
         sids = [s.id for s in new]
-        self.row_of.update(zip(sids, range(row0, row0 + n)))
+        self.row_of.update(zip(sids, range(row0, row0 + n), strict=True))
         self.action_names.extend([s.action_name for s in new])
         self._ids.extend(sids)
         self._exec.extend([max(1, s.repeats) for s in new])

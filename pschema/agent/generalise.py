@@ -355,7 +355,7 @@ def _post_plan(post: list[Observation], concrete: tuple[Observation, ...]) -> tu
 def _bound_entries(entries: tuple, b: dict) -> tuple:
     """Per post-condition: itself, bound by ``b`` (None without variables), and the bound
     forms with one variable put back to its concrete value, in the order tried."""
-    out = []
+    out: list[tuple[Observation, Observation | None, tuple]] = []
     for og, vars_at in entries:
         if not vars_at:
             out.append((og, None, ()))
