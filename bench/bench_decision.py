@@ -335,14 +335,16 @@ def _learn_create_known(agent: Agent, actions: list[Action], i: int) -> None:
     agent.memory.learn(before, after, None, actions[k])
 
 
-def step_times(sizes: list[int], repeats: int, create_sizes: list[int] | None) -> list[dict]:
+def step_times(sizes: list[int], repeats: int, create_sizes: list[int] | None,
+               load_sizes: list[int] | None = None) -> list[dict]:
     """Per size: medians (wall and CPU ms) of a warm decision, a whole step with an update, a
     whole step with a creation in a new context, and a full rebuild (``touched()`` then the
-    decision that rebuilds every index)."""
-    return [_step_row(n, repeats, create_sizes is None or n in create_sizes) for n in sizes]
+    decision that rebuilds every index); a load at the sizes in ``load_sizes`` (None: all)."""
+    return [_step_row(n, repeats, create_sizes is None or n in create_sizes,
+                      load_sizes is None or n in load_sizes) for n in sizes]
 
 
-def _step_row(n: int, repeats: int, with_create: bool) -> dict:
+def _step_row(n: int, repeats: int, with_create: bool, with_load: bool = True) -> dict:
     world = synthetic_world()
     m, actions = step_memory(n)
     agent = Agent(m)
@@ -379,7 +381,8 @@ def _step_row(n: int, repeats: int, with_create: bool) -> dict:
     if with_create:
         timed("create", create, reps)
     timed("rebuild", rebuild, max(3, reps // 3))
-    row["load"] = _load_times(m, lambda a: a.decide(world, actions), max(3, reps // 3))
+    if with_load:
+        row["load"] = _load_times(m, lambda a: a.decide(world, actions), max(3, reps // 3))
     return row
 
 
@@ -491,19 +494,28 @@ def rebuild(run_dir: Path, repeats: int, baseline: Path | None) -> None:
         print(f"{name[-24:]:>24} | " + " | ".join(cells))
 
 
-def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create: list[int]) -> None:
+def step(sizes: list[int], repeats: int, baseline: Path | None, baseline_create: list[int],
+         load_sizes: list[int] | None = None) -> None:
     import json
     import subprocess
 
-    runs = [("this code", step_times(sizes, repeats, None))]
+    proc = None
     if baseline is not None:
-        r = subprocess.run(
+        # the baseline measured at the same time, in its own process (CPU times are per
+        # process; on a shared machine both then see the same load)
+        proc = subprocess.Popen(
             [sys.executable, __file__, "step-json", "--code", str(baseline), "--sizes",
              ",".join(map(str, sizes)), "--repeats", str(repeats), "--create-sizes",
-             ",".join(map(str, baseline_create))],
-            check=True, capture_output=True, text=True, cwd=baseline,
+             ",".join(map(str, baseline_create))]
+            + (["--load-sizes", ",".join(map(str, load_sizes))] if load_sizes else []),
+            stdout=subprocess.PIPE, text=True, cwd=baseline,
         )
-        runs.append((f"baseline {baseline}", json.loads(r.stdout.strip().splitlines()[-1])))
+    runs = [("this code", step_times(sizes, repeats, None, load_sizes))]
+    if proc is not None:
+        out, _ = proc.communicate()
+        if proc.returncode:
+            raise SystemExit(f"baseline failed ({proc.returncode})")
+        runs.append((f"baseline {baseline}", json.loads(out.strip().splitlines()[-1])))
     print("Whole step (learn + decide), every schema applicable: median ms, wall / CPU")
     cols = [("warm", "warm decision"), ("update", "step: update"),
             ("create", "step: creation, known action"), ("rebuild", "full rebuild + decision"),
@@ -598,12 +610,16 @@ def main() -> None:
     ap.add_argument("--create-sizes", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--baseline-create-sizes", default="1000",
                     help="step: sizes at which the baseline times a creation step")
+    ap.add_argument("--load-sizes", default=None,
+                    help="step: sizes at which the load column is timed (default: all)")
     args = ap.parse_args()
+    load_sizes = [int(x) for x in args.load_sizes.split(",")] if args.load_sizes else None
     if args.part == "step-json":
         import json
 
         cs = [int(x) for x in args.create_sizes.split(",")] if args.create_sizes else None
-        print(json.dumps(step_times([int(x) for x in args.sizes.split(",")], args.repeats, cs)))
+        print(json.dumps(step_times([int(x) for x in args.sizes.split(",")], args.repeats, cs,
+                                    load_sizes)))
         return
     if args.part in ("ranking", "ranking-json"):
         import json
@@ -616,7 +632,7 @@ def main() -> None:
         return
     if args.part == "step":
         step([int(x) for x in args.sizes.split(",")], args.repeats, args.baseline_code,
-             [int(x) for x in args.baseline_create_sizes.split(",")])
+             [int(x) for x in args.baseline_create_sizes.split(",")], load_sizes)
         return
     if args.part in ("rebuild", "rebuild-json"):
         import json
