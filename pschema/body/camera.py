@@ -76,6 +76,27 @@ class Camera:
         return bool(uv[:, 0].min() > b and uv[:, 1].min() > b
                     and uv[:, 0].max() < self.width - 1 - b and uv[:, 1].max() < self.height - 1 - b)
 
+    def blob_centroid(self, data: mujoco.MjData, outlines: Iterable[np.ndarray]) -> np.ndarray:
+        """Where the colour blob of convex shapes (each given by its outline points) is centred:
+        the area centroid of their projections' convex hulls, area-weighted (shapes apart).
+
+        A blob's centroid is the centroid of the shape's image, not the projection of the
+        shape's centre: a block seen obliquely shows a side face, a sphere off the optical axis
+        projects to an ellipse centred outwards; in the iCub's 160x120 eye the two are up to
+        ~0.3 px apart (median ~0.1 px, issue 30), enough to put a point in the next visual field
+        or to make one babbled field where the other mode makes none."""
+        m00 = m10 = m01 = 0.0
+        for outline in outlines:
+            uv = self.project(data, outline).astype(np.float32)
+            if len(uv) < 3:
+                u, v = (float(x) for x in uv.mean(axis=0))
+                return np.array([u, v])  # a degenerate shape: its projected point
+            m = cv2.moments(cv2.convexHull(uv.reshape(-1, 1, 2)))
+            m00, m10, m01 = m00 + m["m00"], m10 + m["m10"], m01 + m["m01"]
+        if m00 <= 0.0:
+            raise ValueError("blob_centroid: no shape of positive area")
+        return np.array([m10 / m00, m01 / m00])
+
     def ray(self, data: mujoco.MjData, uv: Iterable[float]) -> tuple[np.ndarray, np.ndarray]:
         """Origin and unit direction (world) of the ray through pixel ``uv``."""
         u, v = uv

@@ -13,6 +13,7 @@ per parameters and seed.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -286,6 +287,8 @@ class Learner:
                                     np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
                 if not self.cam.sees_whole(self.d, box, self._border()):
                     return None
+                # where its blob is centred, not its centre's projection (issue 30)
+                p = self.cam.blob_centroid(self.d, [box])
             return p if self.cam.in_view(p) else None
         adr = self.stimulus_adr
         self.d.qpos[adr:adr + 3] = x
@@ -302,9 +305,12 @@ class Learner:
         """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""
         if self.renderer is None:
             p = self.cam.project(self.d, h)[0]
-            if self.agree and not all(self.cam.sees_whole(self.d, self.cam.outline(self.d, g), self._border())
-                                      for g in self.hand_geoms):
-                return None  # the hand seen whole, as a rendered blob must be
+            if self.agree and self.hand_geoms:
+                outlines = [self.cam.outline(self.d, g) for g in self.hand_geoms]
+                if not all(self.cam.sees_whole(self.d, o, self._border()) for o in outlines):
+                    return None  # the hand seen whole, as a rendered blob must be
+                # where its blob is centred, not its body's projection (issue 30)
+                p = self.cam.blob_centroid(self.d, outlines)
             return p if self.cam.in_view(p) else None
         blobs = self._blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), HAND_COLOUR)
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
@@ -352,20 +358,23 @@ class Learner:
         q = self.cam.project(self.d, point)[0]
         if not self.cam.in_view(q) or len(eye) < eye.k:
             return None
+        return robust_lookup(self._cell_of(eye, rest), q)  # type: ignore[return-value]
+
+    def _cell_of(self, eye: FieldMap, rest: np.ndarray) -> Callable[[tuple[float, float]], tuple[float, float] | None]:
+        """The lookup retina pixel -> gaze cell through ``eye`` (None outside the grid)."""
         p = self.p
         step, az, el = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
-        return robust_lookup(lambda uv: quantise(rest + eye.lookup(np.asarray(uv)), step, az, el), q)  # type: ignore[return-value]
+        return lambda uv: quantise(rest + eye.lookup(np.asarray(uv)), step, az, el)
 
     def hand_cell(self, eye: FieldMap, rest: np.ndarray, h: np.ndarray) -> tuple[float, float] | None:
         """The gaze cell the babbled hand (at ``h``, arm posed) is seen in, or None. ``agree``:
         only if every point within a blob's tolerance of where it is seen is in that cell
         (:func:`~pschema.body.camera.robust_lookup`): a rendered blob is up to that far from the
         hand's projection, so a sample on a cell's edge would be noted in different cells."""
-        p, q = self.p, self.sense_hand(h)
+        q = self.sense_hand(h)
         if q is None or not self.cam.in_view(q) or len(eye) < eye.k:
             return None
-        step, az, el = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
-        cell = lambda uv: quantise(rest + eye.lookup(np.asarray(uv)), step, az, el)  # noqa: E731
+        cell = self._cell_of(eye, rest)
         if self.agree:
             return robust_lookup(cell, q)  # type: ignore[return-value]
         return cell(q)

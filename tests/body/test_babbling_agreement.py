@@ -215,3 +215,63 @@ def test_a_continuous_place_on_a_gaze_cells_edge_is_not_used(icub):
         assert icub.location_at(x, float(a)) is None and icub.location_at(x, float(b)) is None
         found += 1
     assert found >= 2
+
+
+#: how far (eye px) a blob's centroid in a 4x supersampled image can be from the centroid of
+#: the shape's image: a quarter-pixel grid sampling a ~10 px shape (40 supersampled px across)
+#: puts it within a few hundredths of a pixel; a sixth of the blob tolerance
+CENTROID_PX = BLOB_TOLERANCE_PX / 6
+
+
+def _table_points(ln, n=40, seed=1):
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        o, d = ln.cam.ray(ln.d, (float(rng.uniform(10, 150)), float(rng.uniform(10, 110))))
+        yield o + (BLOCK_HALF - o[2]) / d[2] * d
+
+
+def test_state_babbling_sees_the_stimulus_where_its_rendered_blob_is_centred(icub):
+    # a block seen obliquely shows a side face: its blob's centroid is not the projection of
+    # its centre (0.1-0.3 px off in the iCub's eye), so a field made from the projection is made
+    # elsewhere, or not at all, by the rendered babbling (seed 14's eye maps, issue 30)
+    state = _learner(icub)
+    rendered = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
+    rendered.supersample = 4
+    projection_off = 0
+    for x in _table_points(state):
+        a, b = state.sense_point(x), rendered.sense_point(x)
+        if a is None or b is None:
+            continue
+        assert np.abs(a - b).max() < CENTROID_PX, x
+        projection_off += np.abs(state.cam.project(state.d, x)[0] - b).max() > CENTROID_PX
+    assert projection_off >= 5  # before: state saw the projection of the block's centre
+
+
+def test_state_babbling_sees_the_hand_where_its_rendered_blob_is_centred(icub):
+    state = _learner(icub)
+    rendered = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
+    rendered.supersample = 4
+    rng = np.random.default_rng(2)
+    seen = projection_off = 0
+    for _ in range(200):
+        q = rng.uniform(state.arm_lo, state.arm_hi)
+        hs, hr = state.hand_at(q), rendered.hand_at(q)
+        a, b = state.sense_hand(hs), rendered.sense_hand(hr)
+        if a is None or b is None:
+            continue
+        seen += 1
+        assert np.abs(a - b).max() < CENTROID_PX, q
+        projection_off += np.abs(state.cam.project(state.d, hs)[0] - b).max() > CENTROID_PX
+    assert seen >= 20 and projection_off >= 3  # before: the hand body's projection
+
+
+def test_blob_centroid_is_the_centroid_of_a_rendered_shapes_pixels():
+    # a projected square: the area centroid of the hull is the centroid of its pixels
+    cam = type("C", (), {})()
+    cam.project = lambda data, pts: np.asarray(pts, float)[:, :2]  # noqa: E731
+    square = np.array([[10.0, 20.0, 0], [30.0, 20.0, 0], [30.0, 30.0, 0], [10.0, 30.0, 0], [20.0, 25.0, 0]])
+    tri = np.array([[0.0, 0.0, 0], [6.0, 0.0, 0], [0.0, 6.0, 0]])
+    c = Camera.blob_centroid(cam, None, [square])  # type: ignore[arg-type]
+    assert np.allclose(c, (20.0, 25.0))
+    both = Camera.blob_centroid(cam, None, [square, tri])  # type: ignore[arg-type]
+    assert np.allclose(both, ((200 * 20 + 18 * 2) / 218, (200 * 25 + 18 * 2) / 218))
