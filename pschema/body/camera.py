@@ -158,24 +158,49 @@ class Renderer:
         self._r.update_scene(data, camera=camera, scene_option=self._opt)
         return self._r.render()
 
-    def render_groups(self, data: mujoco.MjData, camera: int, groups: Iterable[int]) -> np.ndarray:
-        """The camera's image of the geoms in ``groups`` alone."""
+    def render_groups(self, data: mujoco.MjData, camera: int, groups: Iterable[int],
+                      box: tuple[int, int, int, int] | None = None) -> np.ndarray:
+        """The camera's image of the geoms in ``groups`` alone (``box``: :meth:`render_in`)."""
         opt = mujoco.MjvOption()
         opt.geomgroup[:] = 0
         for g in groups:
             opt.geomgroup[g] = 1
         self._r.update_scene(data, camera=camera, scene_option=opt)
-        return self._r.render()
+        return self._r.render() if box is None else self.render_in(box)
 
-    def render_geoms(self, model: mujoco.MjModel, data: mujoco.MjData, camera: int, geoms: Iterable[int]) -> np.ndarray:
+    def render_geoms(self, model: mujoco.MjModel, data: mujoco.MjData, camera: int, geoms: Iterable[int],
+                     box: tuple[int, int, int, int] | None = None) -> np.ndarray:
         """The camera's image of ``geoms`` alone (moved to a free group for the render)."""
         gs = list(geoms)
         was = model.geom_group[gs].copy()
         model.geom_group[gs] = LAYER_GROUP
         try:
-            return self.render_groups(data, camera, (LAYER_GROUP,))
+            return self.render_groups(data, camera, (LAYER_GROUP,), box=box)
         finally:
             model.geom_group[gs] = was
+
+    def render_in(self, box: tuple[int, int, int, int]) -> np.ndarray:
+        """The scene last updated, rendered whole but only the pixels of ``box`` (u0, v0, u1,
+        v1, inclusive, image rows top-down) read back, the rest of the image black: the
+        same image wherever nothing is drawn outside ``box``, without reading a 640x480
+        frame back from the rasteriser for a shape of a few hundred pixels (issue 30)."""
+        r = self._r
+        u0, v0, u1, v1 = box
+        w, h = self._args[1], self._args[2]
+        u0, v0, u1, v1 = max(0, u0), max(0, v0), min(w - 1, u1), min(h - 1, v1)
+        out = np.zeros((h, w, 3), np.uint8)
+        if u1 < u0 or v1 < v0:
+            return out
+        ctx = r._gl_context  # noqa: SLF001 - mujoco.Renderer keeps its contexts private
+        if ctx is not None:
+            ctx.make_current()
+        con = r._mjr_context  # noqa: SLF001
+        mujoco.mjr_render(r._rect, r._scene, con)  # noqa: SLF001
+        sub = np.empty((v1 - v0 + 1, u1 - u0 + 1, 3), np.uint8)
+        # GL rows count from the bottom
+        mujoco.mjr_readPixels(sub, None, mujoco.MjrRect(u0, h - 1 - v1, u1 - u0 + 1, v1 - v0 + 1), con)
+        out[v0:v1 + 1, u0:u1 + 1] = sub[::-1]
+        return out
 
     def close(self) -> None:
         self._r.close()

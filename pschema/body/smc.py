@@ -290,13 +290,22 @@ class Learner:
                 # where its blob is centred, not its centre's projection (issue 30)
                 p = self.cam.blob_centroid(self.d, [box])
             return p if self.cam.in_view(p) else None
+        crop = None
+        if self.agree:
+            bh = self.block_half
+            box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([bh, bh, bh]),
+                                np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
+            if self._cut_for_sure([box]):
+                return None
+            crop = self._crop([box])
         adr = self.stimulus_adr
         self.d.qpos[adr:adr + 3] = x
         self.d.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
         mujoco.mj_kinematics(self.m, self.d)
         colour = str(self.stimulus)
         # the stimulus alone (no table, floor or hand): the blob is the same, the render cheaper
-        blobs = self._blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom]), colour)
+        blobs = self._blobs(self.renderer.render_geoms(self.m, self.d, self.cam.id, [self.stimulus_geom],
+                                                       box=crop), colour)
         self.d.qpos[adr:adr + 3] = (0.0, 0.0, -5.0)
         mujoco.mj_kinematics(self.m, self.d)
         return np.array(blobs[colour]) if colour in blobs else None
@@ -312,8 +321,50 @@ class Learner:
                 # where its blob is centred, not its body's projection (issue 30)
                 p = self.cam.blob_centroid(self.d, outlines)
             return p if self.cam.in_view(p) else None
-        blobs = self._blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,)), HAND_COLOUR)
+        crop = None
+        if self.agree:
+            outlines = [self.cam.outline(self.d, g) for g in self.hand_geoms]
+            if self._cut_for_sure(outlines):
+                return None
+            crop = self._crop(outlines)
+        blobs = self._blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,), box=crop), HAND_COLOUR)
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
+
+    #: how far (eye px) past the image's edge a projected shape must reach for its render to be
+    #: known cut: a box's corners are rendered where they project; a sphere's tessellation
+    #: (28 slices) is within 0.01 of its radius (~0.05 px here) inside its silhouette
+    CUT_MARGIN_PX = 1.0
+
+    def _crop(self, outlines: list[np.ndarray]) -> tuple[int, int, int, int] | None:
+        """The supersampled image's pixels the shapes can cover (their projections' box and
+        :data:`CUT_MARGIN_PX` more), or None (the whole image) when a point is behind the eye."""
+        cam, s = self.cam, self.supersample
+        pts = np.concatenate([np.atleast_2d(o) for o in outlines])
+        rel = (pts - self.d.cam_xpos[cam.id]) @ self.d.cam_xmat[cam.id].reshape(3, 3)
+        if (rel[:, 2] >= -1e-6).any():
+            return None
+        uv = cam.project(self.d, pts)
+        m = self.CUT_MARGIN_PX
+        # eye px u -> supersampled px (u + 0.5) * s - 0.5
+        lo = np.floor((uv.min(axis=0) - m + 0.5) * s - 0.5).astype(int)
+        hi = np.ceil((uv.max(axis=0) + m + 0.5) * s - 0.5).astype(int)
+        return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
+
+    def _cut_for_sure(self, outlines: list[np.ndarray]) -> bool:
+        """Rendered babbling (``agree``): a shape whose projection reaches
+        :data:`CUT_MARGIN_PX` or more past the image's edge is, in the render, cut by the
+        border ring or out of the image: its blob is not seen whole, so it is not rendered
+        (the same answer, without the render: a babble misses the frame about half the time)."""
+        cam, m = self.cam, self.CUT_MARGIN_PX
+        for o in outlines:
+            rel = (np.atleast_2d(o) - self.d.cam_xpos[cam.id]) @ self.d.cam_xmat[cam.id].reshape(3, 3)
+            if (rel[:, 2] >= -1e-6).any():
+                return False  # a point at or behind the eye: projection says nothing; render
+            uv = cam.project(self.d, o)
+            if (uv[:, 0].min() < -0.5 - m or uv[:, 1].min() < -0.5 - m
+                    or uv[:, 0].max() > cam.width - 0.5 + m or uv[:, 1].max() > cam.height - 0.5 + m):
+                return True
+        return False
 
     def _ring(self) -> int:
         """The border ring (pixels of the supersampled image) a whole blob must not reach."""
