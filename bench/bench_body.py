@@ -6,7 +6,8 @@ Run: .venv/bin/python bench/bench_body.py [--repeats 5] [--baseline DIR] [--runs
 ``--runs``: whole runs instead, runs per minute of each progression (default
 ``curricula/adept_progression.yaml curricula/icub_stacking.yaml``, seed 100) in both perception
 modes, each run a fresh ``pschema run`` process (with ``--baseline``: the baseline's too,
-alternating), as a sweep job runs it.
+alternating), as a sweep job runs it: the median wall runs/min, CPU s per run and runs per CPU
+minute (the figure that survives a loaded machine), and the baseline's CPU ratio.
 
 ``--baseline DIR`` also measures a frozen copy of the code (e.g. ``git archive main pschema scenes
 | tar -x -C DIR``); this code and the baseline then each run in a fresh process, alternating
@@ -64,21 +65,30 @@ def _child(scene: str, mode: str, baseline: str) -> float:
     return float(json.loads(r.stdout.strip().splitlines()[-1]))
 
 
-def run_minutes(curriculum: str, mode: str, code: str, seed: int = 100) -> float:
-    """Runs per minute of one ``pschema run`` of ``curriculum`` with the code in ``code``."""
+def run_minutes(curriculum: str, mode: str, code: str, seed: int = 100) -> tuple[float, float]:
+    """Runs per minute (wall) of one ``pschema run`` of ``curriculum`` with the code in
+    ``code``, and the CPU seconds it took (user + system of the run's process)."""
+    import resource
     import tempfile
 
     with tempfile.TemporaryDirectory() as out:
         env = dict(os.environ, PYTHONPATH=code)
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run([sys.executable, "-m", "pschema", "run", os.path.join(code, curriculum),
                         "--seed", str(seed), "--perception", mode, "--out", out, "--quiet"],
                        env=env, cwd=code, capture_output=True, text=True, check=True)
-        return 60.0 / (time.perf_counter() - t)
+        wall = time.perf_counter() - t
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return 60.0 / wall, cpu
 
 
 def runs_table(curricula: list[str], repeats: int, baseline: str | None) -> None:
-    print(f"{'curriculum':<34}{'perception':<12}{'runs/min':>9}" + (f"{'baseline':>10}{'ratio':>7}" if baseline else ""))
+    """Medians over ``repeats``: runs/min of wall time, CPU s per run and the runs per CPU
+    minute (what a loaded machine still compares); this code and the baseline alternating."""
+    head = f"{'curriculum':<34}{'perception':<12}{'runs/min':>9}{'CPU s':>8}{'runs/CPU min':>13}"
+    print(head + (f"{'base CPU s':>11}{'base runs/CPU min':>18}{'ratio':>7}" if baseline else ""))
     for c in curricula:
         for mode in ("rendered", "state"):
             now, base = [], []
@@ -86,11 +96,12 @@ def runs_table(curricula: list[str], repeats: int, baseline: str | None) -> None
                 now.append(run_minutes(c, mode, HERE))
                 if baseline:
                     base.append(run_minutes(c, mode, baseline))
-            r = statistics.median(now)
-            line = f"{c:<34}{mode:<12}{r:>9.2f}"
+            r = statistics.median(x for x, _ in now)
+            cpu = statistics.median(x for _, x in now)
+            line = f"{c:<34}{mode:<12}{r:>9.2f}{cpu:>8.1f}{60.0 / cpu:>13.2f}"
             if base:
-                b = statistics.median(base)
-                line += f"{b:>10.2f}{r / b:>7.2f}"
+                b = statistics.median(x for _, x in base)
+                line += f"{b:>11.1f}{60.0 / b:>18.2f}{b / cpu:>7.2f}"
             print(line, flush=True)
 
 

@@ -275,3 +275,37 @@ def test_blob_centroid_is_the_centroid_of_a_rendered_shapes_pixels():
     assert np.allclose(c, (20.0, 25.0))
     both = Camera.blob_centroid(cam, None, [square, tri])  # type: ignore[arg-type]
     assert np.allclose(both, ((200 * 20 + 18 * 2) / 218, (200 * 25 + 18 * 2) / 218))
+
+
+def test_rendered_babbling_renders_only_what_can_change_its_answer_and_answers_the_same(icub):
+    # a shape projected a pixel past the frame is not rendered (known cut), and only its box
+    # is read back from the supersampled frame: every answer as with the whole frame rendered
+    fast = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
+    full = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
+    fast.supersample = full.supersample = 4
+    full._cut_for_sure = lambda outlines: False  # type: ignore[method-assign]
+    full._crop = lambda outlines: None  # type: ignore[method-assign]
+    skipped = [0]
+    cut = fast._cut_for_sure
+
+    def counting(outlines):
+        skipped[0] += bool(r := cut(outlines))
+        return r
+
+    fast._cut_for_sure = counting  # type: ignore[method-assign]
+    seen = 0
+    for v in np.linspace(96.0, 126.0, 61):  # across the bottom border and past it
+        x = _at_bottom_edge(fast, float(v))
+        _at_bottom_edge(full, float(v))
+        a, b = fast.sense_point(x), full.sense_point(x)
+        assert (a is None) == (b is None), v
+        if a is not None:
+            assert np.array_equal(a, b), v
+            seen += 1
+    rng = np.random.default_rng(3)
+    for _ in range(150):
+        q = rng.uniform(fast.arm_lo, fast.arm_hi)
+        a, b = fast.sense_hand(fast.hand_at(q)), full.sense_hand(full.hand_at(q))
+        assert (a is None) == (b is None) and (a is None or np.array_equal(a, b)), q
+        seen += a is not None
+    assert seen >= 20 and skipped[0] >= 10
