@@ -428,7 +428,7 @@ class Learner:
         cell = self._cell_of(eye, rest)
         if self.agree:
             return robust_lookup(cell, q)  # type: ignore[return-value]
-        return cell(q)
+        return cell((float(q[0]), float(q[1])))
 
     def ik(self, q0: np.ndarray, target: np.ndarray, iters: int = 30) -> tuple[np.ndarray, float]:
         """Correction on error: Gauss-Newton on a numerically estimated local linear map."""
