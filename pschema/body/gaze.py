@@ -432,7 +432,9 @@ class GazeEmbodiment(MujocoEmbodiment):
         eff = self.effector_id
         names = [*self.present_objects(), eff]
         out: list[dict[str, tuple[float, float]]] = []
-        for cam in self.eyes:
+        # the second eye only for the stereo ``reachable`` flag: without it, nothing reads what
+        # it sees, so it is not rendered (issue 30: only the cameras perception needs)
+        for cam in self.eyes if self.stereo else self.eyes[:1]:
             if self.perception == "rendered":
                 w, h = self.image_size
                 blobs = layered_blobs(self.renderer(w, h), cam, self.data,

@@ -73,3 +73,51 @@ def test_the_hand_carrying_a_block_is_seen_at_the_reach_it_made_rendered_and_sta
             off.append((target, hand))
     assert differ == []
     assert off == []
+
+
+def test_without_depth_only_the_left_eye_is_rendered_and_perception_is_the_same():
+    # the right eye serves the stereo ``reachable`` flag only: without depth nothing reads it,
+    # so rendered perception renders one eye a step (issue 30), and sees what it saw with two
+    from pschema.body import gaze
+
+    body = make_embodiment("icub", {"depth": False, "objects": ["blue", "red"]}, "rendered", 0)
+    locs = body.locations("reachable")
+    body.place("blue", locs[0])
+    body.place("red", locs[len(locs) // 2])
+    rendered_eyes = []
+    real = gaze.layered_blobs
+
+    def counting(renderer, cam, data, blocks, markers):
+        rendered_eyes.append(cam.name)
+        return real(renderer, cam, data, blocks, markers)
+
+    gaze.layered_blobs = counting
+    try:
+        got = []
+        for a in body.actions()[:6]:
+            body.execute(a)
+            got.append(body.perceive())
+            both = body.stereo, body.eyes
+            body.stereo = True  # as before: every eye rendered, the flag left off the objects
+            pixels = body._pixels()
+            body.stereo = both[0]
+            assert len(pixels) == 2
+    finally:
+        gaze.layered_blobs = real
+    assert set(rendered_eyes) == {body.eyes[0].name, body.eyes[1].name}
+    # perceive itself: the left eye only
+    rendered_eyes.clear()
+    gaze.layered_blobs = counting
+    try:
+        body.perceive()
+    finally:
+        gaze.layered_blobs = real
+    assert rendered_eyes == [body.eyes[0].name]
+    state = make_embodiment("icub", {"depth": False, "objects": ["blue", "red"]}, "state", 0)
+    state.place("blue", locs[0])
+    state.place("red", locs[len(locs) // 2])
+    want = []
+    for a in state.actions()[:6]:
+        state.execute(a)
+        want.append(state.perceive())
+    assert [w.sorted() for w in got] == [w.sorted() for w in want]
