@@ -341,11 +341,11 @@ def ci_subset(result: dict[str, Agreement]) -> dict[str, Agreement]:
 
 
 #: what ``make tables`` runs in both modes beside the progressions' 20 seeds: every other
-#: experiment curriculum on the same 20 seeds (their state runs are the tables' own, shared; a
-#: rendered one is ~1.7-2.5 s CPU, so 18 seeds more of the 17 curricula are ~5.5 min of
-#: make tables on 2 cores, docs/PERFORMANCE.md), Exp. 3 scenario 3 not at all (a rendered run
-#: of it takes many minutes); the full sweep is ``python -m pschema.report.agreement --seeds 20``
-#: (docs/REPRODUCTION.md)
+#: experiment curriculum on the same 20 seeds (their state runs are the tables' own and Exp.
+#: 15's rendered ones the classifier section's, shared; another rendered one is ~1.2-2.5 s CPU
+#: in a pool worker: ~5.7 min more of make tables on 2 cores, docs/PERFORMANCE.md), Exp. 3
+#: scenario 3 not at all (a rendered run of it takes many minutes); the full sweep is
+#: ``python -m pschema.report.agreement --seeds 20`` (docs/REPRODUCTION.md)
 MAKE_TABLES_OTHER_SEEDS = range(20)
 MAKE_TABLES_LONG_SEEDS = range(0)
 
