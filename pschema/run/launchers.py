@@ -304,13 +304,18 @@ class SharedRuns:
         for i, s in zip(ids, specs, strict=True):
             if i in self.done:
                 report(replace(self.done[i], key=s.key, variant=s.variant))
-        first = {i: s for s, i in zip(specs, ids, strict=True) if i in todo}
+        # every spec of this batch with a job to run, by identity: a job asked twice in one
+        # batch is run once and reported once per spec, so the count reaches len(specs)
+        asking: dict[str, list[JobSpec]] = {}
+        for s, i in zip(specs, ids, strict=True):
+            if i in todo:
+                asking.setdefault(i, []).append(s)
         if todo:
             fresh = list(todo.values())
 
             def ran(o: JobOutcome, k: int, total: int) -> None:
-                s = first[o.key]
-                report(replace(o, key=s.key, variant=s.variant))
+                for s in asking[o.key]:
+                    report(replace(o, key=s.key, variant=s.variant))
 
             outs = _run_jobs(fresh, executor, n, ray_address, ran)
             for t, o in zip(fresh, outs, strict=True):

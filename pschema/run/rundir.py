@@ -16,6 +16,7 @@ is CRASHED, never RUNNING.
 from __future__ import annotations
 
 import datetime as _dt
+import functools
 import json
 import os
 import socket
@@ -161,13 +162,23 @@ def git_info(cwd: Path | None = None) -> dict[str, Any]:
 
 
 def versions() -> dict[str, str]:
+    """The versions of Python and :data:`PACKAGES` this process runs (each run's manifest and
+    log metadata)."""
+    return dict(_versions())
+
+
+@functools.cache
+def _versions() -> tuple[tuple[str, str], ...]:
+    # once per process: a sweep's worker asked twice per job, and each package's metadata is
+    # a file parsed by the email package (~9 ms a call, issue 28); what is installed does not
+    # change under a running process's imports
     out = {"python": sys.version.split()[0]}
     for p in PACKAGES:
         try:
             out[p] = metadata.version(p)
         except metadata.PackageNotFoundError:
             continue
-    return out
+    return tuple(out.items())
 
 
 #: seconds between heartbeats of a running run's manifest ($PSCHEMA_HEARTBEAT_SECONDS)

@@ -64,3 +64,19 @@ def test_a_failed_job_is_not_shared(tmp_path):
         two = run_jobs([bad], "serial")
     assert one[0].status == two[0].status == "FAILED"
     assert shared.ran == 2 and shared.reused == 0
+
+
+def test_progress_counts_every_spec_when_a_job_recurs_within_one_batch(tmp_path):
+    # the same job asked twice in one batch runs once, but each spec is reported (review of
+    # issue 28: the count stopped at the distinct jobs, short of the batch's length)
+    a, b = _specs(tmp_path, "x")
+    twice = replace(a, key="y/base/seed-0", variant="y")
+    seen: list[tuple[str, int, int]] = []
+    with shared_runs(tmp_path / "shared") as shared:
+        outs = run_jobs([a, twice, b], "serial",
+                        progress=lambda o, k, total: seen.append((o.key, k, total)))
+    assert shared.ran == 2
+    assert sorted(key for key, _, _ in seen) == sorted([a.key, twice.key, b.key])
+    assert [(k, total) for _, k, total in seen] == [(1, 3), (2, 3), (3, 3)]
+    assert [o.key for o in outs] == [a.key, twice.key, b.key]
+    assert outs[0].run_dir == outs[1].run_dir
