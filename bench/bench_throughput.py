@@ -13,8 +13,14 @@ on the cluster at ``--ray-address`` (e.g. a head started apart with ``ray start 
 docs/SCALING.md); the CPU column then counts only the driver (the cluster's workers are not
 its children).
 
+``--tables N``: instead, ``make tables`` itself on a fixed subset of its plan — every section
+with ``--seeds N --seeds-long 1 --seeds-literal 1`` (the populations keep their sizes) —
+written to a fresh folder per measurement; after the runs, every file the two codes wrote is
+compared byte for byte (``versions.json`` apart: it names the code's own version).
+
 Run: ``python bench/bench_throughput.py --baseline-code /tmp/base [--keys table_5_3,table_5_4]
-[--seeds 4] [--repeats 3] [--jobs 2] [--executor process|ray] [--ray-address HOST:PORT]``.
+[--seeds 4] [--repeats 3] [--jobs 2] [--executor process|ray] [--ray-address HOST:PORT]
+[--tables N]``.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -46,11 +53,17 @@ with tempfile.TemporaryDirectory() as d:
 
 
 def one(code: Path, keys: str, seeds: int, jobs: int, executor: str = "process",
-        address: str = "") -> dict[str, float]:
+        address: str = "", tables: int = 0, out: Path | None = None) -> dict[str, float]:
+    if tables:
+        assert out is not None
+        argv = ["-m", "pschema.report.tables", "--seeds", str(tables), "--seeds-long", "1",
+                "--seeds-literal", "1", "--out", str(out), "--jobs", str(jobs),
+                "--executor", executor]
+    else:
+        argv = ["-c", _CHILD, keys, str(seeds), str(jobs), executor, address]
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    r = subprocess.run([sys.executable, "-c", _CHILD, keys, str(seeds), str(jobs), executor,
-                        address], cwd=code,
+    r = subprocess.run([sys.executable, *argv], cwd=code,
                        env={**os.environ, "PYTHONPATH": str(code), "MUJOCO_GL": "egl"},
                        capture_output=True, text=True)
     if r.returncode != 0:
@@ -58,9 +71,21 @@ def one(code: Path, keys: str, seeds: int, jobs: int, executor: str = "process",
     wall = time.perf_counter() - t
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    if tables:  # the runs make tables made: its progress lines ("[k/n] key STATUS")
+        runs = sum(1 for line in r.stderr.splitlines() if line.startswith("["))
+        return {"runs": runs, "wall": wall, "cpu": cpu}
     got = json.loads(r.stdout.strip().splitlines()[-1])
     assert got["ok"] == got["runs"], f"{code}: {got['runs'] - got['ok']} runs failed"
     return {"runs": got["runs"], "wall": wall, "cpu": cpu}
+
+
+def differing(a: Path, b: Path) -> list[str]:
+    """The files of two ``make tables`` outputs that are not byte-identical (or in one only)."""
+    names = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
+    names |= {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
+    return sorted(str(n) for n in names if n.name != "versions.json" and (
+        not (a / n).is_file() or not (b / n).is_file()
+        or (a / n).read_bytes() != (b / n).read_bytes()))
 
 
 def main() -> None:
@@ -73,15 +98,26 @@ def main() -> None:
     ap.add_argument("--executor", default="process", choices=("process", "ray"))
     ap.add_argument("--ray-address", default="", help="a running cluster (default: a local "
                     "instance per measurement)")
+    ap.add_argument("--tables", type=int, default=0, metavar="N",
+                    help="time make tables itself with --seeds N (see above)")
     a = ap.parse_args()
     codes = [("this code", ROOT)] + ([("baseline", a.baseline_code)] if a.baseline_code else [])
     got: dict[str, list[dict[str, float]]] = {name: [] for name, _ in codes}
-    for _ in range(a.repeats):
-        for name, code in codes:
-            got[name].append(one(code, a.keys, a.seeds, a.jobs, a.executor, a.ray_address))
+    with tempfile.TemporaryDirectory(prefix="bench-throughput-") as tmp:
+        for r in range(a.repeats):
+            for i, (name, code) in enumerate(codes):
+                out = Path(tmp) / f"{i}-{r}"
+                got[name].append(one(code, a.keys, a.seeds, a.jobs, a.executor, a.ray_address,
+                                     a.tables, out))
+        if a.tables and a.baseline_code:
+            diff = differing(Path(tmp) / "0-0", Path(tmp) / "1-0")
+            print(f"results: {len(diff)} files differ between this code and the baseline"
+                  + (": " + ", ".join(diff[:20]) if diff else " (byte-identical)"))
     where = (f"the process pool ({a.jobs} workers)" if a.executor == "process" else
              f"Ray ({a.ray_address or f'a local instance, {a.jobs} CPUs'})")
-    print(f"Sweep throughput: {a.keys} x {a.seeds} seeds on {where}; medians of {a.repeats}")
+    what = (f"make tables --seeds {a.tables} --seeds-long 1 --seeds-literal 1" if a.tables
+            else f"{a.keys} x {a.seeds} seeds")
+    print(f"Sweep throughput: {what} on {where}; medians of {a.repeats}")
     print(f"{'code':>10} | {'runs':>4} | {'wall s':>7} | {'runs/min':>8} | {'CPU s/run':>9}")
     print("-" * 52)
     for name, _ in codes:

@@ -102,8 +102,26 @@ def parse_yaml(text: str, name: str, *, line0: int = 0, col0: int = 0) -> Node |
         raise CurriculumError(f"{Src(name, 1, 1)}: (top level): the document is "
                               f"{len(text):,} characters, more than the {MAX_YAML_BYTES:,} a "
                               "curriculum or robot spec may have")
+    if _CLoader is not None:
+        # libyaml's parser: the same node tree (tags, values, marks, shared alias nodes;
+        # tests/curriculum/test_yaml_c_parser.py compares both over every shipped YAML file);
+        # a document it refuses, or whose tree is refused, is parsed again by the pure-Python
+        # parser, so that every error is worded as it always was (its marks quote the text)
+        try:
+            return _parse(text, name, _CLoader)
+        except Exception:  # noqa: BLE001, S110 -- the pure parser raises it, in its words
+            pass
+    return _parse(text, name, yaml.SafeLoader)
+
+
+#: libyaml's parser, when PyYAML was built with it (issue 28: each job of a sweep parses its
+#: resolved curriculum, ~20 KiB, and the pure-Python composer was ~5% of a short run's CPU)
+_CLoader: Any = getattr(yaml, "CSafeLoader", None)
+
+
+def _parse(text: str, name: str, loader: Any) -> Node | None:
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=loader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = _src(name, mark) if mark else Src(name, 1, 1)
