@@ -90,6 +90,15 @@ _BOX_SIGNS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1,
 _CIRCLE = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
 
 
+def cross3(a: Any, b: Any) -> np.ndarray:
+    """``np.cross`` of two 3-vectors, bit for bit (the same products and differences in
+    float64, ``a1*b2 - a2*b1`` ...), without its per-call array set-up: a rendered run asks
+    it twice per sphere outline, thousands of times (issue 28)."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def shape_outline(kind: int, size: np.ndarray, pos: np.ndarray, rot: np.ndarray, eye: np.ndarray) -> np.ndarray:
     """Points on a box's corners or a sphere's silhouette (tangent) circle seen from ``eye``."""
     if kind == int(mujoco.mjtGeom.mjGEOM_BOX):
@@ -101,9 +110,9 @@ def shape_outline(kind: int, size: np.ndarray, pos: np.ndarray, rot: np.ndarray,
         if d <= r:
             return np.atleast_2d(pos)
         u = to_eye / d
-        a = np.cross(u, [0.0, 0.0, 1.0] if abs(u[2]) < 0.9 else [1.0, 0.0, 0.0])
+        a = cross3(u, (0.0, 0.0, 1.0) if abs(u[2]) < 0.9 else (1.0, 0.0, 0.0))
         a /= np.linalg.norm(a)
-        b = np.cross(u, a)
+        b = cross3(u, a)
         rho = r * np.sqrt(1.0 - (r / d) ** 2)
         centre = pos + u * (r * r / d)
         return centre + rho * (np.outer(np.cos(_CIRCLE), a) + np.outer(np.sin(_CIRCLE), b))
