@@ -128,10 +128,18 @@ class Physics:
         self.data.qvel[v : v + 6] = 0.0
 
     def objects_moving(self, tol: float = 2e-3) -> bool:
-        return any(
-            float(np.abs(self.data.qvel[self.vadr[o] : self.vadr[o] + 6]).max()) > tol
-            for o in self.objects
-        )
+        """Some block's largest speed component is above ``tol`` (what :meth:`settle` waits
+        on, every physics step)."""
+        # one numpy call over every block's 6 dofs (issue 28: the loop of one call per block
+        # was ~1/3 of the time spent settling): per block the same max (a NaN stays that
+        # block's max, never above tol), then "any block"
+        key = tuple((o, self.vadr[o]) for o in self.objects)
+        if getattr(self, "_dof_key", None) != key:
+            self._dof_key = key
+            self._dofs = np.array([[v + k for k in range(6)] for _, v in key], dtype=np.intp)
+        if not key:
+            return False
+        return bool((np.abs(self.data.qvel[self._dofs]).max(axis=1) > tol).any())
 
     def settle(self, max_steps: int = 200, pre: Callable[[], None] | None = None) -> None:
         """Step until the blocks are at rest (the end of a time step, §4.3)."""
