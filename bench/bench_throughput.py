@@ -13,6 +13,10 @@ on the cluster at ``--ray-address`` (e.g. a head started apart with ``ray start 
 docs/SCALING.md); the CPU column then counts only the driver (the cluster's workers are not
 its children).
 
+``--keys plan --seeds N``: the jobs of ``make tables``' first sweep (``tables.plan_everything``:
+every section, rendered and state) whose seed is below N — with N = 1 one job of each of its
+~50 kinds.
+
 ``--tables N``: instead, ``make tables`` itself on a fixed subset of its plan — every section
 with ``--seeds N --seeds-long 1 --seeds-literal 1`` (the populations keep their sizes) —
 written to a fresh folder per measurement; after the runs, every file the two codes wrote is
@@ -46,7 +50,10 @@ from pschema.run.launchers import run_jobs
 keys, seeds, jobs = sys.argv[1].split(","), int(sys.argv[2]), int(sys.argv[3])
 executor, address = sys.argv[4], sys.argv[5] or None
 with tempfile.TemporaryDirectory() as d:
-    specs = tables.plan_jobs(Path(d), {k: (tables.CURRICULA[k], seeds) for k in keys})
+    if keys == ["plan"]:  # make tables' first sweep, each kind of job on its seeds < n
+        specs = [s for s in tables.plan_everything(seeds, 1, 1) if s.seed < seeds]
+    else:
+        specs = tables.plan_jobs(Path(d), {k: (tables.CURRICULA[k], seeds) for k in keys})
     outs = run_jobs(specs, executor, jobs=jobs, ray_address=address)
     print(json.dumps({"runs": len(outs), "ok": sum(o.status == "COMPLETED" for o in outs)}))
 """
