@@ -116,6 +116,9 @@ def main() -> None:
                 out = Path(tmp) / f"{i}-{r}"
                 got[name].append(one(code, a.keys, a.seeds, a.jobs, a.executor, a.ray_address,
                                      a.tables, out))
+                m = got[name][-1]  # each measurement as it is made (a long run can be cut)
+                print(f"  {name}: {int(m['runs'])} runs, {m['wall']:.1f} s wall, "
+                      f"{m['cpu']:.1f} s CPU, load {os.getloadavg()[0]:.1f}", flush=True)
         if a.tables and a.baseline_code:
             diff = differing(Path(tmp) / "0-0", Path(tmp) / "1-0")
             print(f"results: {len(diff)} files differ between this code and the baseline"
