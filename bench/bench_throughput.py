@@ -44,6 +44,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 _CHILD = """
 import json, sys, tempfile
+from dataclasses import replace
 from pathlib import Path
 from pschema.report import tables
 from pschema.run.launchers import run_jobs
@@ -54,6 +55,9 @@ with tempfile.TemporaryDirectory() as d:
         specs = [s for s in tables.plan_everything(seeds, 1, 1) if s.seed < seeds]
     else:
         specs = tables.plan_jobs(Path(d), {k: (tables.CURRICULA[k], seeds) for k in keys})
+    # every run into this measurement's folder (plan_everything's specs name the system's temp
+    # folder: a run found completed there would be taken, not made)
+    specs = [replace(s, out_dir=str(Path(d) / "runs" / s.key)) for s in specs]
     outs = run_jobs(specs, executor, jobs=jobs, ray_address=address)
     print(json.dumps({"runs": len(outs), "ok": sum(o.status == "COMPLETED" for o in outs)}))
 """
