@@ -677,7 +677,10 @@ def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
     facing the head node, unless ``$PSCHEMA_RAY_NODE_IP`` says otherwise.
     """
     if not address:
-        ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False,
+        # "local": a new instance even when `ray start` left a cluster's address in
+        # /tmp/ray/ray_current_cluster (a bare ray.init() would join it and refuse num_cpus);
+        # $RAY_ADDRESS was already read by the callers (docs/SCALING.md)
+        ray.init(address="local", num_cpus=jobs, include_dashboard=False, log_to_driver=False,
                  _node_ip_address=os.environ.get(NODE_IP_ENV) or "127.0.0.1", **quiet)
         return
     kw: dict[str, Any] = {}

@@ -127,6 +127,23 @@ def test_a_local_instance_runs_on_loopback() -> None:
     assert os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER") == before  # left as found
 
 
+def test_a_local_instance_ignores_a_cluster_left_by_ray_start() -> None:
+    """Without an address the local instance is started anew (``address="local"``): a bare
+    ``ray.init()`` would join whatever cluster ``/tmp/ray/ray_current_cluster`` names (one a
+    user's `ray start` left, even stopped) and then refuse ``num_cpus``."""
+    from pschema.run import launchers
+
+    seen: dict[str, object] = {}
+
+    class FakeRay:
+        @staticmethod
+        def init(**kw: object) -> None:
+            seen.update(kw)
+
+    launchers._ray_init(FakeRay, None, 2)
+    assert seen["address"] == "local" and seen["num_cpus"] == 2
+
+
 @pytest.mark.ray_cluster
 def test_a_driver_without_the_clusters_token_is_told_where_to_put_it(
     cluster: Cluster, tmp_path: Path
