@@ -282,23 +282,22 @@ class SatisfiesCache:
     def first_bindings(self, pre: Sequence[Observation]) -> dict[frozenset[Observation], Any]:
         """The memo of ``first_binding(pre, context)`` by context, kept across creations
         (:func:`keep_relations_fast` fills it)."""
-        key = tuple(pre)
-        memo = self._first.pop(key, None)
+        return self._recent(self._first, tuple(pre))
+
+    def _recent(self, memos: dict[Any, Any], key: Any) -> Any:
+        """``memos[key]`` (a new ``{}`` if absent) moved to most recently used, the least
+        recently used dropped beyond ``max_trials``."""
+        memo = memos.pop(key, None)
         if memo is None:
             memo = {}
-            while len(self._first) >= self.max_trials:
-                del self._first[next(iter(self._first))]
-        self._first[key] = memo  # most recently used last
+            while len(memos) >= self.max_trials:
+                del memos[next(iter(memos))]
+        memos[key] = memo  # most recently used last
         return memo
 
     def count(self, sig: tuple, trial: Schema, similar_set: list[Schema]) -> int:
         """How many of ``similar_set`` ``trial`` (whose signature is ``sig``) satisfies."""
-        known = self._by_sig.pop(sig, None)
-        if known is None:
-            known = {}
-            while len(self._by_sig) >= self.max_trials:
-                del self._by_sig[next(iter(self._by_sig))]
-        self._by_sig[sig] = known  # most recently used last
+        known = self._recent(self._by_sig, sig)
         # Alg. 7's checks that do not depend on the binding, for the whole set at once
         action = trial.action
         target: tuple[Observation, ...] | None = None
