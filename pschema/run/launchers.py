@@ -13,9 +13,12 @@ Ctrl-C stops a sweep on every executor the same way: jobs not started are not st
 (``CANCELLED``), running jobs finish the step under way and close their run as
 ``INTERRUPTED``, and :class:`SweepInterrupted` carries every job's real outcome to the caller.
 Process-pool workers run in their own process group, so a terminal's Ctrl-C reaches only the
-main process, which passes exactly one SIGINT on to each worker; under Ray the running tasks
-are cancelled (Ray raises the interrupt in them) and their outcome is read from their run
-directory.
+main process, which passes exactly one SIGINT on to each worker. Under Ray the driver keeps
+no more tasks in flight than the cluster has CPUs (the rest are never submitted) and tells the
+running ones through a small stop actor that each task watches: the task interrupts its own
+main thread, as a SIGINT would, and returns its outcome like any other. (Not ``ray.cancel``: a
+cancel racing a task's reply aborts the driver inside Ray — "Tried to complete task that was
+not pending", ray-project/ray#54798 and its kin, still in Ray 2.61.)
 """
 
 from __future__ import annotations
@@ -91,8 +94,96 @@ def _cancelled(spec: JobSpec) -> JobOutcome:
                       error="not started: the sweep was interrupted")
 
 
-def run_job(spec: JobSpec) -> JobOutcome:
-    """Run one job in this process (the function every executor ships to its workers)."""
+def run_job(spec: JobSpec, stop: Any = None) -> JobOutcome:
+    """Run one job in this process (the function every executor ships to its workers).
+
+    ``stop``: under Ray, the sweep's :class:`_StopFlag` actor; each Ctrl-C it counts reaches
+    this job as one SIGINT (:func:`_watch_stop`)."""
+    global _STOP
+    if stop is None:
+        return _run_job(spec)
+    watch = _StopWatch(stop)
+    try:
+        if watch.first():  # the sweep was interrupted before this job started
+            _STOP = True
+            return _cancelled(spec)
+        watch.start()
+        res = _run_job(spec)
+        watch.close()
+        return res
+    except KeyboardInterrupt:  # one that landed outside the run's own handling
+        watch.close()
+        _STOP = True
+        return _from_disk(spec, Path(spec.out_dir))
+
+
+class _StopFlag:
+    """The Ray sweep's Ctrl-Cs, counted by the driver, read by its running tasks (made a Ray
+    actor by :func:`_ray`)."""
+
+    def __init__(self) -> None:
+        self.n = 0
+
+    def stop(self) -> int:
+        self.n += 1
+        return self.n
+
+    def count(self) -> int:
+        return self.n
+
+
+class _StopWatch:
+    """A Ray task's watch on the sweep's :class:`_StopFlag`: each new Ctrl-C it counts is one
+    SIGINT to this task's main thread (``_thread.interrupt_main``, as ``ray.cancel`` itself
+    does), so the run under way ends as a Ctrl-C ends it (finish the step, close INTERRUPTED;
+    a second one stops mid-step)."""
+
+    POLL = 0.5  # seconds between looks at the flag
+
+    def __init__(self, flag: Any) -> None:
+        import threading
+
+        self.flag, self.seen = flag, 0
+        self.lock, self.done = threading.Lock(), threading.Event()
+        self.thread = threading.Thread(target=self._watch, name="pschema-stop", daemon=True)
+
+    def _count(self) -> int | None:
+        import ray
+
+        try:
+            return int(ray.get(self.flag.count.remote(), timeout=30))
+        except Exception:  # the driver is gone (its actor with it): nothing more to hear
+            return None
+
+    def first(self) -> bool:
+        self.seen = self._count() or 0
+        return self.seen > 0
+
+    def start(self) -> None:
+        self.thread.start()
+
+    def _watch(self) -> None:
+        import _thread
+
+        while not self.done.wait(self.POLL):
+            n = self._count()
+            if n is None:
+                return
+            with self.lock:
+                while self.seen < n and not self.done.is_set():
+                    self.seen += 1
+                    _thread.interrupt_main(signal.SIGINT)
+
+    def close(self) -> None:
+        """No SIGINT after this returns: one sent just before is raised here, in the caller's
+        ``try``."""
+        with self.lock:
+            self.done.set()
+        for _ in range(3):
+            time.sleep(0)
+
+
+def _run_job(spec: JobSpec) -> JobOutcome:
     global _STOP
     from pschema.run.api import RunFailed, execute, prepare_yaml
 
@@ -518,7 +609,7 @@ def _ray(
     refs: dict[Any, JobSpec] = {}
 
     def collect(ref: Any) -> None:
-        spec = refs[ref]
+        spec = refs.pop(ref)
         try:
             res = ray.get(ref)
         except ray.exceptions.TaskCancelledError:
@@ -531,33 +622,49 @@ def _ray(
         if progress:
             progress(res, len(results), len(specs))
 
+    flag = None
     try:
         # Ray's own retry: a task whose worker process died is run again (run_job then
         # continues the run it left CRASHED); exceptions are results, never retried
         remote = ray.remote(num_cpus=1, max_retries=MAX_WORKER_RETRIES,
                             retry_exceptions=False)(run_job)
-        refs = {remote.remote(s): s for s in specs}
-        pending = list(refs)
+        flag = ray.remote(num_cpus=0)(_StopFlag).remote()
+        todo = list(reversed(specs))
+
+        def submit() -> None:
+            # no more in flight than the cluster's CPUs: a job not submitted is one a Ctrl-C
+            # never has to take back from Ray
+            cpus = max(1, int(ray.cluster_resources().get("CPU", jobs)))
+            while todo and len(refs) < cpus:
+                s = todo.pop()
+                refs[remote.remote(s, flag)] = s
+
         try:
-            while pending:
-                done, pending = ray.wait(pending, num_returns=1)
+            submit()
+            while refs:
+                done, _ = ray.wait(list(refs), num_returns=1)
                 for ref in done:
                     collect(ref)
+                submit()
         except KeyboardInterrupt:
-            for ref in pending:
-                ray.cancel(ref, force=False)  # queued: dropped; running: interrupted
-            try:
-                while pending:
-                    done, pending = ray.wait(pending, num_returns=len(pending), timeout=1.0)
+            stops = 0
+            while refs:  # each Ctrl-C the driver sees reaches the running tasks
+                try:
+                    if stops == 0:
+                        stops = ray.get(flag.stop.remote())
+                    done, _ = ray.wait(list(refs), num_returns=len(refs), timeout=1.0)
                     for ref in done:
                         collect(ref)
-            except KeyboardInterrupt:  # a second Ctrl-C: stop waiting
-                pass
+                except KeyboardInterrupt:  # a second Ctrl-C: the runs stop mid-step
+                    stops = ray.get(flag.stop.remote())
             outcomes = [results.get(s.key) or _from_disk(s, Path(s.out_dir), wait=30.0)
                         for s in specs]
             raise SweepInterrupted(outcomes) from None
         return [results[s.key] for s in specs]
     finally:
+        if flag is not None:
+            with contextlib.suppress(Exception):
+                ray.kill(flag)
         if started:
             ray.shutdown()
 
