@@ -622,7 +622,7 @@ def _ray(
         if progress:
             progress(res, len(results), len(specs))
 
-    flag = None
+    flag: Any = None
     try:
         # Ray's own retry: a task whose worker process died is run again (run_job then
         # continues the run it left CRASHED); exceptions are results, never retried
