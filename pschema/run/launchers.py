@@ -781,6 +781,10 @@ def _loopback_only(on: bool) -> Iterator[None]:
             setattr(consts, "ENABLE_RAY_CLUSTER", restored)  # noqa: B010
 
 
+#: starts of a local Ray instance tried before a sweep gives up (Ray's raylet start timeout)
+LOCAL_RAY_STARTS = 3
+
+
 def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
     """Start a local Ray instance, or join the cluster at ``address``, on a known node IP.
 
@@ -792,8 +796,7 @@ def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
         # "local": a new instance even when `ray start` left a cluster's address in
         # /tmp/ray/ray_current_cluster (a bare ray.init() would join it and refuse num_cpus);
         # $RAY_ADDRESS was already read by the callers (docs/SCALING.md)
-        ray.init(address="local", num_cpus=jobs, include_dashboard=False, log_to_driver=False,
-                 _node_ip_address=os.environ.get(NODE_IP_ENV) or "127.0.0.1", **quiet)
+        _start_local(ray, jobs, **quiet)
         return
     kw: dict[str, Any] = {}
     hp = _host_port(address)
@@ -814,6 +817,23 @@ def _ray_init(ray: Any, address: str | None, jobs: int, **quiet: Any) -> None:
                 "RAY_AUTH_MODE=disabled here too; docs/SCALING.md)") from None
         raise UsageError(_unreachable(address, first) + "; a cluster with token authentication "
                          "needs its token here: $RAY_AUTH_TOKEN or ~/.ray/auth_token") from None
+
+
+def _start_local(ray: Any, jobs: int, **quiet: Any) -> None:
+    """A new local Ray instance of ``jobs`` CPUs on 127.0.0.1 (or ``$PSCHEMA_RAY_NODE_IP``)."""
+    for attempt in range(LOCAL_RAY_STARTS):
+        try:
+            ray.init(address="local", num_cpus=jobs, include_dashboard=False,
+                     log_to_driver=False,
+                     _node_ip_address=os.environ.get(NODE_IP_ENV) or "127.0.0.1", **quiet)
+            return
+        except Exception as exc:
+            # Ray waits a fixed 30 s for its raylet to register; on a loaded machine it
+            # can miss that: start again (a new session) rather than fail the sweep
+            if "timed out during startup" not in str(exc) or attempt + 1 == LOCAL_RAY_STARTS:
+                raise
+            with contextlib.suppress(Exception):
+                ray.shutdown()
 
 
 def _use_token_if_any() -> None:

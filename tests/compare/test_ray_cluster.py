@@ -144,6 +144,41 @@ def test_a_local_instance_ignores_a_cluster_left_by_ray_start() -> None:
     assert seen["address"] == "local" and seen["num_cpus"] == 2
 
 
+def test_a_local_instance_that_misses_rays_start_timeout_is_started_again() -> None:
+    """Ray waits a fixed 30 s for a new raylet; on a loaded machine the first start can miss
+    it: the local instance is started again (``LOCAL_RAY_STARTS`` in all); any other error,
+    or the last timeout, is raised as Ray raised it."""
+    from pschema.run import launchers
+
+    calls: list[str] = []
+
+    def fake(fail: int, message: str) -> object:
+        class FakeRay:
+            @staticmethod
+            def init(**kw: object) -> None:
+                calls.append("init")
+                if calls.count("init") <= fail:
+                    raise Exception(message)
+
+            @staticmethod
+            def shutdown() -> None:
+                calls.append("shutdown")
+
+        return FakeRay
+
+    timeout = "The current node timed out during startup. This could happen because ..."
+    launchers._ray_init(fake(2, timeout), None, 2)
+    assert calls == ["init", "shutdown", "init", "shutdown", "init"]
+    calls.clear()
+    with pytest.raises(Exception, match="timed out during startup"):
+        launchers._ray_init(fake(launchers.LOCAL_RAY_STARTS, timeout), None, 2)
+    assert calls.count("init") == launchers.LOCAL_RAY_STARTS
+    calls.clear()
+    with pytest.raises(Exception, match="something else"):
+        launchers._ray_init(fake(1, "something else"), None, 2)
+    assert calls == ["init"]
+
+
 @pytest.mark.ray_cluster
 def test_a_driver_without_the_clusters_token_is_told_where_to_put_it(
     cluster: Cluster, tmp_path: Path
