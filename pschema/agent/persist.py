@@ -9,10 +9,13 @@ A file is validated in full before anything is rebuilt (:class:`MemoryFile`, pyd
 missing or mistyped field, or a ``parent`` naming no schema, is one error line with the JSON
 path (``memory.json: schemas[3].post: missing``).
 
-A file this code wrote carries a checksum of its own text (:func:`save_memory`): when the text
-read back still has it (:func:`load_memory_file`), the file is the one written, already valid,
+A file this code wrote carries a checksum of its own text and the name of its writer
+(:func:`save_memory`): when the text read back still has the checksum and was written by this
+release (:data:`WRITER`, :func:`load_memory_file`), the file is the one written, already valid,
 and pydantic's validation — half of loading a 20,000-schema memory — is skipped (issue 28).
-Any edit to the file breaks the checksum, and the file is then validated in full as before.
+Any edit to the file breaks the checksum, and a file another pschema release wrote (same
+format version, another writer) is validated in full as before: what that release wrote is
+not known to fit this one's model.
 """
 
 from __future__ import annotations
@@ -36,6 +39,9 @@ FORMAT = "pschema.memory"
 VERSION = 1
 #: the checksum's field: sha256 of the file's text with the digest itself written as zeros
 CHECKSUM = "checksum"
+#: the writer's field: the pschema release, and a digest of the model a file is validated
+#: against (:class:`MemoryFile`: two development builds of one release number may differ)
+WRITER_FIELD = "writer"
 _ZERO = "0" * 64
 _CHECKSUM_AT = re.compile(r'\A\{\s*"format": "pschema\.memory",\s*"version": \d+,\s*'
                           r'"checksum": "([0-9a-f]{64})"')
@@ -174,6 +180,17 @@ def validate_memory_json(data: Any, source: str) -> MemoryFile:
     return doc
 
 
+def _writer() -> str:
+    from pschema import __version__
+
+    model = json.dumps(MemoryFile.model_json_schema(), sort_keys=True)
+    return f"pschema {__version__} ({hashlib.sha256(model.encode()).hexdigest()[:16]})"
+
+
+#: who wrote a file, as :func:`memory_text` records it: only this writer's files are trusted
+WRITER = _writer()
+
+
 def _check_head(data: Any, source: str) -> None:
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise MemoryFileError(f"{source}: not a pschema memory file (no format: {FORMAT!r})")
@@ -193,8 +210,10 @@ def _digest(text: str) -> str:
 
 def memory_text(data: dict[str, Any]) -> str:
     """The text :func:`save_memory` writes for ``data`` (from :func:`memory_to_json`), with its
-    checksum: the sha256 of the text with the digest written as zeros."""
-    head = {"format": data["format"], "version": data["version"], CHECKSUM: _ZERO}
+    checksum (the sha256 of the text with the digest written as zeros) and its writer
+    (:data:`WRITER`)."""
+    head = {"format": data["format"], "version": data["version"], CHECKSUM: _ZERO,
+            WRITER_FIELD: WRITER}
     rest = {k: v for k, v in data.items() if k not in head}
     text = json.dumps({**head, **rest}, indent=1, sort_keys=False) + "\n"
     m = _CHECKSUM_AT.match(text)
@@ -203,10 +222,13 @@ def memory_text(data: dict[str, Any]) -> str:
 
 
 def written_by_pschema(text: str, data: Any) -> bool:
-    """Is ``text`` (parsed: ``data``) a memory file :func:`save_memory` wrote, unchanged?"""
+    """Is ``text`` (parsed: ``data``) a memory file :func:`save_memory` of this release
+    (:data:`WRITER`) wrote, unchanged?"""
     m = _CHECKSUM_AT.match(text)
     if m is None or not isinstance(data, dict) or data.get(CHECKSUM) != m.group(1):
         return False
+    if data.get(WRITER_FIELD) != WRITER:
+        return False  # another release's file: valid for its model, not known for ours
     return _digest(text[: m.start(1)] + _ZERO + text[m.end(1):]) == m.group(1)
 
 

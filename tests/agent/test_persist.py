@@ -209,3 +209,69 @@ def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validate
     p.write_text(json.dumps(data, indent=1))
     assert memory_to_json(load_memory(p)) == memory_to_json(m)
     assert len(calls) == 3
+
+
+def test_a_file_another_release_wrote_is_validated_even_with_a_good_checksum(
+    tmp_path: Path, monkeypatch
+):
+    """The checksum proves a file unchanged, not that this release's model fits it: a file of
+    the same format version written by another pschema release (another ``writer``), with a
+    checksum that holds, is validated in full; this release's own files name it as writer."""
+    import pschema.agent.persist as persist
+
+    m = _developed()
+    p = tmp_path / "memory.json"
+    save_memory(m, p)
+    own = p.read_text()
+    assert json.loads(own)["writer"] == persist.WRITER
+    assert persist.WRITER.startswith("pschema ")
+    # the same memory as another release writes it: its checksum is good, its writer another
+    monkeypatch.setattr(persist, "WRITER", "pschema 0.0.9 (0123456789abcdef)")
+    other = persist.memory_text(persist.memory_to_json(m))
+    monkeypatch.undo()
+    data = json.loads(other)
+    assert data["writer"] == "pschema 0.0.9 (0123456789abcdef)"
+    m_ = persist._CHECKSUM_AT.match(other)
+    assert m_ is not None and data["checksum"] == m_.group(1)
+    assert persist._digest(other[: m_.start(1)] + "0" * 64 + other[m_.end(1):]) == m_.group(1)
+    assert not persist.written_by_pschema(other, data)
+    assert persist.written_by_pschema(own, json.loads(own))
+    calls: list[str] = []
+    real = persist.validate_memory_json
+
+    def counted(d, source):
+        calls.append(source)
+        return real(d, source)
+
+    monkeypatch.setattr(persist, "validate_memory_json", counted)
+    real_writer = persist.WRITER
+    p.write_text(other)
+    assert memory_to_json(load_memory(p)) == memory_to_json(m)
+    assert calls == [str(p)]
+    # ...and one whose content breaks this release's model is refused (its checksum holds)
+    bad = dict(persist.memory_to_json(m), upsilon=-1)
+    monkeypatch.setattr(persist, "WRITER", "pschema 0.0.9 (0123456789abcdef)")
+    p.write_text(persist.memory_text(bad))
+    monkeypatch.setattr(persist, "WRITER", real_writer)
+    with pytest.raises(MemoryFileError, match=r"upsilon: input should be greater"):
+        load_memory(p)
+    # a file with a good checksum and no writer (this format before the field existed) too
+    p.write_text(_without_writer(persist.memory_to_json(m)))
+    old = p.read_text()
+    m_ = persist._CHECKSUM_AT.match(old)
+    assert m_ is not None
+    assert persist._digest(old[: m_.start(1)] + "0" * 64 + old[m_.end(1):]) == m_.group(1)
+    assert not persist.written_by_pschema(old, json.loads(old))
+    assert memory_to_json(load_memory(p)) == memory_to_json(m)
+    assert len(calls) == 3
+
+
+def _without_writer(data: dict) -> str:
+    """The text an earlier pschema wrote: the checksum (sha256 of the text with the digest
+    as zeros) and no writer."""
+    import hashlib
+
+    head = {"format": data["format"], "version": data["version"], "checksum": "0" * 64}
+    text = json.dumps({**head, **{k: v for k, v in data.items() if k not in head}}, indent=1)
+    text += "\n"
+    return text.replace("0" * 64, hashlib.sha256(text.encode()).hexdigest(), 1)
