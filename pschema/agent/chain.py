@@ -137,7 +137,9 @@ class _Index:
         self.general_pre: list[Observation] = []
         self.suppressed: dict[int, set[State]] = {}
         self._predicted: dict[int, tuple[Observation, ...]] = {}
-        self._effects: dict[int, list[tuple[str, Observation]]] = {}
+        #: per schema, the predicted observations filed as its effects (the pool of each is
+        #: its type, or ``__self__`` for the body's: :meth:`_pool`)
+        self._effects: dict[int, tuple[Observation, ...]] = {}
 
     @property
     def pre_obs(self) -> frozenset[Observation]:
@@ -171,8 +173,8 @@ class _Index:
                 continue
             self.structural.append((sid, False))
             self._predicted[sid] = predicted
-            for key, p in self._effects.pop(sid, ()):
-                self._unpost(key, p, sid)
+            for p in self._effects.pop(sid, ()):
+                self._unpost(self._pool(onto, p, is_self), p, sid)
             pre = s.pre_set
             effects = []
             for p in predicted:
@@ -183,9 +185,9 @@ class _Index:
                 if me is None:
                     me = is_self[p] = onto.is_self(p)
                 key = p.type if not me else "__self__"
-                effects.append((key, p))
+                effects.append(p)
                 self._post(key, p, sid)
-            self._effects[sid] = effects
+            self._effects[sid] = tuple(effects)
 
     def _rebuild(self, memory: SchemaMemory) -> None:
         """What :meth:`sync` does for every schema of a new epoch (:meth:`_add`, then the
@@ -230,7 +232,7 @@ class _Index:
                 if me is None:
                     me = is_self[p] = is_self_of(p)
                 key = p.type if not me else "__self__"
-                effects.append((key, p))
+                effects.append(p)
                 pool = posts.get(key)
                 if pool is None:
                     pool = posts[key] = {}
@@ -244,7 +246,7 @@ class _Index:
                     gids = gen_posts.setdefault(shape, {}).setdefault(names, {}).setdefault(
                         vals, {})
                     gids[sid] = gids.get(sid, 0) + 1
-            effects_of[sid] = effects
+            effects_of[sid] = tuple(effects)
         self.n_ids = len(memory.schemas)
 
     @property
@@ -263,6 +265,14 @@ class _Index:
                 self.by_pre.setdefault(o, []).append(s.id)
         if s.kind == "counter_example" and s.parent is not None:
             self.suppressed.setdefault(s.parent, set()).add(frozenset(s.pre))
+
+    @staticmethod
+    def _pool(onto: Any, p: Observation, is_self: dict[Observation, bool]) -> str:
+        """The pool of ``posts`` an effect ``p`` is filed in (its type, or the body's)."""
+        me = is_self.get(p)
+        if me is None:
+            me = is_self[p] = onto.is_self(p)
+        return p.type if not me else "__self__"
 
     @staticmethod
     def _gen_key(key: str, p: Observation) -> tuple[tuple, tuple[str, ...], tuple]:
@@ -607,6 +617,7 @@ class Planner:
                     continue
                 cond2 = memo.conditions(nxt)
                 cond2_by_type: dict[str, list[Observation]] | None = None
+                keyed_at: dict[Observation, list[tuple[BindingKey, dict[str, Any]]]] = {}
                 for s in cands:
                     if not s.generalised:
                         if s.pre_set <= cond2 and not (
@@ -617,12 +628,18 @@ class Planner:
                         continue
                     sup = suppressed.get(s.id, ())
                     keyed: Iterable[tuple[BindingKey, dict[str, Any]]]
-                    if memo.single.get(s.id) is not None:  # one pattern: memoised
+                    pat = memo.single.get(s.id)
+                    if pat is not None:  # one pattern: memoised
                         if cond2_by_type is None:
                             cond2_by_type = {}
                             for o in sorted(cond2, key=Observation.sort_key):
                                 cond2_by_type.setdefault(o.type, []).append(o)
-                        keyed = memo.binding_keys(s, cond2_by_type)
+                            keyed_at = {}
+                        # schemas lifted to the same pattern bind the same way in one state
+                        hit_k = keyed_at.get(pat)
+                        if hit_k is None:
+                            hit_k = keyed_at[pat] = memo.binding_keys(s, cond2_by_type)
+                        keyed = hit_k
                     else:
                         keyed = [(tuple(sorted(b.items())), b) for b in s.bindings(cond2)]
                     for kb, _ in keyed:
@@ -659,7 +676,7 @@ class _SweepMemo:
         self.general = list(general)
         self._unifying: dict[Observation, frozenset[int]] = {}
         self._base: dict[Observation, bool] = {}
-        self._match: dict[int, dict[Observation, Any]] = {}
+        self._match: dict[Observation, dict[Observation, Any]] = {}
         self._keyed: dict[State, list[tuple[Any, Observation]]] = {}
         self._post_keys: dict[int, tuple[Any, list[Observation], set[Any]]] = {}
         #: generalised schema id -> its one pre-condition pattern (None: use Schema.bindings)
@@ -720,9 +737,11 @@ class _SweepMemo:
         dictionaries are the memo's own (not to be changed)."""
         pat = self.single[s.id]
         assert pat is not None
-        memo = self._match.get(s.id)
+        # by pattern: match_one(pat, o, {}) depends on the pattern's value only, and the
+        # schemas lifted from one context often share it
+        memo = self._match.get(pat)
         if memo is None:
-            memo = self._match[s.id] = {}
+            memo = self._match[pat] = {}
         out: list[tuple[BindingKey, dict[str, Any]]] = []
         seen: set[tuple[tuple[str, Any], ...]] = set()
         for o in by_type.get(pat.type, ()):

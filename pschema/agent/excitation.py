@@ -476,8 +476,11 @@ class SpecificIndex:
         self.action_names: list[str] = []
         self.row_of: dict[int, int] = {}
         #: per row: the predicted post-conditions and associations its entries hold, and where
-        self._row_post: list[tuple[tuple[Observation, ...], int]] = []
-        self._row_assoc: list[tuple[tuple[tuple[Observation, int], ...], int]] = []
+        #: they start (parallel lists: no container per row for the garbage collector to scan)
+        self._row_pred: list[tuple[Observation, ...]] = []
+        self._row_post_first: list[int] = []
+        self._row_assoc: list[tuple[tuple[Observation, int], ...]] = []
+        self._row_assoc_first: list[int] = []
         self.counter_examples: list[tuple[int, frozenset[Observation]]] = []
         self._allowed_cache: dict[frozenset[str] | None, np.ndarray] = {}
         # observation -> elements (type / property triples / symbols) as a sparse matrix
@@ -550,9 +553,11 @@ class SpecificIndex:
     def _write_post(self, row: int, predicted: tuple[Observation, ...]) -> None:
         first = self._post_rows.extend([row + 1] * len(predicted))
         self._post_cols.extend([self._oid(o) for o in predicted])
-        if row == len(self._row_post):
-            self._row_post.append((predicted, first))
-        self._row_post[row] = (predicted, first)
+        if row == len(self._row_pred):
+            self._row_pred.append(predicted)
+            self._row_post_first.append(first)
+        self._row_pred[row] = predicted
+        self._row_post_first[row] = first
 
     def _write_assoc(self, row: int, items: tuple[tuple[Observation, int], ...]) -> None:
         first = self._assoc_rows.n
@@ -561,8 +566,10 @@ class SpecificIndex:
             self._assoc_cols.extend([self._oid(a) for a, _ in items])
             self._assoc_n.extend([float(n) for _, n in items])
         if row == len(self._row_assoc):
-            self._row_assoc.append((items, first))
-        self._row_assoc[row] = (items, first)
+            self._row_assoc.append(items)
+            self._row_assoc_first.append(first)
+        self._row_assoc[row] = items
+        self._row_assoc_first[row] = first
 
     def _add_row(self, s: Schema) -> None:
         row = len(self.action_names)
@@ -629,20 +636,22 @@ class SpecificIndex:
             self._assoc_rows.extend(np.repeat(rows, a_lens))
             self._assoc_cols.extend(get_cols(chain(a_obs)))
             self._assoc_n.extend([float(k) for _, k in chain(assocs)])
-        assert len(self._row_post) == row0 and len(self._row_assoc) == row0
-        self._row_post.extend(zip(preds, p_first.tolist(), strict=True))
-        self._row_assoc.extend(zip(assocs, a_first.tolist(), strict=True))
+        assert len(self._row_pred) == row0 and len(self._row_assoc) == row0
+        self._row_pred.extend(preds)
+        self._row_post_first.extend(p_first.tolist())
+        self._row_assoc.extend(assocs)
+        self._row_assoc_first.extend(a_first.tolist())
 
     def _update_row(self, s: Schema) -> None:
         row = self.row_of[s.id]
         self._exec.a[row] = max(1, s.repeats)
         predicted = s.predicted()
-        old, first = self._row_post[row]
+        old, first = self._row_pred[row], self._row_post_first[row]
         if predicted != old:
             self._post_rows.a[first : first + len(old)] = 0  # to the dead row
             self._write_post(row, predicted)
         items = tuple(s.associations.items())
-        old_a, first_a = self._row_assoc[row]
+        old_a, first_a = self._row_assoc[row], self._row_assoc_first[row]
         if items != old_a:
             self._assoc_rows.a[first_a : first_a + len(old_a)] = 0
             self._write_assoc(row, items)

@@ -30,6 +30,7 @@ from pschema.agent.generalise import SatisfiesCache
 from pschema.agent.observation import (
     Action,
     AnyAction,
+    Interner,
     Observation,
     Ontology,
     Scalar,
@@ -197,6 +198,9 @@ class SchemaMemory:
             # switch: a held object is an object like any other (no attachment relation)
             self.ontology = dataclasses.replace(self.ontology, attached_by={})
         self.schemas: list[Schema] = []
+        #: one object per distinct observation the schemas hold (issue 28: lookups stop at
+        #: the identity check, a full rebuild hashes each distinct observation once)
+        self.observations = Interner()
         self.attention: dict[Observation, int] = {}
         self.obs_assoc = ObservationAssociations()
         self.schema_assoc_totals: dict[Observation, int] = {}
@@ -318,6 +322,7 @@ class SchemaMemory:
     def add(self, schema: Schema) -> Schema:
         """Add a schema (its id must be the next free one)."""
         assert schema.id == len(self.schemas), "schema ids are dense and in creation order"
+        schema.share_observations(self.observations)
         if not self.config.activations_per_instance:
             schema.shared_repeats = True
         self.schemas.append(schema)
@@ -361,6 +366,7 @@ class SchemaMemory:
                 parent=parent,
                 created_step=self.step,
                 conditions=conditions,
+                intern=self.observations,
             )
         )
 
@@ -642,6 +648,7 @@ class SchemaMemory:
             return []
         events = []
         for w in sorted(words, key=Observation.sort_key):
+            w = self.observations(w)
             s.associations[w] = s.associations.get(w, 0) + 1
             self.schema_assoc_totals[w] = self.schema_assoc_totals.get(w, 0) + 1
             events.append(

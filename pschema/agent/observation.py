@@ -173,6 +173,38 @@ class Observation:
             raise ObservationError(f"malformed observation {data!r}: {exc}") from None
 
 
+class Interner:
+    """One object per distinct observation (of a memory): ``intern(o)`` is the first object
+    seen with ``o``'s type and properties, values with their Python types and exact spelling
+    (the key is :meth:`Observation.sort_key`, whose ``repr`` tells ``1``, ``1.0``, ``True``
+    and ``-0.0`` apart), so it is interchangeable with ``o`` everywhere but in ``is``.
+
+    A memory's schemas share their observations this way (issue 28): a dictionary or set
+    lookup of a shared object stops at the identity check (no ``__eq__`` call), and a full
+    rebuild of the indexes hashes one object per distinct observation."""
+
+    __slots__ = ("_of",)
+
+    def __init__(self) -> None:
+        self._of: dict[tuple[str, str], Observation] = {}
+
+    def __len__(self) -> int:
+        return len(self._of)
+
+    def __call__(self, o: Observation) -> Observation:
+        k = o.sort_key()
+        hit = self._of.get(k)
+        if hit is None:
+            hit = self._of[k] = o
+        return hit
+
+    def __getstate__(self) -> dict[tuple[str, str], Observation]:
+        return self._of
+
+    def __setstate__(self, state: dict[tuple[str, str], Observation]) -> None:
+        self._of = state
+
+
 @dataclass(frozen=True)
 class Ontology:
     """What the agent is told about observation types by its embodiment.

@@ -12,7 +12,7 @@ Binding a generalised schema never mutates it: :meth:`Schema.instantiate` return
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -105,6 +105,7 @@ class Schema:
         "pre_set",
         "_variables",
         "_ontology",
+        "_intern",
     )
 
     def __init__(
@@ -119,8 +120,14 @@ class Schema:
         parent: int | None = None,
         created_step: int = 0,
         conditions: Mapping[str, tuple[str, Scalar]] | None = None,
+        intern: Callable[[Observation], Observation] | None = None,
     ) -> None:
         self.id = id
+        #: the memory's :class:`~pschema.agent.observation.Interner` (None: observations
+        #: kept as given): pre-conditions and every recorded outcome go through it
+        self._intern = intern
+        if intern is not None:
+            pre = map(intern, pre)
         self.pre: tuple[Observation, ...] = tuple(sorted(set(pre), key=Observation.sort_key))
         self.pre_set: frozenset[Observation] = frozenset(self.pre)
         self.action = action
@@ -237,7 +244,10 @@ class Schema:
         self._insts = {}
         self._pred = None
         self.trials += 1
+        intern = self._intern
         for o in sorted(outcome, key=Observation.sort_key):
+            if intern is not None:
+                o = intern(o)
             key = self.slot_key(o)
             slot = self.slots.get(key)
             if slot is None:
@@ -257,6 +267,21 @@ class Schema:
                 if (o.bind(binding) if binding else o) == obs:
                     return min(1.0, n / self.trials)
         return 0.0
+
+    def share_observations(self, intern: Callable[[Observation], Observation]) -> None:
+        """Use ``intern`` (a memory's :class:`~pschema.agent.observation.Interner`) for every
+        observation held and recorded from now on: the same values, in the same order."""
+        if self._intern is intern:
+            return
+        self._intern = intern
+        self.pre = tuple(map(intern, self.pre))
+        self.pre_set = frozenset(self.pre)
+        for slot in self.slots.values():
+            slot.counts = {intern(o): n for o, n in slot.counts.items()}
+        self.associations = {intern(o): n for o, n in self.associations.items()}
+        self._pred = None
+        self._plain = None
+        self._insts = {}
 
     # -- matching --------------------------------------------------------------------------
     def bindings(self, state: frozenset[Observation]) -> list[dict[str, Scalar]]:

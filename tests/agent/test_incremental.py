@@ -211,8 +211,9 @@ def _spec_arrays(idx: SpecificIndex) -> dict[str, object]:
                   "_pre_cols", "_assoc_rows", "_assoc_cols", "_assoc_n")
     }
     out.update(obs=list(idx.obs), obs_ids=list(idx.obs_ids.items()), row_of=idx.row_of,
-               names=idx.action_names, row_post=list(idx._row_post),
-               row_assoc=list(idx._row_assoc))
+               names=idx.action_names,
+               row_post=list(zip(idx._row_pred, idx._row_post_first, strict=True)),
+               row_assoc=list(zip(idx._row_assoc, idx._row_assoc_first, strict=True)))
     return out
 
 
