@@ -275,3 +275,79 @@ def test_full_rebuilds_equal_schema_by_schema_indexing(
         assert _chain_index(rebuilt) == _chain_index(applied)
         checked += 1
     assert checked == 8
+
+
+def _play_trace(seed: int, n_fields: int, with_words: bool, intern: bool) -> tuple[list, Agent]:
+    """Randomised play; per step the decision, the full ranked candidate list and the
+    learning events."""
+    rng = np.random.default_rng(seed)
+    fields = [int(f) for f in rng.choice(np.arange(1, 40), size=n_fields, replace=False)]
+    world = ToyAdept(fields, far={fields[-1]}, fetch_to=[fields[0]])
+    world.objects[1] = int(rng.choice(fields))
+    memory = SchemaMemory(config=MemoryConfig())
+    if not intern:
+        memory.observations = lambda o: o  # type: ignore[assignment,method-assign]
+    agent = Agent(memory)
+    trace: list = []
+    for _ in range(40):
+        if rng.random() < 0.2:
+            world.objects[1] = int(rng.choice(fields))
+        world.words = [str(rng.choice(["touch", "blue"]))] if (
+            with_words and rng.random() < 0.4) else []
+        before = world.perceive()
+        ranked = [(c.schema_id, c.binding, c.excitation, c.raw, c.distance)
+                  for c in agent.excite(before).candidates]
+        d, events = play_step(agent, world)
+        got = (d.instance.schema.id, d.instance.binding) if d.instance else None
+        trace.append((got, str(d.primitive), ranked,
+                      [(e.kind, e.schema_id, e.detail) for e in events]))
+    return trace, agent
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), n_fields=st.integers(3, 7), with_words=st.booleans())
+def test_interned_observations_change_no_decision_and_are_shared(
+    seed: int, n_fields: int, with_words: bool
+) -> None:
+    """A memory shares one object per distinct observation (``SchemaMemory.observations``):
+    the same play with the interning replaced by the identity gives the same decisions, the
+    same ranked candidates bit for bit, the same events and the same saved memory; and every
+    observation the schemas hold is the memory's one object for its value."""
+    from pschema.agent.persist import memory_to_json
+
+    shared, a = _play_trace(seed, n_fields, with_words, intern=True)
+    plain, b = _play_trace(seed, n_fields, with_words, intern=False)
+    assert shared == plain
+    assert memory_to_json(a.memory) == memory_to_json(b.memory)
+    intern = a.memory.observations
+    held = 0
+    for s in a.memory.schemas:
+        obs = [*s.pre, *s.pre_set, *s.associations]
+        obs += [o for slot in s.slots.values() for o in slot.counts]
+        assert all(intern(o) is o for o in obs)
+        held += len(obs)
+    assert held > len(intern) > 0  # shared: fewer objects than references
+
+
+def test_the_interner_keeps_apart_what_prints_apart() -> None:
+    """``1``, ``1.0``, ``True``, ``0.0`` and ``-0.0`` are equal or hash alike but are different
+    observations to a log: one object per exact value, and an equal value's first object."""
+    from pschema.agent.observation import Interner
+
+    intern = Interner()
+    vals = [1, 1.0, True, 0.0, -0.0, "1"]
+    firsts = [intern(Observation("x", v=v)) for v in vals]
+    assert len({id(o) for o in firsts}) == len(vals) == len(intern)
+    for v, o in zip(vals, firsts, strict=True):
+        again = intern(Observation("x", v=v))
+        assert again is o and repr(again.get("v")) == repr(v) and type(again.get("v")) is type(v)
+    # a schema made through a memory holds the memory's objects, one per value
+    from pschema.agent import Action
+
+    m = SchemaMemory()
+    a, b = Observation("touch", id=1), Observation("touch", id=1)
+    move = Action.of("move", j1=1)
+    s1 = m.new_schema([a], move, [b, Observation("visual", id=2, field=3)])
+    s2 = m.new_schema([b], Action.of("move", j1=2), [Observation("visual", id=2, field=3)])
+    assert s1.pre[0] is a and s1.predicted()[0] is a and s2.pre[0] is a
+    assert s2.predicted()[0] is s1.predicted()[1]
