@@ -17,10 +17,11 @@ specific schemas at once with numpy, since the memory grows to ~20,000 schemas (
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -71,15 +72,27 @@ class Breakdown:
         return self.post + self.obs_assoc + self.schema_assoc
 
 
-@dataclass(frozen=True)
-class Candidate:
-    """One scored candidate: a schema instance, its excitation, raw sum and distance."""
+class Candidate(NamedTuple):
+    """One scored candidate: a schema instance, its excitation, raw sum and distance.
+
+    A named tuple (immutable, compared and printed field by field as the frozen dataclass it
+    was): a decision makes one per candidate, ~1,400 in the peer scenario, and a tuple is
+    made at C speed (:func:`new_candidates`)."""
 
     schema_id: int
     binding: tuple[tuple[str, Scalar], ...]
     excitation: float
     raw: float
     distance: int
+
+
+#: ``Candidate(*fields)`` without the named tuple's Python-level ``__new__``
+_new_candidate = functools.partial(tuple.__new__, Candidate)
+
+
+def new_candidates(rows: Iterable[tuple[int, tuple, float, float, int]]) -> list[Candidate]:
+    """``[Candidate(*row) for row in rows]``, made at C speed."""
+    return list(map(_new_candidate, rows))
 
 
 def excite_direct(

@@ -8,6 +8,8 @@ schemas to the generaliser (§3.6). Pure: no simulator, no I/O beyond what ``per
 from __future__ import annotations
 
 import dataclasses
+import itertools
+import operator
 from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -24,6 +26,7 @@ from pschema.agent.excitation import (
     TermIds,
     excite_direct,
     excite_values,
+    new_candidates,
     no_chains,
 )
 from pschema.agent.generalise import SatisfiesCache
@@ -146,11 +149,16 @@ class Excitation:
             # (stable, as before) merges two runs
             order = np.lexsort((self._ids, -self._exc))
             # tolist(): the same Python ints and floats as int()/float() of each element
-            out = _make_candidates(self._ids[order].tolist(), self._exc[order].tolist(),
-                                   self._raw[order].tolist(), self._dist[order].tolist())
+            ids, exc = self._ids[order].tolist(), self._exc[order].tolist()
+            out = _make_candidates(ids, exc, self._raw[order].tolist(),
+                                   self._dist[order].tolist())
             if self._extra:
+                # the stable sort by _rank, its keys made at C speed for the specific rows
+                # (binding ()): the same keys, so the same order
+                keys = list(zip(map(operator.neg, exc), ids, itertools.repeat(())))
+                keys += map(_rank, self._extra)
                 out += self._extra
-                out.sort(key=_rank)
+                out = list(map(out.__getitem__, sorted(range(len(out)), key=keys.__getitem__)))
             self._all = out
         return self._all
 
@@ -170,6 +178,10 @@ class Excitation:
         return [c for c in self.candidates if c.schema_id == schema_id]
 
 
+def _first(kv: tuple[Any, Any]) -> Any:
+    return kv[0]
+
+
 def _rank(c: Candidate) -> tuple[float, int, tuple[tuple[str, Scalar], ...]]:
     return (-c.excitation, c.schema_id, c.binding)
 
@@ -177,15 +189,9 @@ def _rank(c: Candidate) -> tuple[float, int, tuple[tuple[str, Scalar], ...]]:
 def _make_candidates(
     ids: list[int], exc: list[float], raw: list[float], dist: list[int]
 ) -> list[Candidate]:
-    """``[Candidate(i, (), e, r, d) ...]`` for the specific rows, without the frozen
-    dataclass's per-field ``object.__setattr__`` calls (thousands per decision)."""
-    new = object.__new__
-    out = []
-    for i, e, r, d in zip(ids, exc, raw, dist, strict=True):
-        c = new(Candidate)
-        c.__dict__.update(schema_id=i, binding=(), excitation=e, raw=r, distance=d)
-        out.append(c)
-    return out
+    """``[Candidate(i, (), e, r, d) ...]`` for the specific rows, made at C speed (thousands
+    per decision)."""
+    return new_candidates(zip(ids, [()] * len(ids), exc, raw, dist, strict=True))
 
 
 class SchemaMemory:
@@ -234,6 +240,8 @@ class SchemaMemory:
         self._tried_by_pre: dict[Observation, list[Schema]] = {}
         self._tried_no_pre: list[Schema] = []
         self._tried_cache: tuple[frozenset[Observation], int, set[AnyAction]] | None = None
+        #: id(binding) -> (binding, repr(binding)) of the last excitation pass's chains
+        self._binding_reprs: dict[int, tuple[object, str]] = {}
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
@@ -441,7 +449,20 @@ class SchemaMemory:
                     continue  # a specific counter-example covers this context
                 items.append((inst, 1))
                 keys.append((s.id, inst.binding))
-        for (sid, binding), dd in sorted(dist.items(), key=lambda kv: (kv[0][0], repr(kv[0][1]))):
+        # in (schema id, repr(binding)) order; a binding's repr kept from the last pass by
+        # the binding object itself (a sweep's bindings are the same objects pass after pass)
+        last, reprs = self._binding_reprs, {}
+        ranked = []
+        for kv in dist.items():
+            b = kv[0][1]
+            hit = last.get(id(b))
+            if hit is None or hit[0] is not b:
+                hit = (b, repr(b))
+            reprs[id(b)] = hit
+            ranked.append(((kv[0][0], hit[1]), kv))
+        self._binding_reprs = reprs
+        ranked.sort(key=_first)
+        for _, ((sid, binding), dd) in ranked:
             s = self.schemas[sid]
             if not s.generalised or sid in excluded:
                 continue
@@ -450,10 +471,10 @@ class SchemaMemory:
             items.append((s.instance_for(binding), dd))
             keys.append((sid, binding))
         values = excite_values(self, items, PassTerms(self, wlist))
-        extra = [
-            Candidate(sid, binding, e, r_sum, dd)
+        extra = new_candidates(
+            (sid, binding, e, r_sum, dd)
             for (sid, binding), (_, dd), (e, r_sum) in zip(keys, items, values, strict=True)
-        ]
+        )
         return Excitation(ids[keep], exc, raw_k, d, extra)
 
     def _exciting(self, world: WorldState | Iterable[Observation]) -> list[Observation]:
