@@ -141,13 +141,20 @@ class PassTerms:
 
     def __init__(self, memory: SchemaMemory, world: Sequence[Observation]) -> None:
         self.world = list(world)
+        # sim(w, o) for every w depends on the world's values only (their types and exact
+        # spelling: sort_key), not on attention or associations: kept by the memory from one
+        # pass to the next while the world is the same
+        key = tuple(w.sort_key() for w in self.world)
+        kept = memory.world_sims
+        if kept is None or kept.key != key:
+            kept = memory.world_sims = WorldSims(key)
+        self._kept = kept
         self.nw = [memory.attention_of(w) for w in self.world]
         self.sym = memory.ontology.associative_types
         self.omega = memory.config.association_weight
         self._assoc_of = memory.obs_assoc.associated_with
         self._post: dict[Observation, list[float]] = {}
         self._sim: dict[Observation, list[float]] = {}
-        self._by_elem: dict[object, list[int]] | None = None
         self._assoc: dict[Observation, list[tuple[list[float], float]]] = {}
         #: the term lists as rows of one table (row 0 zeros) for :func:`excite_values`
         self.rows: list[list[float]] = [[0.0] * len(self.world)]
@@ -185,10 +192,20 @@ class PassTerms:
     def _shared(self, o: Observation) -> list[float]:
         """``[sim(w, o) for w in world]`` from the world's elements: per world observation,
         the count :func:`similarity` makes (its type, then each property of ``o`` it has with
-        the same value and type), divided as it divides."""
-        idx = self._by_elem
+        the same value and type), divided as it divides (kept across passes in the same
+        world by ``o``'s exact value: :class:`WorldSims`)."""
+        kept = self._kept
+        k = o.sort_key()
+        hit = kept.shared.get(k)
+        if hit is None:
+            hit = kept.shared[k] = self._shared_now(o)
+        return hit
+
+    def _shared_now(self, o: Observation) -> list[float]:
+        kept = self._kept
+        idx = kept.by_elem
         if idx is None:
-            idx = self._by_elem = {}
+            idx = kept.by_elem = {}
             for i, w in enumerate(self.world):
                 idx.setdefault(w.type, []).append(i)
                 if w.type not in self.sym:
@@ -236,6 +253,19 @@ class PassTerms:
         if t is None:
             t = self._sim[a] = self._shared(a)
         return t
+
+
+class WorldSims:
+    """``sim(w, o)`` for every world observation ``w`` (:meth:`PassTerms._shared`), by the
+    exact value of ``o``, for one world (``key``: its observations' sort keys, in order). The
+    lists are never changed once made."""
+
+    __slots__ = ("key", "shared", "by_elem")
+
+    def __init__(self, key: tuple[tuple[str, str], ...]) -> None:
+        self.key = key
+        self.shared: dict[tuple[str, str], list[float]] = {}
+        self.by_elem: dict[object, list[int]] | None = None
 
 
 def excite_value(

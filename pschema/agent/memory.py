@@ -24,6 +24,7 @@ from pschema.agent.excitation import (
     PassTerms,
     SpecificIndex,
     TermIds,
+    WorldSims,
     excite_direct,
     excite_values,
     new_candidates,
@@ -242,6 +243,8 @@ class SchemaMemory:
         self._tried_cache: tuple[frozenset[Observation], int, set[AnyAction]] | None = None
         #: id(binding) -> (binding, repr(binding)) of the last excitation pass's chains
         self._binding_reprs: dict[int, tuple[object, str]] = {}
+        #: the similarity terms of the last excitation pass's world (PassTerms)
+        self.world_sims: WorldSims | None = None
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
