@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import operator
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, NamedTuple
@@ -150,6 +151,9 @@ class PassTerms:
             kept = memory.world_sims = WorldSims(key)
         self._kept = kept
         self.nw = [memory.attention_of(w) for w in self.world]
+        if kept.nw != self.nw:  # sim(w, p) / N(w) is kept while every N(w) is the same too
+            kept.nw = list(self.nw)
+            kept.post = {}
         self.sym = memory.ontology.associative_types
         self.omega = memory.config.association_weight
         self._assoc_of = memory.obs_assoc.associated_with
@@ -234,10 +238,15 @@ class PassTerms:
         """``[sim(w, p) / N(w) for w in world]``."""
         t = self._post.get(p)
         if t is None:
-            # sim is 0.0 where the types differ, and 0.0 / N(w) is 0.0
-            t = self._post[p] = [
-                s / n if s else 0.0 for s, n in zip(self._shared(p), self.nw, strict=True)
-            ]
+            kept = self._kept.post
+            k = p.sort_key()
+            t = kept.get(k)
+            if t is None:
+                # sim is 0.0 where the types differ, and 0.0 / N(w) is 0.0
+                t = kept[k] = [
+                    s / n if s else 0.0 for s, n in zip(self._shared(p), self.nw, strict=True)
+                ]
+            self._post[p] = t
         return t
 
     def assoc(self, p: Observation) -> list[tuple[list[float], float]]:
@@ -257,15 +266,19 @@ class PassTerms:
 
 class WorldSims:
     """``sim(w, o)`` for every world observation ``w`` (:meth:`PassTerms._shared`), by the
-    exact value of ``o``, for one world (``key``: its observations' sort keys, in order). The
-    lists are never changed once made."""
+    exact value of ``o``, for one world (``key``: its observations' sort keys, in order), and
+    ``sim(w, p) / N(w)`` (:meth:`PassTerms.post_terms`) for its attention counts. The lists
+    are never changed once made."""
 
-    __slots__ = ("key", "shared", "by_elem")
+    __slots__ = ("key", "shared", "by_elem", "nw", "post")
 
     def __init__(self, key: tuple[tuple[str, str], ...]) -> None:
         self.key = key
         self.shared: dict[tuple[str, str], list[float]] = {}
         self.by_elem: dict[object, list[int]] | None = None
+        #: ``sim(w, p) / N(w)`` by ``p``'s exact value, for the attention counts ``nw``
+        self.nw: list[int] | None = None
+        self.post: dict[tuple[str, str], list[float]] = {}
 
 
 def excite_value(
@@ -350,41 +363,56 @@ def excite_values(
     oa_links = memory.obs_assoc
     with_oa = bool(oa_links.by_first or oa_links.generalised)  # else no p has associations
     term_ids = memory.term_ids
-    flat: list[int] = []  # every instance's post-conditions, as ids of distinct observations
-    lens: list[int] = []
-    oa_ix: list[list[tuple[int, float]]] = []
-    sa_ix: list[list[tuple[int, float]]] = []
-    schema_sa: dict[int, list[tuple[int, float]]] = {}
-    for inst, _ in items:
-        s = inst.schema
-        sa = schema_sa.get(s.id)
-        if sa is None:
-            sa = schema_sa[s.id] = [
-                (terms.sims_row(a), nn / word_totals[a])
-                for a, nn in s.associations.items() if word_totals.get(a)
-            ]
-        sa_ix.append(sa)
-        g = inst.memo.get("post_ids")
-        if g is None:  # an instance's post-conditions never change (a new one is made)
-            g = inst.memo["post_ids"] = term_ids.ids(inst.post)
-        flat += g
-        lens.append(len(g))
-        if with_oa:
+    insts = [inst for inst, _ in items]
+    # the instances' post-conditions as term ids, laid out one lane per instance: kept by the
+    # memory for the next pass with the same instances, in the same order (an instance never
+    # changes): the same objects, compared by identity
+    kept = memory.batch_layout
+    if kept is not None and len(kept[0]) == n and all(map(operator.is_, kept[0], insts)):
+        distinct, gpix = kept[1], kept[2]
+    else:
+        flat: list[int] = []  # the post-conditions, as ids of distinct observations
+        lens: list[int] = []
+        for inst in insts:
+            g = inst.memo.get("post_ids")
+            if g is None:  # an instance's post-conditions never change (a new one is made)
+                g = inst.memo["post_ids"] = term_ids.ids(inst.post)
+            flat += g
+            lens.append(len(g))
+        n_post = np.asarray(lens, dtype=np.int64)
+        gpix = np.full((n, int(n_post.max()) if n else 0), -1, dtype=np.int64)
+        if flat:
+            starts = np.repeat(np.cumsum(n_post) - n_post, n_post)
+            gpix[np.repeat(np.arange(n), n_post), np.arange(len(flat)) - starts] = flat
+        distinct = list(dict.fromkeys(flat))
+        memory.batch_layout = (insts, distinct, gpix)
+    oa_ix: list[list[tuple[int, float]]] = [[]] * n
+    sa_ix: list[list[tuple[int, float]]] = [[]] * n
+    if word_totals:  # else no schema association weighs anything
+        schema_sa: dict[int, list[tuple[int, float]]] = {}
+        sa_ix = []
+        for inst in insts:
+            sc = inst.schema
+            sa = schema_sa.get(sc.id)
+            if sa is None:
+                sa = schema_sa[sc.id] = [
+                    (terms.sims_row(a), nn / word_totals[a])
+                    for a, nn in sc.associations.items() if word_totals.get(a)
+                ]
+            sa_ix.append(sa)
+    if with_oa:
+        oa_ix = []
+        for inst in insts:
             oa: list[tuple[int, float]] = []
             for p in inst.post:
                 oa += terms.assoc_rows(p)
             oa_ix.append(oa)
-        else:
-            oa_ix.append([])
     obs_of = term_ids.obs
-    row_of = {g: terms.post_row(obs_of[g]) for g in dict.fromkeys(flat)}
+    # term id -> row of this pass's table; -1 (the padding) -> row 0, the zeros
+    lut = np.zeros(len(term_ids) + 1, dtype=np.int64)
+    lut[distinct] = [terms.post_row(obs_of[g]) for g in distinct]
     table = np.asarray(terms.rows, dtype=np.float64)  # row 0: zeros (the padding)
-    n_post = np.asarray(lens, dtype=np.int64)
-    pix = np.zeros((n, int(n_post.max()) if n else 0), dtype=np.int64)
-    if flat:
-        starts = np.repeat(np.cumsum(n_post) - n_post, n_post)
-        pix[np.repeat(np.arange(n), n_post), np.arange(len(flat)) - starts] = [
-            row_of[g] for g in flat]
+    pix = lut[gpix]
 
     def padded_pairs(lists: list[list[tuple[int, float]]]) -> tuple[np.ndarray, np.ndarray]:
         k = max(map(len, lists), default=0)
@@ -416,13 +444,15 @@ def excite_values(
         oa_sum = oa_sum + sums[0][:, i]
         sa_sum = sa_sum + sums[1][:, i]
     raws = (post + oa_sum + sa_sum).tolist()
-    out = []
-    for (inst, d), raw in zip(items, raws, strict=True):
-        if d <= 0:
-            out.append((0.0, raw))
-        else:
-            out.append((raw / (max(1, inst.schema.executions_of(inst.binding)) * d), raw))
-    return out
+    # raw / (max(1, executions) * d) where d > 0, else 0.0: the same int product, and the
+    # same IEEE division of a float by it as Python's
+    execs = np.asarray([inst.schema.executions_of(inst.binding) for inst in insts],
+                       dtype=np.int64)
+    dist = np.asarray([d for _, d in items], dtype=np.int64)
+    raw_a = np.asarray(raws, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exc = np.where(dist > 0, raw_a / (np.maximum(execs, 1) * dist), 0.0)
+    return list(zip(exc.tolist(), raws, strict=True))
 
 
 class _WorldWeights:

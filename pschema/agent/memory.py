@@ -245,6 +245,8 @@ class SchemaMemory:
         self._binding_reprs: dict[int, tuple[object, str]] = {}
         #: the similarity terms of the last excitation pass's world (PassTerms)
         self.world_sims: WorldSims | None = None
+        #: the last batch of generalised instances scored, laid out (excite_values)
+        self.batch_layout: tuple[list[Instance], list[int], np.ndarray] | None = None
 
     # -- basic access ----------------------------------------------------------------------
     def __len__(self) -> int:
