@@ -454,11 +454,15 @@ class SchemaMemory:
                     continue  # a specific counter-example covers this context
                 items.append((inst, 1))
                 keys.append((s.id, inst.binding))
-        # in (schema id, repr(binding)) order; a binding's repr kept from the last pass by
-        # the binding object itself (a sweep's bindings are the same objects pass after pass)
+        # the generalised schemas' chain instances (the specific ones are rows above), in
+        # (schema id, repr(binding)) order; a binding's repr kept from the last pass by the
+        # binding object itself (a sweep's bindings are the same objects pass after pass)
+        general_ids = {g.id for g in self._general}
         last, reprs = self._binding_reprs, {}
         ranked = []
         for kv in dist.items():
+            if kv[0][0] not in general_ids:
+                continue
             b = kv[0][1]
             hit = last.get(id(b))
             if hit is None or hit[0] is not b:
@@ -476,10 +480,9 @@ class SchemaMemory:
             items.append((s.instance_for(binding), dd))
             keys.append((sid, binding))
         values = excite_values(self, items, PassTerms(self, wlist))
-        extra = new_candidates(
-            (sid, binding, e, r_sum, dd)
-            for (sid, binding), (_, dd), (e, r_sum) in zip(keys, items, values, strict=True)
-        )
+        extra = new_candidates(zip(
+            [k[0] for k in keys], [k[1] for k in keys], [v[0] for v in values],
+            [v[1] for v in values], [dd for _, dd in items], strict=True))
         return Excitation(ids[keep], exc, raw_k, d, extra)
 
     def _exciting(self, world: WorldState | Iterable[Observation]) -> list[Observation]:
