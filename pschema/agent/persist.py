@@ -290,7 +290,7 @@ def memory_from_json(data: Any, source: str = "<memory>", *, trusted: bool = Fal
         m.omega = int(data["omega"])
         intern: dict[Any, Observation] = {}
         for i, sd in enumerate(data["schemas"]):
-            s = Schema.from_json(sd, onto, intern)
+            s = Schema.from_json(sd, onto, intern, m.observations)
             if s.id != i:
                 raise MemoryFileError(f"{source}: schemas[{i}] has id {s.id}, expected {i}")
             m.add(s)

@@ -383,12 +383,15 @@ class Schema:
     def from_json(
         cls, data: Mapping[str, Any], ontology: Ontology,
         intern: dict[Any, Observation] | None = None,
+        shared: Callable[[Observation], Observation] | None = None,
     ) -> Schema:
         """``intern``: observations already read, shared by equal ones (a memory file repeats
         the same observations in thousands of schemas; one object each is faster to read and
-        to index)."""
+        to index); ``shared``: the memory's :class:`~pschema.agent.observation.Interner`, which
+        each observation read first goes through (the schema then holds the memory's objects
+        already, and :meth:`share_observations` has nothing to do)."""
         obs = Observation.from_json if intern is None else (
-            lambda d: _interned(d, intern))  # type: ignore[misc]
+            lambda d: _interned(d, intern, shared))  # type: ignore[misc]
         s = cls(
             int(data["id"]),
             (obs(o) for o in data["pre"]),
@@ -398,6 +401,7 @@ class Schema:
             parent=data.get("parent"),
             created_step=int(data.get("created_step", 0)),
             conditions={k: (op, v) for k, (op, v) in (data.get("conditions") or {}).items()},
+            intern=shared if intern is not None else None,
         )
         for slot in data.get("post", []):
             for entry in slot:
@@ -418,9 +422,13 @@ class Schema:
         return s
 
 
-def _interned(data: Any, intern: dict[Any, Observation]) -> Observation:
+def _interned(
+    data: Any, intern: dict[Any, Observation],
+    shared: Callable[[Observation], Observation] | None = None,
+) -> Observation:
     """``Observation.from_json(data)``, the same object for the same type and properties
-    (values with their Python types: ``1``, ``1.0`` and ``True`` stay apart)."""
+    (values with their Python types: ``1``, ``1.0`` and ``True`` stay apart); a new one
+    through ``shared`` (a memory's interner) when given."""
     try:
         props = data.get("props") or {}
         key = (data["type"], tuple((k, type(v), v) for k, v in props.items()))
@@ -428,7 +436,10 @@ def _interned(data: Any, intern: dict[Any, Observation]) -> Observation:
     except (KeyError, TypeError, AttributeError):  # malformed: from_json says how
         return Observation.from_json(data)
     if hit is None:
-        hit = intern[key] = Observation.from_json(data)
+        hit = Observation.from_json(data)
+        if shared is not None:
+            hit = shared(hit)
+        intern[key] = hit
     return hit
 
 

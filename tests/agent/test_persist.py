@@ -167,6 +167,10 @@ def test_loading_shares_equal_observations_and_keeps_their_value_types():
     assert [type(o.get("id")) for o in pre] == [int, float, bool, int]
     assert pre[0] is pre[3] and pre[0] is not pre[1] and pre[0] is not pre[2]
     assert loaded.schemas[0].predicted()[0] is loaded.schemas[3].predicted()[0]
+    # ...and they are the memory's own objects (its interner's): nothing to share again
+    for s in loaded.schemas:
+        held = [*s.pre, *s.associations, *(o for sl in s.slots.values() for o in sl.counts)]
+        assert all(loaded.observations(o) is o for o in held)
 
 
 def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validated(
