@@ -156,7 +156,8 @@ class Excitation:
             if self._extra:
                 # the stable sort by _rank, its keys made at C speed for the specific rows
                 # (binding ()): the same keys, so the same order
-                keys = list(zip(map(operator.neg, exc), ids, itertools.repeat(())))
+                keys: list[tuple[float, int, tuple[tuple[str, Scalar], ...]]] = list(
+                    zip(map(operator.neg, exc), ids, itertools.repeat(())))
                 keys += map(_rank, self._extra)
                 out += self._extra
                 out = list(map(out.__getitem__, sorted(range(len(out)), key=keys.__getitem__)))
