@@ -137,9 +137,8 @@ class _Index:
         self.general_pre: list[Observation] = []
         self.suppressed: dict[int, set[State]] = {}
         self._predicted: dict[int, tuple[Observation, ...]] = {}
-        #: per schema, the predicted observations filed as its effects (the pool of each is
-        #: its type, or ``__self__`` for the body's: :meth:`_pool`)
-        self._effects: dict[int, tuple[Observation, ...]] = {}
+        # a schema's effects are what it predicts (``_predicted``) outside its pre-conditions
+        # (which never change): moved from its predicted tuple when that changes
 
     @property
     def pre_obs(self) -> frozenset[Observation]:
@@ -169,14 +168,15 @@ class _Index:
                 self.n_ids = sid + 1
                 self._add(s)
             predicted = s.predicted()
-            if predicted == self._predicted.get(sid):
+            old = self._predicted.get(sid)
+            if predicted == old:
                 continue
             self.structural.append((sid, False))
             self._predicted[sid] = predicted
-            for p in self._effects.pop(sid, ()):
-                self._unpost(self._pool(onto, p, is_self), p, sid)
             pre = s.pre_set
-            effects = []
+            for p in old or ():  # the effects filed before, in the order they were filed
+                if p not in pre:
+                    self._unpost(self._pool(onto, p, is_self), p, sid)
             for p in predicted:
                 self.known_types.add(p.type)
                 if p in pre:
@@ -185,9 +185,7 @@ class _Index:
                 if me is None:
                     me = is_self[p] = onto.is_self(p)
                 key = p.type if not me else "__self__"
-                effects.append(p)
                 self._post(key, p, sid)
-            self._effects[sid] = tuple(effects)
 
     def _rebuild(self, memory: SchemaMemory) -> None:
         """What :meth:`sync` does for every schema of a new epoch (:meth:`_add`, then the
@@ -197,8 +195,7 @@ class _Index:
         is_self: dict[Observation, bool] = {}
         structural, general, general_pre = self.structural, self.general, self.general_pre
         no_pre, by_pre, suppressed = self.no_pre, self.by_pre, self.suppressed
-        known, posts, predicted_of, effects_of = (self.known_types, self.posts,
-                                                  self._predicted, self._effects)
+        known, posts, predicted_of = self.known_types, self.posts, self._predicted
         gen_key, gen_posts = self._gen_key, self.gen_posts
         for sid, s in enumerate(memory.schemas):
             # _add
@@ -223,7 +220,6 @@ class _Index:
             structural.append((sid, False))
             predicted_of[sid] = predicted
             pre_set = s.pre_set
-            effects = []
             for p in predicted:
                 known.add(p.type)
                 if p in pre_set:
@@ -232,7 +228,6 @@ class _Index:
                 if me is None:
                     me = is_self[p] = is_self_of(p)
                 key = p.type if not me else "__self__"
-                effects.append(p)
                 pool = posts.get(key)
                 if pool is None:
                     pool = posts[key] = {}
@@ -246,7 +241,6 @@ class _Index:
                     gids = gen_posts.setdefault(shape, {}).setdefault(names, {}).setdefault(
                         vals, {})
                     gids[sid] = gids.get(sid, 0) + 1
-            effects_of[sid] = tuple(effects)
         self.n_ids = len(memory.schemas)
 
     @property

@@ -229,7 +229,7 @@ def _chain_index(idx: _Index) -> dict[str, object]:
                       for shape, bn in idx.gen_posts.items()],
         "known_types": idx.known_types, "structural": list(idx.structural),
         "general_pre": list(idx.general_pre), "suppressed": idx.suppressed,
-        "predicted": list(idx._predicted.items()), "effects": list(idx._effects.items()),
+        "predicted": list(idx._predicted.items()),
         "n_ids": idx.n_ids,
     }
 
