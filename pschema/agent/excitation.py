@@ -17,10 +17,12 @@ specific schemas at once with numpy, since the memory grows to ~20,000 schemas (
 
 from __future__ import annotations
 
+import functools
 import itertools
+import operator
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -71,15 +73,27 @@ class Breakdown:
         return self.post + self.obs_assoc + self.schema_assoc
 
 
-@dataclass(frozen=True)
-class Candidate:
-    """One scored candidate: a schema instance, its excitation, raw sum and distance."""
+class Candidate(NamedTuple):
+    """One scored candidate: a schema instance, its excitation, raw sum and distance.
+
+    A named tuple (immutable, compared and printed field by field as the frozen dataclass it
+    was): a decision makes one per candidate, ~1,400 in the peer scenario, and a tuple is
+    made at C speed (:func:`new_candidates`)."""
 
     schema_id: int
     binding: tuple[tuple[str, Scalar], ...]
     excitation: float
     raw: float
     distance: int
+
+
+#: ``Candidate(*fields)`` without the named tuple's Python-level ``__new__``
+_new_candidate = functools.partial(tuple.__new__, Candidate)
+
+
+def new_candidates(rows: Iterable[tuple[int, tuple, float, float, int]]) -> list[Candidate]:
+    """``[Candidate(*row) for row in rows]``, made at C speed."""
+    return list(map(_new_candidate, rows))
 
 
 def excite_direct(
@@ -128,13 +142,23 @@ class PassTerms:
 
     def __init__(self, memory: SchemaMemory, world: Sequence[Observation]) -> None:
         self.world = list(world)
+        # sim(w, o) for every w depends on the world's values only (their types and exact
+        # spelling: sort_key), not on attention or associations: kept by the memory from one
+        # pass to the next while the world is the same
+        key = tuple(w.sort_key() for w in self.world)
+        kept = memory.world_sims
+        if kept is None or kept.key != key:
+            kept = memory.world_sims = WorldSims(key)
+        self._kept = kept
         self.nw = [memory.attention_of(w) for w in self.world]
+        if kept.nw != self.nw:  # sim(w, p) / N(w) is kept while every N(w) is the same too
+            kept.nw = list(self.nw)
+            kept.post = {}
         self.sym = memory.ontology.associative_types
         self.omega = memory.config.association_weight
         self._assoc_of = memory.obs_assoc.associated_with
         self._post: dict[Observation, list[float]] = {}
         self._sim: dict[Observation, list[float]] = {}
-        self._by_elem: dict[object, list[int]] | None = None
         self._assoc: dict[Observation, list[tuple[list[float], float]]] = {}
         #: the term lists as rows of one table (row 0 zeros) for :func:`excite_values`
         self.rows: list[list[float]] = [[0.0] * len(self.world)]
@@ -172,10 +196,20 @@ class PassTerms:
     def _shared(self, o: Observation) -> list[float]:
         """``[sim(w, o) for w in world]`` from the world's elements: per world observation,
         the count :func:`similarity` makes (its type, then each property of ``o`` it has with
-        the same value and type), divided as it divides."""
-        idx = self._by_elem
+        the same value and type), divided as it divides (kept across passes in the same
+        world by ``o``'s exact value: :class:`WorldSims`)."""
+        kept = self._kept
+        k = o.sort_key()
+        hit = kept.shared.get(k)
+        if hit is None:
+            hit = kept.shared[k] = self._shared_now(o)
+        return hit
+
+    def _shared_now(self, o: Observation) -> list[float]:
+        kept = self._kept
+        idx = kept.by_elem
         if idx is None:
-            idx = self._by_elem = {}
+            idx = kept.by_elem = {}
             for i, w in enumerate(self.world):
                 idx.setdefault(w.type, []).append(i)
                 if w.type not in self.sym:
@@ -204,10 +238,15 @@ class PassTerms:
         """``[sim(w, p) / N(w) for w in world]``."""
         t = self._post.get(p)
         if t is None:
-            # sim is 0.0 where the types differ, and 0.0 / N(w) is 0.0
-            t = self._post[p] = [
-                s / n if s else 0.0 for s, n in zip(self._shared(p), self.nw, strict=True)
-            ]
+            kept = self._kept.post
+            k = p.sort_key()
+            t = kept.get(k)
+            if t is None:
+                # sim is 0.0 where the types differ, and 0.0 / N(w) is 0.0
+                t = kept[k] = [
+                    s / n if s else 0.0 for s, n in zip(self._shared(p), self.nw, strict=True)
+                ]
+            self._post[p] = t
         return t
 
     def assoc(self, p: Observation) -> list[tuple[list[float], float]]:
@@ -223,6 +262,23 @@ class PassTerms:
         if t is None:
             t = self._sim[a] = self._shared(a)
         return t
+
+
+class WorldSims:
+    """``sim(w, o)`` for every world observation ``w`` (:meth:`PassTerms._shared`), by the
+    exact value of ``o``, for one world (``key``: its observations' sort keys, in order), and
+    ``sim(w, p) / N(w)`` (:meth:`PassTerms.post_terms`) for its attention counts. The lists
+    are never changed once made."""
+
+    __slots__ = ("key", "shared", "by_elem", "nw", "post")
+
+    def __init__(self, key: tuple[tuple[str, str], ...]) -> None:
+        self.key = key
+        self.shared: dict[tuple[str, str], list[float]] = {}
+        self.by_elem: dict[object, list[int]] | None = None
+        #: ``sim(w, p) / N(w)`` by ``p``'s exact value, for the attention counts ``nw``
+        self.nw: list[int] | None = None
+        self.post: dict[tuple[str, str], list[float]] = {}
 
 
 def excite_value(
@@ -307,41 +363,56 @@ def excite_values(
     oa_links = memory.obs_assoc
     with_oa = bool(oa_links.by_first or oa_links.generalised)  # else no p has associations
     term_ids = memory.term_ids
-    flat: list[int] = []  # every instance's post-conditions, as ids of distinct observations
-    lens: list[int] = []
-    oa_ix: list[list[tuple[int, float]]] = []
-    sa_ix: list[list[tuple[int, float]]] = []
-    schema_sa: dict[int, list[tuple[int, float]]] = {}
-    for inst, _ in items:
-        s = inst.schema
-        sa = schema_sa.get(s.id)
-        if sa is None:
-            sa = schema_sa[s.id] = [
-                (terms.sims_row(a), nn / word_totals[a])
-                for a, nn in s.associations.items() if word_totals.get(a)
-            ]
-        sa_ix.append(sa)
-        g = inst.memo.get("post_ids")
-        if g is None:  # an instance's post-conditions never change (a new one is made)
-            g = inst.memo["post_ids"] = term_ids.ids(inst.post)
-        flat += g
-        lens.append(len(g))
-        if with_oa:
+    insts = [inst for inst, _ in items]
+    # the instances' post-conditions as term ids, laid out one lane per instance: kept by the
+    # memory for the next pass with the same instances, in the same order (an instance never
+    # changes): the same objects, compared by identity
+    kept = memory.batch_layout
+    if kept is not None and len(kept[0]) == n and all(map(operator.is_, kept[0], insts)):
+        distinct, gpix = kept[1], kept[2]
+    else:
+        flat: list[int] = []  # the post-conditions, as ids of distinct observations
+        lens: list[int] = []
+        for inst in insts:
+            g = inst.memo.get("post_ids")
+            if g is None:  # an instance's post-conditions never change (a new one is made)
+                g = inst.memo["post_ids"] = term_ids.ids(inst.post)
+            flat += g
+            lens.append(len(g))
+        n_post = np.asarray(lens, dtype=np.int64)
+        gpix = np.full((n, int(n_post.max()) if n else 0), -1, dtype=np.int64)
+        if flat:
+            starts = np.repeat(np.cumsum(n_post) - n_post, n_post)
+            gpix[np.repeat(np.arange(n), n_post), np.arange(len(flat)) - starts] = flat
+        distinct = list(dict.fromkeys(flat))
+        memory.batch_layout = (insts, distinct, gpix)
+    oa_ix: list[list[tuple[int, float]]] = [[]] * n
+    sa_ix: list[list[tuple[int, float]]] = [[]] * n
+    if word_totals:  # else no schema association weighs anything
+        schema_sa: dict[int, list[tuple[int, float]]] = {}
+        sa_ix = []
+        for inst in insts:
+            sc = inst.schema
+            sa = schema_sa.get(sc.id)
+            if sa is None:
+                sa = schema_sa[sc.id] = [
+                    (terms.sims_row(a), nn / word_totals[a])
+                    for a, nn in sc.associations.items() if word_totals.get(a)
+                ]
+            sa_ix.append(sa)
+    if with_oa:
+        oa_ix = []
+        for inst in insts:
             oa: list[tuple[int, float]] = []
             for p in inst.post:
                 oa += terms.assoc_rows(p)
             oa_ix.append(oa)
-        else:
-            oa_ix.append([])
     obs_of = term_ids.obs
-    row_of = {g: terms.post_row(obs_of[g]) for g in dict.fromkeys(flat)}
+    # term id -> row of this pass's table; -1 (the padding) -> row 0, the zeros
+    lut = np.zeros(len(term_ids) + 1, dtype=np.int64)
+    lut[distinct] = [terms.post_row(obs_of[g]) for g in distinct]
     table = np.asarray(terms.rows, dtype=np.float64)  # row 0: zeros (the padding)
-    n_post = np.asarray(lens, dtype=np.int64)
-    pix = np.zeros((n, int(n_post.max()) if n else 0), dtype=np.int64)
-    if flat:
-        starts = np.repeat(np.cumsum(n_post) - n_post, n_post)
-        pix[np.repeat(np.arange(n), n_post), np.arange(len(flat)) - starts] = [
-            row_of[g] for g in flat]
+    pix = lut[gpix]
 
     def padded_pairs(lists: list[list[tuple[int, float]]]) -> tuple[np.ndarray, np.ndarray]:
         k = max(map(len, lists), default=0)
@@ -373,13 +444,15 @@ def excite_values(
         oa_sum = oa_sum + sums[0][:, i]
         sa_sum = sa_sum + sums[1][:, i]
     raws = (post + oa_sum + sa_sum).tolist()
-    out = []
-    for (inst, d), raw in zip(items, raws, strict=True):
-        if d <= 0:
-            out.append((0.0, raw))
-        else:
-            out.append((raw / (max(1, inst.schema.executions_of(inst.binding)) * d), raw))
-    return out
+    # raw / (max(1, executions) * d) where d > 0, else 0.0: the same int product, and the
+    # same IEEE division of a float by it as Python's
+    execs = np.asarray([inst.schema.executions_of(inst.binding) for inst in insts],
+                       dtype=np.int64)
+    dist = np.asarray([d for _, d in items], dtype=np.int64)
+    raw_a = np.asarray(raws, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exc = np.where(dist > 0, raw_a / (np.maximum(execs, 1) * dist), 0.0)
+    return list(zip(exc.tolist(), raws, strict=True))
 
 
 class _WorldWeights:
@@ -476,8 +549,11 @@ class SpecificIndex:
         self.action_names: list[str] = []
         self.row_of: dict[int, int] = {}
         #: per row: the predicted post-conditions and associations its entries hold, and where
-        self._row_post: list[tuple[tuple[Observation, ...], int]] = []
-        self._row_assoc: list[tuple[tuple[tuple[Observation, int], ...], int]] = []
+        #: they start (parallel lists: no container per row for the garbage collector to scan)
+        self._row_pred: list[tuple[Observation, ...]] = []
+        self._row_post_first: list[int] = []
+        self._row_assoc: list[tuple[tuple[Observation, int], ...]] = []
+        self._row_assoc_first: list[int] = []
         self.counter_examples: list[tuple[int, frozenset[Observation]]] = []
         self._allowed_cache: dict[frozenset[str] | None, np.ndarray] = {}
         # observation -> elements (type / property triples / symbols) as a sparse matrix
@@ -550,9 +626,11 @@ class SpecificIndex:
     def _write_post(self, row: int, predicted: tuple[Observation, ...]) -> None:
         first = self._post_rows.extend([row + 1] * len(predicted))
         self._post_cols.extend([self._oid(o) for o in predicted])
-        if row == len(self._row_post):
-            self._row_post.append((predicted, first))
-        self._row_post[row] = (predicted, first)
+        if row == len(self._row_pred):
+            self._row_pred.append(predicted)
+            self._row_post_first.append(first)
+        self._row_pred[row] = predicted
+        self._row_post_first[row] = first
 
     def _write_assoc(self, row: int, items: tuple[tuple[Observation, int], ...]) -> None:
         first = self._assoc_rows.n
@@ -561,8 +639,10 @@ class SpecificIndex:
             self._assoc_cols.extend([self._oid(a) for a, _ in items])
             self._assoc_n.extend([float(n) for _, n in items])
         if row == len(self._row_assoc):
-            self._row_assoc.append((items, first))
-        self._row_assoc[row] = (items, first)
+            self._row_assoc.append(items)
+            self._row_assoc_first.append(first)
+        self._row_assoc[row] = items
+        self._row_assoc_first[row] = first
 
     def _add_row(self, s: Schema) -> None:
         row = len(self.action_names)
@@ -629,20 +709,22 @@ class SpecificIndex:
             self._assoc_rows.extend(np.repeat(rows, a_lens))
             self._assoc_cols.extend(get_cols(chain(a_obs)))
             self._assoc_n.extend([float(k) for _, k in chain(assocs)])
-        assert len(self._row_post) == row0 and len(self._row_assoc) == row0
-        self._row_post.extend(zip(preds, p_first.tolist(), strict=True))
-        self._row_assoc.extend(zip(assocs, a_first.tolist(), strict=True))
+        assert len(self._row_pred) == row0 and len(self._row_assoc) == row0
+        self._row_pred.extend(preds)
+        self._row_post_first.extend(p_first.tolist())
+        self._row_assoc.extend(assocs)
+        self._row_assoc_first.extend(a_first.tolist())
 
     def _update_row(self, s: Schema) -> None:
         row = self.row_of[s.id]
         self._exec.a[row] = max(1, s.repeats)
         predicted = s.predicted()
-        old, first = self._row_post[row]
+        old, first = self._row_pred[row], self._row_post_first[row]
         if predicted != old:
             self._post_rows.a[first : first + len(old)] = 0  # to the dead row
             self._write_post(row, predicted)
         items = tuple(s.associations.items())
-        old_a, first_a = self._row_assoc[row]
+        old_a, first_a = self._row_assoc[row], self._row_assoc_first[row]
         if items != old_a:
             self._assoc_rows.a[first_a : first_a + len(old_a)] = 0
             self._write_assoc(row, items)
