@@ -12,6 +12,13 @@
 # The arm stages babble longer than our iCub's: the real arm's joints range widely (shoulder
 # roll 0-161 deg), so about three babbles in four put the hand out of the eyes' view, and the
 # reach map grows for longer before it saturates (docs/BODY.md "icub_official").
+#
+# The babble stages' budgets (`max_steps`) are inputs: safety caps, not ends (§2.2: a stage
+# ends when little novel input is found; the thesis sets no budget). Each is set by one stated
+# rule, not fitted to a seed: twice the slowest saturation among seeds 0-19 measured with no
+# cap in reach (max_steps 30000), rounded up to a thousand babbles (`bench/babble_saturation.py
+# ... --rule`; docs/BODY.md "Babble budgets"). Seeds 0-19: eye 1458-3344, head 1089-1822, arm
+# elbow constrained 1716-4537, elbow free 1915-5065 babbles -> budgets 7000, 4000, 10000, 11000.
 id: icub_official_stacking
 description: "official iCub (icub-models URDF): babbling -> initial learning -> touch -> point -> grasp -> stack"
 seed: 0
@@ -24,11 +31,13 @@ thesis: {table: table_5_4}
 stages:
   # sensorimotor development (§4.2.2, appendix A.3): constraints lifted eye -> head -> arm
   - include: stages/icub_babble_eyes.yaml
+    end: {max_steps: 7000}
   - include: stages/icub_babble_head.yaml
+    end: {max_steps: 4000}
   - include: stages/icub_babble_arm.yaml
-    end: {saturation: {map_growth: {window: 900}}, max_steps: 4500}
+    end: {saturation: {map_growth: {window: 900}}, max_steps: 10000}
   - include: stages/icub_babble_arm_elbow.yaml
-    end: {saturation: {map_growth: {window: 900}}, max_steps: 6000}
+    end: {saturation: {map_growth: {window: 900}}, max_steps: 11000}
   - include: stages/icub_initial_learning.yaml
   - include: stages/icub_touch.yaml
     caregiver:

@@ -39,13 +39,11 @@ def test_the_official_icub_generalises_touching_pointing_and_grasping(official_r
 BABBLE_STAGES = ("eye saccades", "head movements", "reaching, elbow constrained", "reaching, elbow released")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 23 open: with the merged babbling (issue 30d's blob-centred state babbling) seed 2's "
-    "eye saccades (3000) and elbow-constrained reaching (4500) run to their budgets; the eye "
-    "stage's saturation times spread over 1650-3450 babbles across seeds (docs/BODY.md)"))
 def test_the_official_icubs_babble_stages_end_by_saturation(official_runs) -> None:
     # LCAS §2.2: each sensorimotor stage ends when little novel input is found, not at its
-    # budget (before arm_babble: around_seen the arm stages ran to it on 6 and 4 of 20 seeds)
+    # budget (before arm_babble: around_seen the arm stages ran to it on 6 and 4 of 20 seeds;
+    # before the budgets were set by their rule, docs/BODY.md "Babble budgets", seed 2's eye
+    # and first arm stages ran to theirs, 3000 and 4500: they saturate at 3344 and 4537)
     budget = {r.summary["seed"]: [s for s in BABBLE_STAGES if r.stage_rows()[s]["end_reason"] != "saturation"]
               for r in official_runs}
     assert not any(budget.values()), budget
