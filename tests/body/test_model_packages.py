@@ -247,7 +247,8 @@ def test_the_official_icub_points_along_every_gaze_line_its_arm_reaches_into() -
 @pytest.mark.parametrize("seed", [0, 8])
 def test_the_official_icubs_arm_babbling_saturates_within_its_budgets(seed: int) -> None:
     """LCAS §2.2: each arm stage ends when little novel input is found — no new gaze cell in
-    900 babbles (curricula/icub_official_stacking.yaml) — before its budget (4500, 6000).
+    900 babbles (curricula/icub_official_stacking.yaml) — before its budget (the curriculum's;
+    4500 and 6000 when this test was written, now set by their rule, docs/BODY.md "Babble budgets").
     Uniform over the official arm's wide joint ranges the hand is unseen in ~78 % of babbles
     and some cells are seen once in 10 000, so the map kept growing and a stage ran to its
     budget (seed 0's first stage, seed 8's second); ``gaze.arm_babble: around_seen`` babbles
@@ -263,10 +264,14 @@ def test_the_official_icubs_arm_babbling_saturates_within_its_budgets(seed: int)
         eye.step()
     eye.finish()
     arm = ArmStage(ln, eye.map, np.array(ln.head_rest))
-    for joints, budget in ((["eyes", "head", "shoulder"], 4500), (["eyes", "head", "shoulder", "elbow"], 6000)):
+    stages = {s.name: s for s in load_curriculum(ROOT / "curricula/icub_official_stacking.yaml").stages}
+    for name in ("reaching, elbow constrained", "reaching, elbow released"):
+        end = stages[name].end
+        joints, budget = [str(getattr(j, "value", j)) for j in stages[name].constraints.joints or []], end.max_steps
+        window = end.saturation.map_growth.window  # type: ignore[union-attr]
         arm.lift(joints)
         growth: list[bool] = []
-        while len(growth) < budget and (len(growth) < 900 or any(growth[-900:])):
+        while len(growth) < budget and (len(growth) < window or any(growth[-window:])):
             growth.append(any(e.kind == "field" for e in arm.step()))
         assert len(growth) < budget, f"{joints}: still growing after {budget} babbles ({len(arm.seen)} cells)"
         arm.finish()
