@@ -417,22 +417,33 @@ class GazeEmbodiment(HandEmbodiment):
         # the held block's blob; ``own_blob``: at its own, a block's height above it
         seen_at = (self._held if self.hand_when_holding == "with_object" and self._held is not None
                    and self._held in left else eff)
-        if seen_at in left:
+        # ``gaze.held_seen_at: reach_field``: holding, the hand and the block it holds are where
+        # the arm's reach put them in the combined gaze/reach space (§4.2.2, Fig. 5.44)
+        in_reach = self._held if self.gaze_spec.held_seen_at == "reach_field" else None
+        if in_reach is not None:
+            g = self._reach_now.gaze
+            obs.append(Observation("visual", id=eff, colour=self.reported_colour, x=g[0], y=g[1]))
+        elif seen_at in left:
             g = self._gaze(left[seen_at])
             if g is not None:
                 obs.append(Observation("visual", id=eff, colour=self.reported_colour, x=g[0], y=g[1]))
         for n in self.present_objects():
-            g = self._gaze(left[n]) if n in left else None
+            if n == in_reach:
+                g = self._reach_now.gaze
+            else:
+                g = self._gaze(left[n]) if n in left else None
             if g is None:
                 continue
             props: dict[str, Any] = {"id": self.ids[n], "colour": n, "x": g[0], "y": g[1]}
             if self.stereo:
-                props["reachable"] = self._reachable(left[n], right.get(n))
+                props["reachable"] = (bool(self._reach_now.reachable) if n == in_reach
+                                      else self._reachable(left[n], right.get(n)))
             o = Observation("visual", props)
             self._memory[n] = (o, now)
             obs.append(o)
         # §3.2.3: short-term memory keeps unseen objects for forget_after s, then reports them gone
-        seen = {self.ids[n] for n in self.present_objects() if n in left and self._gaze(left[n]) is not None}
+        seen = {self.ids[n] for n in self.present_objects()
+                if n == in_reach or (n in left and self._gaze(left[n]) is not None)}
         for n, (o, t) in list(self._memory.items()):
             if self.ids[n] in seen:
                 continue

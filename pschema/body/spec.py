@@ -196,6 +196,15 @@ class Gaze(StrictModel):
     #: elbow (at most 106 deg) does not bend far enough over the table nearest its body
     #: (pschema.body.smc.Learner.link_reaches); false (ours): every cell the hand reaches
     reach_raised: bool = False
+    #: where perception locates the hand and the block it holds while holding one: where the
+    #: left eye sees them (``eye``, the default: our iCub's; the hand at the held block's blob
+    #: or its own, ``mechanism.hand_when_holding``) or in the gaze field of the reach the arm
+    #: made (``reach_field``: the SMC's combined gaze/reach space, §4.2.2, the virtual grasp
+    #: attaching the object to the hand, §4.2.1; Fig. 5.44 prints the held object and the hand
+    #: at the lower object's gaze). The official iCub's eyes, 0.29 m over the table, see a
+    #: block held over another up to 4.9 deg further along the line of sight, in another cell
+    #: or out of view (docs/BODY.md "icub_official")
+    held_seen_at: Literal["eye", "reach_field"] = "eye"
 
 
 class Stereo(StrictModel):

@@ -67,6 +67,10 @@ perception:
     # no reach within reach where the arm cannot raise the hand a block's height above it: nearest
     # its body the elbow is at its 106 deg limit, and a block carried there was pushed, not lifted
     reach_raised: true
+    # holding, the hand and the block it holds are perceived in the gaze field of the reach the
+    # arm made (the SMC's gaze/reach space, §4.2.2; Fig. 5.44): its eyes, 0.29 m over the table,
+    # see a block held over another up to 4.9 deg (half a cell) further, or not at all
+    held_seen_at: reach_field
   stereo: {camera: right_eye, reachable: $depth}
   memory: {forget_after: $forget_after}
 body:
