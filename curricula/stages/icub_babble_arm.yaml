@@ -9,4 +9,7 @@ constraints:
   objects: []
 end:
   saturation: {map_growth: {window: 300}}
-  max_steps: 1500
+  # a safety cap, an input (docs/BODY.md "Babble budgets"): 2 x the slowest saturation of
+  # curricula/icub_stacking.yaml over seeds 0-19 with no cap in reach (868-1900 babbles),
+  # rounded up to 1000
+  max_steps: 4000

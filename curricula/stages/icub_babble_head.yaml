@@ -11,4 +11,7 @@ constraints:
   objects: []
 end:
   saturation: {map_growth: {window: 200, fields_below: 3}}
-  max_steps: 4000
+  # a safety cap, an input (docs/BODY.md "Babble budgets"): 2 x the slowest saturation of
+  # curricula/icub_stacking.yaml over seeds 0-19 with no cap in reach (1634-3074 babbles),
+  # rounded up to 1000
+  max_steps: 7000
