@@ -49,9 +49,14 @@ class Camera:
 
     def project(self, data: mujoco.MjData, points: np.ndarray) -> np.ndarray:
         """Pixel coordinates (u right, v down; pixel centres at integers) of world points."""
-        pos = data.cam_xpos[self.id]
-        rot = data.cam_xmat[self.id].reshape(3, 3)
-        rel = (np.atleast_2d(points) - pos) @ rot  # camera frame: x right, y up, -z forward
+        return self.project_frame(self.to_frame(data, points))
+
+    def to_frame(self, data: mujoco.MjData, points: np.ndarray) -> np.ndarray:
+        """World points in the camera frame (x right, y up, -z forward), one row each."""
+        return (np.atleast_2d(points) - data.cam_xpos[self.id]) @ data.cam_xmat[self.id].reshape(3, 3)
+
+    def project_frame(self, rel: np.ndarray) -> np.ndarray:
+        """:meth:`project` of points given in the camera frame (:meth:`to_frame`)."""
         depth = -rel[:, 2]
         u = self.width / 2 + self.f * rel[:, 0] / depth - 0.5
         v = self.height / 2 - self.f * rel[:, 1] / depth - 0.5
@@ -71,7 +76,10 @@ class Camera:
         border: its projection covers no pixel centre of the border rows and columns (those
         ``border`` px in from the outer pixel centres: a supersampled image's ring), the rule
         :func:`find_blobs` (``whole``) applies to a rendered blob (pixel centres at integers)."""
-        uv = self.project(data, outline)
+        return self.whole(self.project(data, outline), border)
+
+    def whole(self, uv: np.ndarray, border: float = 0.0) -> bool:
+        """:meth:`sees_whole` of an outline's projection ``uv``."""
         b = float(border)
         return bool(uv[:, 0].min() > b and uv[:, 1].min() > b
                     and uv[:, 0].max() < self.width - 1 - b and uv[:, 1].max() < self.height - 1 - b)
@@ -85,9 +93,14 @@ class Camera:
         projects to an ellipse centred outwards; in the iCub's 160x120 eye the two are up to
         ~0.3 px apart (median ~0.1 px, issue 30), enough to put a point in the next visual field
         or to make one babbled field where the other mode makes none."""
+        return self.centroid(self.project(data, o) for o in outlines)
+
+    @staticmethod
+    def centroid(projections: Iterable[np.ndarray]) -> np.ndarray:
+        """:meth:`blob_centroid` of the outlines' projections."""
         m00 = m10 = m01 = 0.0
-        for outline in outlines:
-            uv = self.project(data, outline).astype(np.float32)
+        for projected in projections:
+            uv = projected.astype(np.float32)
             if len(uv) < 3:
                 u, v = (float(x) for x in uv.mean(axis=0))
                 return np.array([u, v])  # a degenerate shape: its projected point

@@ -38,6 +38,19 @@ _NUDGES = sorted((np.array([dx, dy, 0.0]) for dx in np.linspace(-0.02, 0.02, 17)
                  key=lambda o: (float(np.hypot(o[0], o[1])), float(o[0]), float(o[1])))
 
 
+#: the most fits a :class:`FieldMap` keeps (then it starts again: a bound, never reached by
+#: the maps of a babble stage)
+_MAX_FITS = 1 << 14
+
+
+def distances(xs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(xs - x, axis=1)`` bit for bit: what it computes for a real array (the
+    square root of each row's sum of squares, ``add.reduce``), without its per-call argument
+    handling; a babble asks it thousands of times (issue 28)."""
+    d = np.asarray(xs - x, float)
+    return np.sqrt(np.add.reduce(d * d, axis=1))
+
+
 class FieldMap:
     """Nearest-neighbour fields of ``radius`` in input space linked to motor outputs."""
 
@@ -49,6 +62,11 @@ class FieldMap:
         # a babble looks the map up thousands of times between changes
         self._stacked: tuple[list[np.ndarray], list[np.ndarray], int, np.ndarray,
                              np.ndarray] | None = None
+        #: the affine fit of each ordered set of nearest fields looked up since the last change
+        #: of a field's output (:meth:`_local`): a fit depends on nothing else, and the lookups
+        #: of one babble (a blob's tolerance around a point, ``robust_lookup``) share their
+        #: fields (issue 28)
+        self._fits: dict[bytes, np.ndarray] = {}
 
     def __len__(self) -> int:
         return len(self.inputs)
@@ -61,12 +79,13 @@ class FieldMap:
         ) or c[2] != len(self.outputs):
             c = self._stacked = (self.inputs, self.outputs, len(self.inputs),
                                  np.asarray(self.inputs), np.asarray(self.outputs))
+            self._fits = {}  # restacked: the lists were replaced or changed in place
         return c[3], c[4]
 
     def add(self, x: np.ndarray, y: np.ndarray) -> bool:
         """Create a field at ``x`` if it lies outside every existing field."""
         if self.inputs:
-            d = np.linalg.norm(self._arrays()[0] - x, axis=1)
+            d = distances(self._arrays()[0], x)
             if d.min() <= self.radius:
                 return False
         c = self._stacked
@@ -75,33 +94,49 @@ class FieldMap:
         self.inputs.append(np.asarray(x, float))
         self.outputs.append(np.asarray(y, float))
         if valid and c is not None and c[3].ndim == 2 and c[4].ndim == 2:
-            # the stacked copies grow by the new row (np.asarray of the longer lists)
+            # the stacked copies grow by the new row (np.asarray of the longer lists); the
+            # rows already there, and so the fits over them, are unchanged
             self._stacked = (self.inputs, self.outputs, len(self.inputs),
                              np.vstack([c[3], self.inputs[-1][None, :]]),
                              np.vstack([c[4], self.outputs[-1][None, :]]))
         return True
 
-    def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The affine fit (rows: d output / d input, then the offset) over the ``k`` fields
+        nearest ``x``, and their indices, nearest first."""
         xs, ys = self._arrays()
-        idx = np.argsort(np.linalg.norm(xs - x, axis=1))[: self.k]
-        a = np.hstack([xs[idx], np.ones((len(idx), 1))])
-        coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
-        return coef, idx, xs[idx]
+        idx = np.argsort(distances(xs, x))[: self.k]
+        key = idx.tobytes()  # the fields in their order: the fit is made of nothing else
+        coef = self._fits.get(key)
+        if coef is None:
+            a = np.hstack([xs[idx], np.ones((len(idx), 1))])
+            coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
+            coef.flags.writeable = False  # shared by every lookup over the same fields
+            if len(self._fits) >= _MAX_FITS:
+                self._fits.clear()
+            self._fits[key] = coef
+        return coef, idx
 
     def lookup(self, x: np.ndarray) -> np.ndarray:
         """Linear piecewise interpolation: an affine fit over the nearest fields."""
-        coef, _, _ = self._local(np.asarray(x, float))
-        return np.append(x, 1.0) @ coef
+        xf = np.asarray(x, float)
+        coef, _ = self._local(xf)
+        # np.append(x, 1.0): the same values (x's, converted exactly as @ converts them)
+        h = np.empty(len(xf) + 1)
+        h[:-1] = xf
+        h[-1] = 1.0
+        return h @ coef
 
     def correct(self, x: np.ndarray, residual_in: np.ndarray, gain: float = 0.8) -> None:
         """Correction on error: shift the nearest field's output by the mapped residual."""
-        coef, idx, _ = self._local(np.asarray(x, float))
+        coef, idx = self._local(np.asarray(x, float))
         jac = coef[:-1]  # d output / d input
         i = int(idx[0])
         self.outputs[i] = self.outputs[i] + gain * (residual_in @ jac)
         c = self._stacked
         if c is not None and c[1] is self.outputs and c[2] == len(self.outputs):
             c[4][i] = self.outputs[i]  # the stacked copy follows the changed output
+        self._fits = {}  # a fit over field i is stale
 
 
 @dataclass
@@ -287,24 +322,26 @@ class Learner:
         ``state`` projects; ``rendered`` puts the stimulus block there, renders the eye and
         finds the block by its colour blob, as perception does (§4.2.2)."""
         if self.renderer is None:
-            p = self.cam.project(self.d, x)[0]
             if self.agree:  # the stimulus block seen whole, as a rendered blob must be
                 bh = self.block_half
                 box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([bh, bh, bh]),
                                     np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
-                if not self.cam.sees_whole(self.d, box, self._border()):
+                uv = self.cam.project(self.d, box)  # projected once, for both questions
+                if not self.cam.whole(uv, self._border()):
                     return None
                 # where its blob is centred, not its centre's projection (issue 30)
-                p = self.cam.blob_centroid(self.d, [box])
+                p = self.cam.centroid([uv])
+            else:
+                p = self.cam.project(self.d, x)[0]
             return p if self.cam.in_view(p) else None
         crop = None
         if self.agree:
             bh = self.block_half
             box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([bh, bh, bh]),
                                 np.asarray(x, float), np.eye(3), self.d.cam_xpos[self.cam.id])
-            if self._cut_for_sure([box]):
+            cut, crop = self._frame_box([box])
+            if cut:
                 return None
-            crop = self._crop([box])
         adr = self.stimulus_adr
         self.d.qpos[adr:adr + 3] = x
         self.d.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
@@ -320,20 +357,21 @@ class Learner:
     def sense_hand(self, h: np.ndarray) -> np.ndarray | None:
         """Where the hand (at ``h``, arm already posed) is seen on the left retina, or None."""
         if self.renderer is None:
-            p = self.cam.project(self.d, h)[0]
             if self.agree and self.hand_geoms:
-                outlines = [self.cam.outline(self.d, g) for g in self.hand_geoms]
-                if not all(self.cam.sees_whole(self.d, o, self._border()) for o in outlines):
+                # each outline projected once, for both questions
+                uvs = [self.cam.project(self.d, self.cam.outline(self.d, g)) for g in self.hand_geoms]
+                if not all(self.cam.whole(uv, self._border()) for uv in uvs):
                     return None  # the hand seen whole, as a rendered blob must be
                 # where its blob is centred, not its body's projection (issue 30)
-                p = self.cam.blob_centroid(self.d, outlines)
+                p = self.cam.centroid(uvs)
+            else:
+                p = self.cam.project(self.d, h)[0]
             return p if self.cam.in_view(p) else None
         crop = None
         if self.agree:
-            outlines = [self.cam.outline(self.d, g) for g in self.hand_geoms]
-            if self._cut_for_sure(outlines):
+            cut, crop = self._frame_box([self.cam.outline(self.d, g) for g in self.hand_geoms])
+            if cut:
                 return None
-            crop = self._crop(outlines)
         blobs = self._blobs(self.renderer.render_groups(self.d, self.cam.id, (MARKER_GROUP,), box=crop), HAND_COLOUR)
         return np.array(blobs[HAND_COLOUR]) if HAND_COLOUR in blobs else None
 
@@ -342,36 +380,40 @@ class Learner:
     #: (28 slices) is within 0.01 of its radius (~0.05 px here) inside its silhouette
     CUT_MARGIN_PX = 1.0
 
-    def _crop(self, outlines: list[np.ndarray]) -> tuple[int, int, int, int] | None:
-        """The supersampled image's pixels the shapes can cover (their projections' box and
-        :data:`CUT_MARGIN_PX` more), or None (the whole image) when a point is behind the eye."""
-        cam, s = self.cam, self.supersample
-        pts = np.concatenate([np.atleast_2d(o) for o in outlines])
-        rel = (pts - self.d.cam_xpos[cam.id]) @ self.d.cam_xmat[cam.id].reshape(3, 3)
-        if (rel[:, 2] >= -1e-6).any():
-            return None
-        uv = cam.project(self.d, pts)
-        m = self.CUT_MARGIN_PX
+    def _frame_box(self, outlines: list[np.ndarray]) -> tuple[bool, tuple[int, int, int, int] | None]:
+        """Rendered babbling (``agree``): ``(cut, box)``, each outline brought into the camera
+        frame and projected once for both answers.
+
+        ``cut``: a shape whose projection reaches :data:`CUT_MARGIN_PX` or more past the image's
+        edge is, in the render, cut by the border ring or out of the image: its blob is not
+        seen whole, so it is not rendered (the same answer, without the render: a babble misses
+        the frame about half the time). The outlines are asked in turn: the first with a point
+        at or behind the eye (projection says nothing: render) or reaching past the edge decides.
+
+        ``box``: the supersampled image's pixels the shapes can cover (their projections' box
+        and :data:`CUT_MARGIN_PX` more), or None (the whole image) when a point is behind the
+        eye (or the shape is cut: nothing is rendered)."""
+        cam, m, s = self.cam, self.CUT_MARGIN_PX, self.supersample
+        uvs = []
+        for o in outlines:
+            rel = cam.to_frame(self.d, o)
+            if (rel[:, 2] >= -1e-6).any():
+                return False, None
+            uv = cam.project_frame(rel)
+            if (uv[:, 0].min() < -0.5 - m or uv[:, 1].min() < -0.5 - m
+                    or uv[:, 0].max() > cam.width - 0.5 + m or uv[:, 1].max() > cam.height - 0.5 + m):
+                return True, None
+            uvs.append(uv)
+        if not uvs:
+            return False, None
+        # the projections of every outline: the rows of one projection of them all (to_frame's
+        # product row by row; a box off by an ulp would still hold every covered pixel, with
+        # CUT_MARGIN_PX to spare)
+        uv = uvs[0] if len(uvs) == 1 else np.concatenate(uvs)
         # eye px u -> supersampled px (u + 0.5) * s - 0.5
         lo = np.floor((uv.min(axis=0) - m + 0.5) * s - 0.5).astype(int)
         hi = np.ceil((uv.max(axis=0) + m + 0.5) * s - 0.5).astype(int)
-        return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
-
-    def _cut_for_sure(self, outlines: list[np.ndarray]) -> bool:
-        """Rendered babbling (``agree``): a shape whose projection reaches
-        :data:`CUT_MARGIN_PX` or more past the image's edge is, in the render, cut by the
-        border ring or out of the image: its blob is not seen whole, so it is not rendered
-        (the same answer, without the render: a babble misses the frame about half the time)."""
-        cam, m = self.cam, self.CUT_MARGIN_PX
-        for o in outlines:
-            rel = (np.atleast_2d(o) - self.d.cam_xpos[cam.id]) @ self.d.cam_xmat[cam.id].reshape(3, 3)
-            if (rel[:, 2] >= -1e-6).any():
-                return False  # a point at or behind the eye: projection says nothing; render
-            uv = cam.project(self.d, o)
-            if (uv[:, 0].min() < -0.5 - m or uv[:, 1].min() < -0.5 - m
-                    or uv[:, 0].max() > cam.width - 0.5 + m or uv[:, 1].max() > cam.height - 0.5 + m):
-                return True
-        return False
+        return False, (int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1]))
 
     def _ring(self) -> int:
         """The border ring (pixels of the supersampled image) a whole blob must not reach."""
@@ -640,7 +682,7 @@ class SaccadeStage:
             if landed is None:
                 landed = ln.cam.project(ln.d, x)[0]
             fm.correct(p, ln.centre - landed, gain=-0.8)
-            i = int(np.argmin(np.linalg.norm(fm._arrays()[0] - p, axis=1)))  # the field corrected
+            i = int(np.argmin(distances(fm._arrays()[0], p)))  # the field corrected
             out.append(MapEvent(self.joints, "corrected", _t(fm.inputs[i]), _t(fm.outputs[i]), len(fm)))
         ln.pose()
         return out

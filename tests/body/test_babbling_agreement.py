@@ -283,16 +283,16 @@ def test_rendered_babbling_renders_only_what_can_change_its_answer_and_answers_t
     fast = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
     full = _learner(icub, rendered=True, renderer=Renderer(icub.model, 640, 480))
     fast.supersample = full.supersample = 4
-    full._cut_for_sure = lambda outlines: False  # type: ignore[method-assign]
-    full._crop = lambda outlines: None  # type: ignore[method-assign]
+    full._frame_box = lambda outlines: (False, None)  # type: ignore[method-assign]
     skipped = [0]
-    cut = fast._cut_for_sure
+    frame_box = fast._frame_box
 
     def counting(outlines):
-        skipped[0] += bool(r := cut(outlines))
+        r = frame_box(outlines)
+        skipped[0] += r[0]
         return r
 
-    fast._cut_for_sure = counting  # type: ignore[method-assign]
+    fast._frame_box = counting  # type: ignore[method-assign]
     seen = 0
     for v in np.linspace(96.0, 126.0, 61):  # across the bottom border and past it
         x = _at_bottom_edge(fast, float(v))
