@@ -21,11 +21,12 @@ import mujoco
 import numpy as np
 
 from pschema.body.camera import (
+    _AROUND,
+    BLOB_TOLERANCE_PX,
     MARKER_GROUP,
     Camera,
     Renderer,
     find_blobs,
-    robust_lookup,
     shape_outline,
 )
 
@@ -104,28 +105,47 @@ class FieldMap:
     def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The affine fit (rows: d output / d input, then the offset) over the ``k`` fields
         nearest ``x``, and their indices, nearest first."""
-        xs, ys = self._arrays()
+        xs, _ = self._arrays()
         idx = np.argsort(distances(xs, x))[: self.k]
+        return self._fit(idx), idx
+
+    def _fit(self, idx: np.ndarray) -> np.ndarray:
+        """The least-squares affine fit over the fields ``idx`` (in that order), memoised."""
         key = idx.tobytes()  # the fields in their order: the fit is made of nothing else
         coef = self._fits.get(key)
         if coef is None:
+            xs, ys = self._arrays()
             a = np.hstack([xs[idx], np.ones((len(idx), 1))])
             coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
             coef.flags.writeable = False  # shared by every lookup over the same fields
             if len(self._fits) >= _MAX_FITS:
                 self._fits.clear()
             self._fits[key] = coef
-        return coef, idx
+        return coef
+
+    @staticmethod
+    def _affine(xf: np.ndarray, coef: np.ndarray) -> np.ndarray:
+        # np.append(x, 1.0) @ coef: the same values (x's, converted exactly as @ converts them)
+        h = np.empty(len(xf) + 1)
+        h[:-1] = xf
+        h[-1] = 1.0
+        return h @ coef
 
     def lookup(self, x: np.ndarray) -> np.ndarray:
         """Linear piecewise interpolation: an affine fit over the nearest fields."""
         xf = np.asarray(x, float)
         coef, _ = self._local(xf)
-        # np.append(x, 1.0): the same values (x's, converted exactly as @ converts them)
-        h = np.empty(len(xf) + 1)
-        h[:-1] = xf
-        h[-1] = 1.0
-        return h @ coef
+        return self._affine(xf, coef)
+
+    def lookup_all(self, points: Any) -> list[np.ndarray]:
+        """:meth:`lookup` of each point (rows), bit for bit: the distances of all the points
+        (the same subtraction, squares and row sums) and their orders (``argsort`` sorts each
+        row on its own) in one call each; each point's fit and product as ``lookup`` makes it."""
+        xs, _ = self._arrays()
+        pts = np.asarray(points, float)
+        d = xs[None, :, :] - pts[:, None, :]
+        order = np.argsort(np.sqrt(np.add.reduce(d * d, axis=2)), axis=1)[:, : self.k]
+        return [self._affine(p, self._fit(idx)) for p, idx in zip(pts, order, strict=True)]
 
     def correct(self, x: np.ndarray, residual_in: np.ndarray, gain: float = 0.8) -> None:
         """Correction on error: shift the nearest field's output by the mapped residual."""
@@ -458,7 +478,7 @@ class Learner:
         q = self.cam.project(self.d, point)[0]
         if not self.cam.in_view(q) or len(eye) < eye.k:
             return None
-        return robust_lookup(self._cell_of(eye, rest), q)  # type: ignore[return-value]
+        return self._robust_cell_at(eye, rest, q)
 
     def _cell_of(self, eye: FieldMap, rest: np.ndarray) -> Callable[[tuple[float, float]], tuple[float, float] | None]:
         """The lookup retina pixel -> gaze cell through ``eye`` (None outside the grid)."""
@@ -474,10 +494,21 @@ class Learner:
         q = self.sense_hand(h)
         if q is None or not self.cam.in_view(q) or len(eye) < eye.k:
             return None
-        cell = self._cell_of(eye, rest)
         if self.agree:
-            return robust_lookup(cell, q)  # type: ignore[return-value]
-        return cell((float(q[0]), float(q[1])))
+            return self._robust_cell_at(eye, rest, q)
+        return self._cell_of(eye, rest)((float(q[0]), float(q[1])))
+
+    def _robust_cell_at(self, eye: FieldMap, rest: np.ndarray, q: np.ndarray) -> tuple[float, float] | None:
+        """``robust_lookup(self._cell_of(eye, rest), q)``: the points it asks (``q``, then
+        those a blob's tolerance around it), looked up in one :meth:`FieldMap.lookup_all`
+        (bit for bit ``lookup``'s); the first cell if every point is in it, else None."""
+        p = self.p
+        step, az, el = float(p["gaze_step_deg"]), p["gaze_az_limits_deg"], p["gaze_el_limits_deg"]
+        u, v = float(q[0]), float(q[1])
+        tol = BLOB_TOLERANCE_PX
+        pts = [(u, v)] + [(u + tol * du, v + tol * dv) for du, dv in _AROUND[1:]]
+        first, *others = (quantise(rest + g, step, az, el) for g in eye.lookup_all(pts))
+        return first if all(c == first for c in others) else None
 
     def ik(self, q0: np.ndarray, target: np.ndarray, iters: int = 30) -> tuple[np.ndarray, float]:
         """Correction on error: Gauss-Newton on a numerically estimated local linear map."""

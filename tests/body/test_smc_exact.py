@@ -223,3 +223,38 @@ def test_rendered_babbling_asks_frame_box_once_per_babble(icub):
     ln.sense_point(ln.fovea_point())
     ln.sense_hand(ln.hand_at((ln.arm_lo + ln.arm_hi) / 2))
     assert calls == [1, len(ln.hand_geoms)]
+
+
+def test_lookup_all_equals_a_lookup_per_point_bit_for_bit_with_ties():
+    rng = np.random.default_rng(11)
+    for k, grid in ((6, False), (6, True), (4, True)):
+        fm, ref = FieldMap(0.5, k=k), _Direct(0.5, k=k)
+        for _ in range(400):
+            # on a grid: many fields equidistant from a query point (ties in argsort)
+            x = rng.integers(-20, 20, 2).astype(float) if grid else rng.uniform(-80, 80, 2)
+            y = rng.normal(size=2) * 30
+            assert fm.add(x, y) == ref.add(x, y)
+        for _ in range(300):
+            c = rng.integers(-20, 20, 2).astype(float) + (0.5 if grid else rng.uniform(-1, 1, 2))
+            pts = [(float(c[0]), float(c[1]))] + [(float(c[0]) + 0.6 * du, float(c[1]) + 0.6 * dv)
+                                                  for du, dv in _AROUND[1:]]
+            got = fm.lookup_all(pts)
+            want = [ref.lookup(p) for p in pts]  # the fit per lookup, np.append
+            assert all(a.tobytes() == b.tobytes() for a, b in zip(got, want, strict=True))
+
+
+def test_robust_cell_equals_robust_lookup_through_the_cell_lookup(icub):
+    from pschema.body.camera import robust_lookup
+
+    ln = _learner(icub)
+    eye = ln.learn_saccades("eye", 400, (45.0, 38.0))
+    rest = np.array(ln.head_rest)
+    rng = np.random.default_rng(2)
+    cells = nones = 0
+    for _ in range(1500):
+        q = rng.uniform((0, 0), (ln.cam.width, ln.cam.height))
+        got = ln._robust_cell_at(eye, rest, q)
+        assert got == robust_lookup(ln._cell_of(eye, rest), q)
+        cells += got is not None
+        nones += got is None
+    assert cells >= 100 and nones >= 50, (cells, nones)
