@@ -49,6 +49,14 @@ def distances(xs: np.ndarray, x: np.ndarray) -> np.ndarray:
     square root of each row's sum of squares, ``add.reduce``), without its per-call argument
     handling; a babble asks it thousands of times (issue 28)."""
     d = np.asarray(xs - x, float)
+    if d.ndim == 2 and 1 <= d.shape[1] <= 3:
+        # add.reduce of fewer than 8 terms adds them in order (numpy's pairwise sum starts at
+        # 8), so the columns' squares summed left to right are its sums: without its loop
+        # over each short row
+        c = d[:, 0] * d[:, 0]
+        for j in range(1, d.shape[1]):
+            c = c + d[:, j] * d[:, j]
+        return np.sqrt(c)
     return np.sqrt(np.add.reduce(d * d, axis=1))
 
 
@@ -68,6 +76,8 @@ class FieldMap:
         #: of one babble (a blob's tolerance around a point, ``robust_lookup``) share their
         #: fields (issue 28)
         self._fits: dict[bytes, np.ndarray] = {}
+        #: the keys of ``_fits`` over each field (a correction drops only the fits it changes)
+        self._fits_of: dict[int, list[bytes]] = {}
 
     def __len__(self) -> int:
         return len(self.inputs)
@@ -80,7 +90,7 @@ class FieldMap:
         ) or c[2] != len(self.outputs):
             c = self._stacked = (self.inputs, self.outputs, len(self.inputs),
                                  np.asarray(self.inputs), np.asarray(self.outputs))
-            self._fits = {}  # restacked: the lists were replaced or changed in place
+            self._fits, self._fits_of = {}, {}  # restacked: the lists were replaced or changed
         return c[3], c[4]
 
     def add(self, x: np.ndarray, y: np.ndarray) -> bool:
@@ -119,8 +129,10 @@ class FieldMap:
             coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
             coef.flags.writeable = False  # shared by every lookup over the same fields
             if len(self._fits) >= _MAX_FITS:
-                self._fits.clear()
+                self._fits, self._fits_of = {}, {}
             self._fits[key] = coef
+            for i in idx.tolist():
+                self._fits_of.setdefault(i, []).append(key)
         return coef
 
     @staticmethod
@@ -156,7 +168,8 @@ class FieldMap:
         c = self._stacked
         if c is not None and c[1] is self.outputs and c[2] == len(self.outputs):
             c[4][i] = self.outputs[i]  # the stacked copy follows the changed output
-        self._fits = {}  # a fit over field i is stale
+        for key in self._fits_of.pop(i, ()):  # the fits over field i are stale; no other is
+            self._fits.pop(key, None)
 
 
 @dataclass

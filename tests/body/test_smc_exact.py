@@ -31,9 +31,8 @@ class _Direct(FieldMap):
         return coef, idx
 
     def add(self, x, y):
-        if self.inputs:
-            if np.linalg.norm(self._arrays()[0] - x, axis=1).min() <= self.radius:
-                return False
+        if self.inputs and np.linalg.norm(self._arrays()[0] - x, axis=1).min() <= self.radius:
+            return False
         self.inputs.append(np.asarray(x, float))
         self.outputs.append(np.asarray(y, float))
         return True
@@ -51,7 +50,7 @@ class _Direct(FieldMap):
 def test_distances_equal_np_linalg_norm_bit_for_bit():
     rng = np.random.default_rng(28)
     for n in (1, 2, 3, 7, 50, 300):
-        for dim in (2, 3):
+        for dim in (1, 2, 3, 4):
             xs = rng.normal(size=(n, dim)) * 10.0 ** rng.integers(-6, 6, size=(n, 1))
             x = rng.normal(size=dim) * 10.0 ** rng.integers(-3, 3)
             assert smc.distances(xs, x).tobytes() == np.linalg.norm(xs - x, axis=1).tobytes()
