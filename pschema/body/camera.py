@@ -93,7 +93,7 @@ class Camera:
         projects to an ellipse centred outwards; in the iCub's 160x120 eye the two are up to
         ~0.3 px apart (median ~0.1 px, issue 30), enough to put a point in the next visual field
         or to make one babbled field where the other mode makes none."""
-        return self.centroid(self.project(data, o) for o in outlines)
+        return Camera.centroid(self.project(data, o) for o in outlines)
 
     @staticmethod
     def centroid(projections: Iterable[np.ndarray]) -> np.ndarray:
