@@ -15,10 +15,13 @@ the runner and goes on; the steps between the checkpoint and the crash are re-ex
 checked against what the log had recorded (:class:`pschema.run.api.Resume`).
 
 Cost (docs/PERFORMANCE.md): a checkpoint is written when ``PSCHEMA_CHECKPOINT_SECONDS``
-(default 5) wall seconds passed since the last one, and never sooner than
-1 / ``MAX_OVERHEAD`` times the last one's cost after it, so checkpoints take at most 5 % of
-the run's time however large the memory grows; ``PSCHEMA_CHECKPOINT_STEPS=N`` writes one every
-N steps instead (tests), ``PSCHEMA_CHECKPOINT_SECONDS=off`` none.
+(default 5) seconds of the process's CPU time passed since the last one, and never sooner than
+1 / ``MAX_OVERHEAD`` times the last one's cost (CPU) after it, so checkpoints take at most 5 %
+of the run's CPU however large the memory grows; ``PSCHEMA_CHECKPOINT_STEPS=N`` writes one
+every N steps instead (tests), ``PSCHEMA_CHECKPOINT_SECONDS=off`` none. CPU time, not wall
+time: a crash re-executes at most that much work whatever the machine's load, and a sweep on a
+loaded machine (each run's wall time stretched by the other processes) writes no more
+checkpoints than on an idle one (issue 28: on wall time their share grew with the load).
 """
 
 from __future__ import annotations
@@ -40,6 +43,11 @@ FORMAT = 1
 DEFAULT_SECONDS = 5.0
 #: the largest share of a run's wall time spent writing checkpoints
 MAX_OVERHEAD = 0.05
+
+
+def _now() -> float:
+    """The checkpoints' clock: the process's CPU seconds (see the module docstring)."""
+    return time.process_time()
 
 
 class CheckpointUnusable(Exception):
@@ -89,7 +97,7 @@ class Checkpointer:
         self.every_steps = every_steps
         self.every_seconds = every_seconds
         self.runner: Any = None
-        self._last = time.monotonic()
+        self._last = _now()
         self._last_cost = 0.0
         #: written so far, their total and largest wall seconds and size in bytes
         self.count = 0
@@ -104,14 +112,14 @@ class Checkpointer:
         if self.every_seconds is None:
             return False
         wait = max(self.every_seconds, self._last_cost / MAX_OVERHEAD)
-        return time.monotonic() - self._last >= wait
+        return _now() - self._last >= wait
 
     def __call__(self, index: int, loop: dict[str, Any]) -> None:
         if self.runner is not None and self.due(self.runner.state.step):
             self.write(index, loop)
 
     def write(self, index: int, loop: dict[str, Any]) -> None:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), _now()
         self.recorder.flush()
         ck = Checkpoint(step=self.runner.state.step, stage_index=index,
                         messages=self.recorder.message_count, config_hash=self.config_hash,
@@ -125,8 +133,9 @@ class Checkpointer:
         finally:
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
-        cost = time.perf_counter() - t0
-        self._last, self._last_cost = time.monotonic(), cost
+        cost = time.perf_counter() - t0  # wall, for the manifest's figures
+        self._last = _now()
+        self._last_cost = self._last - c0
         self.count += 1
         self.seconds += cost
         self.max_seconds = max(self.max_seconds, cost)

@@ -5,6 +5,7 @@ checkpoint that does not load falls back to re-executing from the start."""
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -96,7 +97,7 @@ def test_checkpoints_wait_long_enough_to_cost_at_most_five_percent(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     now = [100.0]
-    monkeypatch.setattr(ckpt.time, "monotonic", lambda: now[0])
+    monkeypatch.setattr(ckpt, "_now", lambda: now[0])
     c = ckpt.Checkpointer(Path("/nonexistent"), None, "h", every_seconds=5.0)
     assert not c.due(1)
     now[0] += 5.0
@@ -109,3 +110,15 @@ def test_checkpoints_wait_long_enough_to_cost_at_most_five_percent(
     assert ckpt.Checkpointer(Path("/x"), None, "h", every_steps=10).due(20)
     assert not ckpt.Checkpointer(Path("/x"), None, "h", every_steps=10).due(21)
     assert not ckpt.Checkpointer(Path("/x"), None, "h", every_seconds=None).due(10)
+
+
+def test_the_checkpoint_clock_is_the_process_cpu_time_not_the_wall() -> None:
+    # a sweep on a loaded machine stretches a run's wall time, not its CPU: checkpoints on CPU
+    # time are as many as on an idle machine (issue 28)
+    c = ckpt.Checkpointer(Path("/nonexistent"), None, "h", every_seconds=0.05)
+    time.sleep(0.2)  # wall time passes, next to no CPU
+    assert not c.due(1)
+    t = time.process_time()
+    while time.process_time() - t < 0.1:
+        pass
+    assert c.due(2)
