@@ -27,6 +27,8 @@ checkpoints than on an idle one (issue 28: on wall time their share grew with th
 from __future__ import annotations
 
 import contextlib
+import functools
+import hashlib
 import os
 import pickle
 import time
@@ -124,8 +126,8 @@ class Checkpointer:
         ck = Checkpoint(step=self.runner.state.step, stage_index=index,
                         messages=self.recorder.message_count, config_hash=self.config_hash,
                         runner=self.runner, loop=loop)
-        blob = pickle.dumps({"format": FORMAT, "pschema": __version__, "checkpoint": ck},
-                            protocol=pickle.HIGHEST_PROTOCOL)
+        blob = pickle.dumps({"format": FORMAT, "pschema": __version__, "code": code_digest(),
+                             "checkpoint": ck}, protocol=pickle.HIGHEST_PROTOCOL)
         tmp = self.path.with_name(self.path.name + ".tmp")
         try:
             tmp.write_bytes(blob)
@@ -153,6 +155,19 @@ class Checkpointer:
             self.path.unlink()
 
 
+@functools.cache
+def code_digest() -> str:
+    """sha256 of this installation's pschema sources (every ``.py`` file's path and bytes):
+    a checkpoint pickles the code's objects, so it is continued only by the code that wrote
+    it, even when the release number is the same."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode() + b"\0")
+        h.update(f.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 def load(run_dir: Path) -> Checkpoint | None:
     """The run directory's checkpoint; None if there is none.
 
@@ -173,6 +188,11 @@ def load(run_dir: Path) -> Checkpoint | None:
     if doc.get("pschema") != __version__:
         raise CheckpointUnusable(f"{path.name} was written by pschema {doc.get('pschema')}, "
                                  f"this is {__version__}")
+    if doc.get("code") != code_digest():
+        # the same release number, other code (a development checkout moved on): the objects
+        # it pickled may lack what this code's classes expect
+        raise CheckpointUnusable(f"{path.name} was written by other pschema code (its sources "
+                                 "differ from this installation's)")
     ck = doc.get("checkpoint")
     if not isinstance(ck, Checkpoint):
         raise CheckpointUnusable(f"{path.name} holds no checkpoint")

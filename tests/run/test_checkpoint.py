@@ -122,3 +122,25 @@ def test_the_checkpoint_clock_is_the_process_cpu_time_not_the_wall() -> None:
     while time.process_time() - t < 0.1:
         pass
     assert c.due(2)
+
+
+def test_a_checkpoint_of_other_code_with_the_same_release_is_not_continued(tmp_path: Path) -> None:
+    """A checkpoint pickles the code's objects: one written by other sources (a checkout that
+    moved on, same release number) is refused, so the resume re-executes from the start
+    instead of failing on attributes the old objects lack."""
+    import pickle
+
+    from pschema import __version__
+    from pschema.run import checkpoint
+
+    def write(code: str) -> None:
+        doc = {"format": checkpoint.FORMAT, "pschema": __version__, "code": code,
+               "checkpoint": None}
+        (tmp_path / checkpoint.CHECKPOINT).write_bytes(pickle.dumps(doc))
+
+    write("0" * 64)
+    with pytest.raises(checkpoint.CheckpointUnusable, match="other pschema code"):
+        checkpoint.load(tmp_path)
+    write(checkpoint.code_digest())  # this code's: past the check (and then: no checkpoint)
+    with pytest.raises(checkpoint.CheckpointUnusable, match="holds no checkpoint"):
+        checkpoint.load(tmp_path)
