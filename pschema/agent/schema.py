@@ -12,6 +12,7 @@ Binding a generalised schema never mutates it: :meth:`Schema.instantiate` return
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -431,7 +432,9 @@ def _interned(
     through ``shared`` (a memory's interner) when given."""
     try:
         props = data.get("props") or {}
-        key = (data["type"], tuple((k, type(v), v) for k, v in props.items()))
+        # a float's sign too: 0.0 == -0.0, yet each must load as it was saved
+        key = (data["type"], tuple((k, type(v), v, math.copysign(1.0, v)) if type(v) is float
+                                   else (k, type(v), v) for k, v in props.items()))
         hit = intern.get(key)
     except (KeyError, TypeError, AttributeError):  # malformed: from_json says how
         return Observation.from_json(data)

@@ -173,6 +173,19 @@ def test_loading_shares_equal_observations_and_keeps_their_value_types():
         assert all(loaded.observations(o) is o for o in held)
 
 
+def test_loading_keeps_the_sign_of_a_zero():
+    """0.0 == -0.0 (and they hash alike), but each observation loads as it was saved."""
+    m = SchemaMemory()
+    for v in (0.0, -0.0, 0.0):
+        m.new_schema([Observation("visual", x=v, field=3)], Action.of("move", j=len(m)),
+                     [Observation("visual", x=v, field=4)])
+    data = memory_to_json(m)
+    loaded = memory_from_json(json.loads(json.dumps(data)))
+    assert memory_to_json(loaded) == data
+    assert [repr(s.pre[0].get("x")) for s in loaded.schemas] == ["0.0", "-0.0", "0.0"]
+    assert [repr(s.predicted()[0].get("x")) for s in loaded.schemas] == ["0.0", "-0.0", "0.0"]
+
+
 def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validated(
     tmp_path: Path, monkeypatch
 ):
