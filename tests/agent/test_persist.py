@@ -186,6 +186,21 @@ def test_loading_keeps_the_sign_of_a_zero():
     assert [repr(s.predicted()[0].get("x")) for s in loaded.schemas] == ["0.0", "-0.0", "0.0"]
 
 
+def _count_validations(monkeypatch) -> list[str]:
+    """The files ``load_memory`` validates in full (each call's source), from now on."""
+    import pschema.agent.persist as persist
+
+    calls: list[str] = []
+    real = persist.validate_memory_json
+
+    def counted(d, source):
+        calls.append(source)
+        return real(d, source)
+
+    monkeypatch.setattr(persist, "validate_memory_json", counted)
+    return calls
+
+
 def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validated(
     tmp_path: Path, monkeypatch
 ):
@@ -200,14 +215,7 @@ def test_a_file_this_code_wrote_loads_without_validation_and_an_edit_is_validate
     text = p.read_text()
     data = json.loads(text)
     assert persist.written_by_pschema(text, data)
-    calls: list[str] = []
-    real = persist.validate_memory_json
-
-    def counted(d, source):
-        calls.append(source)
-        return real(d, source)
-
-    monkeypatch.setattr(persist, "validate_memory_json", counted)
+    calls = _count_validations(monkeypatch)
     trusted = load_memory(p)
     assert calls == [] and memory_to_json(trusted) == memory_to_json(m)
     # the same file edited by hand (a value changed, the checksum kept): validated, and wrong
@@ -253,14 +261,7 @@ def test_a_file_another_release_wrote_is_validated_even_with_a_good_checksum(
     assert persist._digest(other[: m_.start(1)] + "0" * 64 + other[m_.end(1):]) == m_.group(1)
     assert not persist.written_by_pschema(other, data)
     assert persist.written_by_pschema(own, json.loads(own))
-    calls: list[str] = []
-    real = persist.validate_memory_json
-
-    def counted(d, source):
-        calls.append(source)
-        return real(d, source)
-
-    monkeypatch.setattr(persist, "validate_memory_json", counted)
+    calls = _count_validations(monkeypatch)
     real_writer = persist.WRITER
     p.write_text(other)
     assert memory_to_json(load_memory(p)) == memory_to_json(m)

@@ -10,6 +10,7 @@ import pytest
 from pschema.agent.observation import Action, Observation
 from pschema.body.registry import make_embodiment
 from pschema.body.scene import BLOCK_HALF
+from tests.carrying import carry_blue_to_red
 
 #: (grasped block's place, lower block's place), drawn at random over the reachable table
 #: (body probe, seed 0's body). The lower blocks of the first two lie near their cell's far edge:
@@ -32,14 +33,8 @@ def _carry(e, pair):
     returns (blue's offset from red in the plane, the hand's cells seen, red's cell seen)."""
     lb, lr = (e.location_at(*xy) for xy in pair)
     assert lb is not None and lr is not None and lb.reachable and lr.reachable
-    e.reset(0)
     e.raised_reach, e.hand_when_holding = "over_seen", "with_object"
-    e.place("blue", lb)
-    e.execute(Action.of("reach", x=lb.label[0], y=lb.label[1]))
-    e.execute(Action.of("grasp"))
-    assert e.held() == "blue"
-    e.place("red", lr)
-    e.execute(Action.of("reach", x=lr.label[0], y=lr.label[1]))
+    carry_blue_to_red(e, lb, lr)
     a, b = e.physics.object_pos("blue"), e.physics.object_pos("red")
     visual = e.perceive().of_type("visual")
     hand = [(o.get("x"), o.get("y")) for o in visual if o.get("id") == "hand"]

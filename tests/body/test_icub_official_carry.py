@@ -13,6 +13,7 @@ import pytest
 from pschema.agent.observation import Action
 from pschema.body.registry import make_embodiment
 from pschema.body.scene import BLOCK_HALF
+from tests.carrying import carry_blue_to_red
 
 
 @pytest.fixture(scope="module")
@@ -37,14 +38,7 @@ def _pairs(body, n: int, seed: int = 7) -> list:
 def _carry(body, pair):
     """Grasp blue at the first place, put red at the second, reach to red's cell holding blue;
     returns (blue's cells seen, the hand's cells seen, blue's offset from red in the plane)."""
-    lb, lr = pair
-    body.reset(0)
-    body.place("blue", lb)
-    body.execute(Action.of("reach", x=lb.label[0], y=lb.label[1]))
-    body.execute(Action.of("grasp"))
-    assert body.held() == "blue"
-    body.place("red", lr)
-    body.execute(Action.of("reach", x=lr.label[0], y=lr.label[1]))
+    carry_blue_to_red(body, *pair)
     visual = body.perceive().of_type("visual")
     cells = lambda who: [(o.get("x"), o.get("y")) for o in visual if who(o)]  # noqa: E731
     off = (body.physics.object_pos("blue") - body.physics.object_pos("red"))[:2]
