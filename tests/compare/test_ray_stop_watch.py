@@ -6,13 +6,16 @@ real path is tests/hardening/test_interrupt_sweep.py[ray]."""
 
 from __future__ import annotations
 
+import signal
 import sys
 import time
 import types
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
+from pschema.errors import SIGINT_SEEN
 from pschema.run import launchers
 from pschema.run.launchers import JobSpec, _StopFlag, _StopWatch, run_job
 
@@ -32,12 +35,21 @@ class _Flag:
 
 
 @pytest.fixture(autouse=True)
-def fake_ray(monkeypatch: pytest.MonkeyPatch) -> None:
+def fake_ray(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    # Python's own SIGINT handler for these interrupts, and the record of SIGINTs left as it
+    # was: an in-process `pschema` command earlier in the session leaves its handler, which
+    # records each SIGINT in pschema.errors.SIGINT_SEEN, and a run started later would take
+    # that record for a Ctrl-C of its own
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    seen = list(SIGINT_SEEN)
     fake = types.ModuleType("ray")
     fake.get = lambda value, timeout=None: value  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "ray", fake)
     monkeypatch.setattr(_StopWatch, "POLL", 0.01)
     monkeypatch.setattr(launchers, "_STOP", False)
+    yield
+    signal.signal(signal.SIGINT, before)
+    SIGINT_SEEN[:] = seen
 
 
 def _wait_for_interrupt(seconds: float = 20.0) -> bool:
@@ -66,6 +78,7 @@ def test_each_stop_is_one_sigint_to_the_main_thread_and_none_after_close() -> No
     assert not _wait_for_interrupt(0.5)  # closed: the job is over, nothing more
     watch.thread.join(timeout=5)
     assert not watch.thread.is_alive()
+    assert not SIGINT_SEEN  # Python's handler: nothing recorded for a later run to see
 
 
 def test_a_job_that_starts_after_a_stop_is_cancelled_without_a_run(tmp_path: Path) -> None:
