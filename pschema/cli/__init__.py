@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
 
 import typer
 
@@ -85,7 +86,7 @@ def _register() -> None:
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning PschemaError into ``Error: ...`` and its exit code."""
     SIGINT_SEEN.clear()  # a new command (in-process callers run several)
-    _watch_sigint()
+    restore = _watch_sigint()
     try:
         _register()
         argv = optional_values(sys.argv[1:] if argv is None else list(argv))
@@ -125,6 +126,11 @@ def main(argv: list[str] | None = None) -> None:
             print("Error: interrupted", file=sys.stderr)
             sys.exit(130)
         raise
+    finally:
+        # an in-process caller (a test, a notebook) gets its SIGINT handling back, and no
+        # record of this command's Ctrl-Cs for a run it starts later to take as its own
+        restore()
+        SIGINT_SEEN.clear()
 
 
 _SIGINT_SEEN = SIGINT_SEEN
@@ -159,16 +165,27 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def _watch_sigint() -> None:
-    """Behave as Python does on Ctrl-C (KeyboardInterrupt), remembering that it happened."""
+def _watch_sigint() -> Callable[[], None]:
+    """Behave as Python does on Ctrl-C (KeyboardInterrupt), remembering that it happened;
+    returns what puts the handler found back."""
     import signal
 
     def handle(signum: int, frame: object) -> None:
         _SIGINT_SEEN.append(signum)
         raise KeyboardInterrupt
 
-    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        return lambda: None  # someone else's handling (or not the main thread's to change)
+    try:
         signal.signal(signal.SIGINT, handle)
+    except ValueError:  # not the main thread
+        return lambda: None
+
+    def restore() -> None:
+        if signal.getsignal(signal.SIGINT) is handle:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    return restore
 
 
 def _is_click_exception(exc: BaseException) -> bool:

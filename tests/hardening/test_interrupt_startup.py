@@ -42,3 +42,34 @@ def test_the_console_script_is_the_entry_that_handles_it() -> None:
 
     project = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
     assert project["project"]["scripts"]["pschema"] == "pschema.__main__:main"
+
+
+def test_an_in_process_command_gives_the_callers_sigint_handling_back(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``pschema.cli.main`` called in-process (a test, a notebook) records Ctrl-Cs only while
+    its command runs: afterwards Python's handler is back and the record is empty, so a run the
+    caller starts later does not take this command's Ctrl-C for its own."""
+    import os
+    import signal
+    import time
+
+    import pschema.cli as cli
+    from pschema.errors import SIGINT_SEEN
+
+    def interrupted(**kw):  # type: ignore[no-untyped-def]
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(5)  # the handler raises KeyboardInterrupt before this ends
+
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        monkeypatch.setattr(cli, "_register", lambda: None)
+        monkeypatch.setattr(cli, "app", interrupted)
+        with pytest.raises(SystemExit) as info:
+            cli.main(["--version"])
+        assert info.value.code == 130
+        assert capsys.readouterr().err.strip().splitlines()[-1] == "Error: interrupted"
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert SIGINT_SEEN == []
+    finally:
+        signal.signal(signal.SIGINT, old)
