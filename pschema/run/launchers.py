@@ -98,7 +98,7 @@ def run_job(spec: JobSpec, stop: Any = None) -> JobOutcome:
     """Run one job in this process (the function every executor ships to its workers).
 
     ``stop``: under Ray, the sweep's :class:`_StopFlag` actor; each Ctrl-C it counts reaches
-    this job as one SIGINT (:func:`_watch_stop`)."""
+    this job as one SIGINT (:class:`_StopWatch`)."""
     global _STOP
     if stop is None:
         return _run_job(spec)
