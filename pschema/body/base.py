@@ -187,6 +187,14 @@ class MujocoEmbodiment:
         None. A caregiver choosing a free spot at random skips such places."""
         raise NotImplementedError
 
+    def felt_at(self, name: str, location: Location) -> bool:
+        """A block ``name`` put at ``location`` now would be felt by the robot's touch sensor
+        (it would lie against the effector). A caregiver choosing a place at random skips such
+        places: the robot would feel a touch it did not make (§5.4.1: objects are moved only
+        while the robot is not acting, so that it does not learn what the experiment, not the
+        world, does). Bodies without a geometric test say False."""
+        return False
+
     def place(self, name: str, location: Location) -> None:
         self._check_object(name)
         problem = self.place_problem(name, location)

@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from pschema.agent.observation import Action, Observation, WorldState
-from pschema.body.camera import Camera, layered_blobs, robust_lookup
+from pschema.body.camera import Camera, layered_blobs, robust_lookup, shape_outline
 from pschema.body.hand import OTHER_COLOUR, HandEmbodiment
 from pschema.body.protocol import Location
 from pschema.body.scene import BLOCK_HALF
@@ -203,6 +203,8 @@ class GazeEmbodiment(HandEmbodiment):
         g = self._gaze_of_point(np.array(xyz), robust=True)
         if g is None:
             return None
+        if bool(self.params.get("place_seen_whole", True)) and not self._seen_whole(xyz):
+            return None
         within = self._within_reach(xyz[0], xyz[1])
         if not any(r.reachable == within and r.gaze == g for r in self._reach.values()):
             # a gaze cell the babbling linked no reach (within the arm's length) or no pointing
@@ -211,6 +213,21 @@ class GazeEmbodiment(HandEmbodiment):
             return None
         return Location(f"at-{xyz[0]:.3f},{xyz[1]:.3f}", (round(xyz[0], 4), round(xyz[1], 4), BLOCK_HALF),
                         g, within)
+
+    def _seen_whole(self, xyz: tuple[float, float, float]) -> bool:
+        """A block at ``xyz`` is seen whole by the eyes perception reads (the left eye; the
+        right one too with stereo): not cut by an image's border. The babbling's rule for a
+        stimulus (``Learner(agree=True)``, issue 30): a cut blob's centroid is pulled inwards, so
+        a block cut by the border is seen in a cell its centre is not in (rendered) and its
+        stereo disparity is off; and the hand over it, higher, is out of the image altogether
+        (issue 23: official iCub seeds 102, 108, red at the right edge, touched with the hand
+        unseen, so its touching schema could not generalise with blue's)."""
+        out = []
+        for cam in self.eyes if self.stereo else self.eyes[:1]:
+            box = shape_outline(int(mujoco.mjtGeom.mjGEOM_BOX), np.array([BLOCK_HALF] * 3),
+                                np.asarray(xyz, float), np.eye(3), self.data.cam_xpos[cam.id])
+            out.append(cam.whole(cam.project(self.data, box)))
+        return all(out)
 
     def _lifted(self, r: Any, over: np.ndarray | None = None) -> np.ndarray:
         """The reach to ``r`` while holding a block: raised to clear the blocks on the table.
@@ -314,6 +331,19 @@ class GazeEmbodiment(HandEmbodiment):
         if abs(h[0] - xyz[0]) < BLOCK_HALF + r and abs(h[1] - xyz[1]) < BLOCK_HALF + r and h[2] - r < xyz[2] + BLOCK_HALF:
             return f"its {self.effector_id} is there"
         return None
+
+    def felt_at(self, name: str, location: Location) -> bool:
+        """The hand's sphere within the touch sensor's range (``touch.within``) of the block's
+        box put at ``location`` (axis-aligned, resting on the table): the caregiver would put
+        the block against the robot's hand (issue 23: seed 107 of the official iCub, red put
+        0.005 m from the hand that had just touched blue, felt before the robot acted, so its
+        touch taught nothing new)."""
+        x, y, z = (float(v) for v in location.xyz)
+        c = np.array([x, y, max(z, BLOCK_HALF)])
+        h = self.data.geom_xpos[self.hand_geom]  # the touch sensor's sphere (Physics.touching)
+        r = float(self.model.geom_size[self.hand_geom][0])
+        nearest = np.clip(h, c - BLOCK_HALF, c + BLOCK_HALF)
+        return bool(float(np.linalg.norm(h - nearest)) - r < self.within)
 
     def _spot_reachable(self, xyz: tuple[float, float, float]) -> bool:
         return self._within_reach(xyz[0], xyz[1])

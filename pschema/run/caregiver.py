@@ -393,7 +393,9 @@ class Caregiver:
         if at in (RANDOM_UNUSED, RANDOM_USED, "random"):
             # a person puts the object down where there is room: not on another block, not
             # under the hand or inside the robot (Exp. 12: the held block may hover there)
-            free = [loc for loc in free if self.body.place_problem(obj, loc) is None]
+            # nor against the robot's hand (the robot would feel a touch it did not make)
+            free = [loc for loc in free if self.body.place_problem(obj, loc) is None
+                    and not self.body.felt_at(obj, loc)]
         if isinstance(at, Weighted):
             names = sorted(at.weighted)
             by_name = {loc.name: loc for loc in self.body.locations("any")}
@@ -447,7 +449,8 @@ def _random_place(self: Caregiver, region: str, obj: str) -> Location | None:
         if loc is None or (region != "any" and (region == "reachable") != loc.reachable):
             continue
         key = f"label:{_label(loc)}"
-        if key in self.used or self.body.place_problem(obj, loc) is not None:
+        if key in self.used or self.body.place_problem(obj, loc) is not None \
+                or self.body.felt_at(obj, loc):
             continue
         self.used.add(key)
         return loc  # type: ignore[no-any-return]
