@@ -50,8 +50,8 @@ stages:
         do: {place: {object: red, at: random_place, region: reachable}}
         times: 1
       # §5.4.1: touched, the object "will then be moved into two or three further positions":
-      # red, touched at the first, is moved once more (two further positions after blue's;
-      # times: 0 rules out, i.e. delete this rule, is the one-further-position reading)
+      # red, touched at the first, is moved once more: two further positions after blue's
+      # (without this rule, one: the reading before issue 23; docs/CURRICULUM.md)
       - when: {robot_touches: red}
         do: {move: {object: red, at: random_place, region: reachable}}
         times: 1

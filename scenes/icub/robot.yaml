@@ -21,6 +21,7 @@ params:
   smc_seed: {default: 0, doc: "seed of the SMC babbling of a body developed before the run (no babble stages); babble stages draw from the run seed unless a curriculum sets smc_seed"}
   reach_seen: {default: true, doc: "a reach goes above the block seen in its gaze cell (§4.2.3); false: to the learnt cell centre"}
   motion_steps: {default: 10, doc: "physics steps per motion (5 ms each, §4.3)"}
+  place_seen_whole: {default: true, doc: "a continuous place (at: random_place) only where the eyes see the block whole, not cut by an image border (the babbling's rule, issue 23); false: its centre in view is enough"}
 actions:
   # §4.2.3: reaches "as close as possible to an object along a given gaze direction"; the hand
   # (radius 12 mm) hovers 3 mm above a block; carrying, it is raised one block height + 3 mm

@@ -41,6 +41,7 @@ params:
   babble_samples: {default: 1500, doc: "SMC arm babbling samples (appendix A.3)"}
   smc_seed: {default: 0, doc: "seed of the SMC babbling: the reach repertoire is the robot's, not the run's"}
   motion_steps: {default: 10, doc: "physics steps per motion (5 ms each, §4.3)"}
+  place_seen_whole: {default: true, doc: "a continuous place (at: random_place) only where the eyes see the block whole, not cut by an image border (the babbling's rule, issue 23); false: its centre in view is enough"}
 actions:
   reach: {action: reach, joints: [r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow],
           hand_radius: 0.012, hover_gap: 0.003, lift_gap: 0.003, ik: "pschema.body.icub:ik"}
