@@ -34,12 +34,6 @@ stages:
       - when: {after_action: {schema: touching, new_schema: true}}
         do: {place: {object: red, at: random_place, region: reachable}}
         times: 1
-      # §5.4.1: touched, the object "will then be moved into two or three further positions":
-      # red, touched at the first, is moved once more: two further positions after blue's
-      # (without this rule, one: the reading before issue 23; docs/CURRICULUM.md)
-      - when: {robot_touches: red}
-        do: {move: {object: red, at: random_place, region: reachable}}
-        times: 1
     end: {condition: null, saturation: {window: 20}, max_steps: 40}
   - include: stages/icub_point.yaml
     caregiver:

@@ -4,7 +4,8 @@ Touching did not generalise within the touch stage on some seeds because of wher
 against the hand that had just touched blue (felt before the robot acted: official iCub seed
 107), or where an eye sees it cut by the image border, the hand over it out of the image (seeds
 102, 108). And the thesis's experimenter moves the touched object "into two or three further
-positions" (§5.4.1): the touch stage's red is moved once more after it is touched.
+positions" (§5.4.1): ``--ablate touch_two_further`` moves the touch stage's red once more
+after it is touched.
 """
 
 from __future__ import annotations
@@ -103,21 +104,29 @@ def test_a_block_the_eyes_see_cut_by_the_image_border_is_not_a_place(icub):
     assert icub.location_at(*icub.locations("reachable")[0].xyz[:2]) is not None
 
 
-def test_official_icub_seed_2_generalises_touching_in_the_touch_stage(tmp_path):
-    """Seed 2 of the official iCub missed (touching generalised in the pointing stage): red
-    at the image's right edge, touched with the hand out of the image. Now red is put where
-    the eyes see it whole, touched and moved once more; touching generalises in the stage."""
+def test_official_icub_seed_2_generalises_touching_in_the_touch_stage_with_two_further_positions(tmp_path):
+    """Seed 2 of the official iCub misses with one further position (touching generalises in the
+    pointing stage): red lies at its gaze cell's far edge, so the hand over it is seen one cell
+    further and red's touching schema cannot generalise with blue's. Moved once more when
+    touched (``--ablate touch_two_further``, §5.4.1 "two or three further positions"), red's
+    next place gives a third example, and touching generalises in the stage, which still ends
+    on saturation."""
     from pschema.report import tables
     from pschema.report.checks import Run
     from pschema.run.api import execute, prepare
 
-    res = execute(prepare(ROOT / "curricula/icub_official_stacking.yaml", seed=2,
-                          perception="state"), tmp_path)
-    run = Run(res.run_dir)
-    facts = tables.stage_facts(run)
-    assert facts["gen_step"]["learning to touch"] is not None
+    def run_seed_2(ablations):
+        res = execute(prepare(ROOT / "curricula/icub_official_stacking.yaml", seed=2,
+                              perception="state", ablations=ablations),
+                      tmp_path / ("_".join(ablations) or "own"))
+        return Run(res.run_dir)
+
+    run = run_seed_2(["touch_two_further"])
+    assert tables.stage_facts(run)["gen_step"]["learning to touch"] is not None
     touch = next(r for r in run.summary["stages"] if r["stage"] == "learning to touch")
     assert touch["end_reason"] == "saturation"  # the stage still ends on saturation
     acts = [m for m in run.messages("/caregiver/event") if m["stage"] == "learning to touch"]
     # blue placed, removed; red placed, then moved once when touched (§5.4.1)
     assert [a["response"] for a in acts] == ["place", "remove", "place", "move"]
+    # the curriculum's own reading (blue, then red): the miss this test is about
+    assert tables.stage_facts(run_seed_2([]))["gen_step"]["learning to touch"] is None
