@@ -1,7 +1,7 @@
 """Robots from model packages through the iCub's progression (issue 23; docs/BODY.md "Robots
 from model packages"): the official iCub (icub-models URDF, babbling its real arm from
 scratch) learns touching, pointing and grasping in the thesis figures' forms and forms a stack;
-the Jaco (dm-control) learns touching. A few seeds each, state perception, as the tables are
+the Jaco (dm-control) learns touching and stacks, every play stage ended by saturation. A few seeds each, state perception, as the tables are
 measured; the 20-seed figures are in docs/BODY.md. Slow (about a minute a seed on two cores)."""
 
 from __future__ import annotations
@@ -56,8 +56,33 @@ def test_the_official_icub_forms_a_stack(official_runs) -> None:
     assert stacked, "no seed learnt a stacking schema (release -> stacked, Fig. 5.44)"
 
 
-def test_the_jaco_generalises_touching(tmp_path) -> None:
-    runs = [checks.Run(execute(prepare(ROOT / "curricula/jaco_touch.yaml", seed=s,
+def _jaco_runs(tmp_path, curriculum: str) -> list[checks.Run]:
+    return [checks.Run(execute(prepare(ROOT / "curricula" / curriculum, seed=s,
                                        perception="state"), tmp_path).run_dir) for s in SEEDS]
+
+
+def _stage_ends(run: checks.Run) -> dict[str, str]:
+    return {r["stage"]: r["end_reason"] for r in run.summary["stages"] if r["stage"] != "initial learning"}
+
+
+def test_the_jaco_generalises_touching_in_a_touch_stage_that_ends_by_saturation(tmp_path) -> None:
+    runs = _jaco_runs(tmp_path, "jaco_touch.yaml")
     missing = [r.summary["seed"] for r in runs if not checks.touching_schemas(r.memory)]
     assert len(missing) <= 1, missing
+    # LCAS §2.2: the stage ends when learning in it saturates, not on the schema it is measured
+    # by nor at its budget (a safety cap; docs/BODY.md "jaco")
+    ends = {r.summary["seed"]: _stage_ends(r) for r in runs}
+    assert all(e == {"learning to touch": "saturation"} for e in ends.values()), ends
+
+
+def test_the_jaco_touches_and_stacks_with_every_stage_ended_by_saturation(tmp_path) -> None:
+    runs = _jaco_runs(tmp_path, "jaco_stacking.yaml")
+    stacked = [r.summary["seed"] for r in runs
+               if any(s.action_name == "release" and any(o.type == "stacked" for o in s.predicted())
+                      for s in r.memory.schemas)]
+    touching = [r.summary["seed"] for r in runs if checks.touching_schemas(r.memory)]
+    # the issue's bars are 18 (touching) and 15 (a stack) of 20 seeds: on these five, at most one miss
+    assert len(touching) >= len(SEEDS) - 1, touching
+    assert len(stacked) >= len(SEEDS) - 1, stacked
+    ends = {r.summary["seed"]: set(_stage_ends(r).values()) for r in runs}
+    assert all(e == {"saturation"} for e in ends.values()), ends
