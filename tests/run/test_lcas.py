@@ -5,14 +5,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from pschema.body.registry import make_embodiment
 from pschema.curriculum.models import Stage
 from pschema.errors import UsageError
 from pschema.run.api import execute, prepare
-from pschema.run.caregiver import Caregiver
 from pschema.run.loop import lcas_saturated
 
 # ------------------------------------------------------------------------- the saturation rule
@@ -111,20 +109,8 @@ def test_babbling_draws_from_the_run_seed_unless_smc_seed_pins_it(tmp_path: Path
 # ------------------------------------------------------------------------- places and reaches
 
 
-@pytest.fixture(scope="module")
-def icub():
-    body = make_embodiment("icub", {"depth": True}, "state", 0)
-    yield body
-    body.close()
-
-
-def _care(body, seed=0):
-    stage = Stage.model_validate({"name": "s"})
-    return Caregiver(body, stage, np.random.default_rng(seed), set())
-
-
-def test_random_place_is_continuous_in_the_region_and_a_new_gaze_cell_each_time(icub):
-    care = _care(icub)
+def test_random_place_is_continuous_in_the_region_and_a_new_gaze_cell_each_time(icub, care):
+    care = care(icub)
     spots = {loc.xyz for loc in icub.locations("any")}
     got = [care._choose("random_place", "reachable", "blue") for _ in range(6)]
     assert all(loc is not None and loc.reachable for loc in got)
@@ -139,11 +125,11 @@ def test_random_place_is_continuous_in_the_region_and_a_new_gaze_cell_each_time(
     assert all(tuple(loc.label) in cells for loc in got)
 
 
-def test_random_place_on_a_body_without_continuous_places_is_a_clear_error():
+def test_random_place_on_a_body_without_continuous_places_is_a_clear_error(care):
     adept = make_embodiment("adept", {}, "state", 0)
     try:
         with pytest.raises(UsageError, match="no continuous places"):
-            _care(adept)._choose("random_place", "reachable", "blue")
+            care(adept)._choose("random_place", "reachable", "blue")
     finally:
         adept.close()
 

@@ -13,27 +13,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from pschema.agent import Action
 from pschema.body.protocol import Location
-from pschema.body.registry import make_embodiment
 from pschema.body.scene import BLOCK_HALF
-from pschema.curriculum.models import Stage
-from pschema.run.caregiver import Caregiver
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture(scope="module")
-def icub():
-    body = make_embodiment("icub", {"depth": True}, "state", 0)
-    yield body
-    body.close()
-
-
-def _care(body, seed=0):
-    return Caregiver(body, Stage.model_validate({"name": "s"}), np.random.default_rng(seed), set())
 
 
 def _hand_over_a_spot(body) -> np.ndarray:
@@ -68,13 +53,13 @@ def test_felt_at_is_the_touch_sensor_on_the_block_put_there(icub):
     icub.remove("blue")
 
 
-def test_the_caregiver_puts_no_block_against_the_robots_hand(icub, monkeypatch):
+def test_the_caregiver_puts_no_block_against_the_robots_hand(icub, care, monkeypatch):
     hand = _hand_over_a_spot(icub)
     against = _beside_the_hand(icub, hand, felt=True)
     off = _beside_the_hand(icub, hand, felt=False)
     offered = iter([against, off])
     monkeypatch.setattr(icub, "location_at", lambda x, y: next(offered))
-    got = _care(icub)._choose("random_place", "reachable", "blue")
+    got = care(icub)._choose("random_place", "reachable", "blue")
     assert got is off  # the draw against the hand is skipped, as one on another block is
 
 
