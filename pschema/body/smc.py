@@ -78,6 +78,11 @@ class FieldMap:
         self._fits: dict[bytes, np.ndarray] = {}
         #: the keys of ``_fits`` over each field (a correction drops only the fits it changes)
         self._fits_of: dict[int, list[bytes]] = {}
+        #: the last query's distances to every field and their ``argsort`` order, with the
+        #: stacked inputs and the query they were computed from (:meth:`_near`): a correction
+        #: on error asks the same point three times (lookup, correct, the field corrected) and
+        #: changes only an output (issue 28)
+        self._last: tuple[np.ndarray, tuple[int, ...], bytes, np.ndarray, np.ndarray] | None = None
 
     def __len__(self) -> int:
         return len(self.inputs)
@@ -112,12 +117,31 @@ class FieldMap:
                              np.vstack([c[4], self.outputs[-1][None, :]]))
         return True
 
+    def _near(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``distances(xs, x)`` to every field and its ``np.argsort``, kept for the next query
+        of the same point: they are made of the stacked inputs and ``x`` alone, so the same
+        stacked array (``add`` and a restack make a new one; a correction changes only an
+        output) and the same bytes of ``x`` give the same arrays."""
+        xs, _ = self._arrays()
+        key = x.tobytes()
+        c = self._last
+        if c is not None and c[0] is xs and c[1] == x.shape and c[2] == key:
+            return c[3], c[4]
+        d = distances(xs, x)
+        order = np.argsort(d)
+        self._last = (xs, x.shape, key, d, order)
+        return d, order
+
     def _local(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The affine fit (rows: d output / d input, then the offset) over the ``k`` fields
         nearest ``x``, and their indices, nearest first."""
-        xs, _ = self._arrays()
-        idx = np.argsort(distances(xs, x))[: self.k]
+        idx = self._near(x)[1][: self.k]
         return self._fit(idx), idx
+
+    def nearest(self, x: np.ndarray) -> int:
+        """The index of the field nearest ``x``: ``np.argmin(distances(xs, x))`` (the first of
+        equally near fields), from the distances of the last query when ``x`` is its point."""
+        return int(np.argmin(self._near(np.asarray(x, float))[0]))
 
     def _fit(self, idx: np.ndarray) -> np.ndarray:
         """The least-squares affine fit over the fields ``idx`` (in that order), memoised."""
@@ -726,7 +750,7 @@ class SaccadeStage:
             if landed is None:
                 landed = ln.cam.project(ln.d, x)[0]
             fm.correct(p, ln.centre - landed, gain=-0.8)
-            i = int(np.argmin(distances(fm._arrays()[0], p)))  # the field corrected
+            i = fm.nearest(p)  # the field corrected (its input, so its distance, unchanged)
             out.append(MapEvent(self.joints, "corrected", _t(fm.inputs[i]), _t(fm.outputs[i]), len(fm)))
         ln.pose()
         return out

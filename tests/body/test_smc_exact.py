@@ -257,3 +257,49 @@ def test_robust_cell_equals_robust_lookup_through_the_cell_lookup(icub):
         cells += got is not None
         nones += got is None
     assert cells >= 100 and nones >= 50, (cells, nones)
+
+
+@pytest.mark.parametrize("grid", [False, True])
+def test_correction_reuses_the_querys_distances_and_finds_the_same_field(grid):
+    """SaccadeStage.finish's sequence — lookup p, correct p, the field corrected — against the
+    code before (a norm and an argsort per lookup and correction, then ``np.argmin`` of the
+    distances again), interleaved with adds (a new field must be seen by the next query of the
+    same point) and on a grid (fields equidistant from a query: ties)."""
+    rng = np.random.default_rng(6 + grid)
+    fast, ref = FieldMap(0.5, k=6), _Direct(0.5, k=6)
+    reused = moved = 0
+    for step in range(1500):
+        x = rng.integers(-15, 15, 2).astype(float) if grid else rng.uniform(-60, 60, 2)
+        y = rng.normal(size=2) * 20
+        assert fast.add(x, y) == ref.add(x, y)
+        if len(ref) < ref.k:
+            continue
+        p = (rng.integers(-15, 15, 2) + (0.5 if step % 2 else 0.0)) if grid else rng.uniform(-60, 60, 2)
+        p = np.asarray(p, float)
+        assert fast.lookup(p).tobytes() == ref.lookup(p).tobytes()
+        r = rng.uniform(-3, 3, 2)
+        fast.correct(p, r, gain=-0.8)
+        ref.correct(p, r, gain=-0.8)
+        hit = fast._last is not None and fast._last[2] == p.tobytes()
+        reused += hit
+        want = int(np.argmin(np.linalg.norm(ref._arrays()[0] - p, axis=1)))
+        assert fast.nearest(p) == want, step
+        assert all(a.tobytes() == b.tobytes() for a, b in zip(fast.outputs, ref.outputs, strict=True))
+        # a new field nearer p than any: the next query of p must see it (the memo is stale)
+        q = p + 0.01
+        fast.inputs.append(q.copy())
+        fast.outputs.append(np.zeros(2))
+        ref.inputs.append(q.copy())
+        ref.outputs.append(np.zeros(2))
+        got = fast.nearest(p)
+        assert got == int(np.argmin(np.linalg.norm(ref._arrays()[0] - p, axis=1)))
+        moved += got == len(fast) - 1
+        fast.inputs.pop(), fast.outputs.pop(), ref.inputs.pop(), ref.outputs.pop()
+        assert fast.nearest(p) == want
+        if step % 3 == 0:  # through add (the stacked copy grows: a new array)
+            z = p + 0.3
+            assert fast.add(z, np.ones(2)) == ref.add(z, np.ones(2))
+            w = int(np.argmin(np.linalg.norm(ref._arrays()[0] - p, axis=1)))
+            assert fast.nearest(p) == w
+            assert fast.lookup(p).tobytes() == ref.lookup(p).tobytes()
+    assert reused > 500 and moved > 500  # the memo was used, and seen stale
