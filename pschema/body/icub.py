@@ -9,6 +9,7 @@ a block (``actions.reach.ik``, §4.2.3).
 
 from __future__ import annotations
 
+import contextlib
 import weakref
 from typing import Any
 
@@ -35,10 +36,8 @@ def _learner(body: Any) -> Learner:
     if got is not None and got[0] is body.model and got[1] is names:
         return got[2]
     ln = Learner(body.model, body.params, 0, body.hover, BLOCK_HALF, names=names)
-    try:
+    with contextlib.suppress(TypeError):
         _LEARNERS[body] = (body.model, names, ln)
-    except TypeError:
-        pass
     return ln
 
 
