@@ -53,14 +53,21 @@ class Camera:
 
     def to_frame(self, data: mujoco.MjData, points: np.ndarray) -> np.ndarray:
         """World points in the camera frame (x right, y up, -z forward), one row each."""
-        return (np.atleast_2d(points) - data.cam_xpos[self.id]) @ data.cam_xmat[self.id].reshape(3, 3)
+        # np.atleast_2d returns a 2-d array itself: skip its call for one (issue 28)
+        pts = points if type(points) is np.ndarray and points.ndim == 2 else np.atleast_2d(points)
+        return (pts - data.cam_xpos[self.id]) @ data.cam_xmat[self.id].reshape(3, 3)
 
     def project_frame(self, rel: np.ndarray) -> np.ndarray:
         """:meth:`project` of points given in the camera frame (:meth:`to_frame`)."""
         depth = -rel[:, 2]
         u = self.width / 2 + self.f * rel[:, 0] / depth - 0.5
         v = self.height / 2 - self.f * rel[:, 1] / depth - 0.5
-        return np.stack([u, v], axis=1)
+        # np.stack([u, v], axis=1): the columns copied into one array of their common type,
+        # without its per-call set-up (a babbling run projects ~13,000 outlines, issue 28)
+        uv = np.empty((u.shape[0], 2), np.result_type(u, v))
+        uv[:, 0] = u
+        uv[:, 1] = v
+        return uv
 
     def outline(self, data: mujoco.MjData, geom: int) -> np.ndarray:
         """World points whose projections' convex hull is the image of geom ``geom``."""

@@ -149,7 +149,10 @@ class FieldMap:
         coef = self._fits.get(key)
         if coef is None:
             xs, ys = self._arrays()
-            a = np.hstack([xs[idx], np.ones((len(idx), 1))])
+            # np.hstack([xs[idx], np.ones((len(idx), 1))]): the same rows, ones last
+            a = np.empty((len(idx), xs.shape[1] + 1), np.promote_types(xs.dtype, np.float64))
+            a[:, :-1] = xs[idx]
+            a[:, -1] = 1.0
             coef, *_ = np.linalg.lstsq(a, ys[idx], rcond=None)
             coef.flags.writeable = False  # shared by every lookup over the same fields
             if len(self._fits) >= _MAX_FITS:
