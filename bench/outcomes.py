@@ -7,7 +7,7 @@ memory with `pschema.report.checks`:
 
 * touching / pointing / grasping = a generalised schema of that kind
   (`checks.touching_schemas`, `checks.pointing_schemas`, `checks.grasping_schemas`), with the
-  stage whose steps contain its creation step;
+  stage it was created in (the log's ``/agent/schemas`` message);
 * a stack = a release schema predicting `stacked` (Fig. 5.44).
 
 Every number printed is an outcome of the runs; nothing is fitted. Examples::
@@ -46,22 +46,20 @@ def seed_range(text: str) -> list[int]:
     return out
 
 
-def stage_of(stages: list[dict[str, Any]], step: int) -> str | None:
-    """The stage whose steps contain ``step`` (a schema's 1-based ``created_step``)."""
-    t0 = 0
-    for row in stages:
-        if t0 < step <= t0 + row["steps"]:
-            return str(row["stage"])
-        t0 += row["steps"]
-    return None
+def created_in(run: checks.Run) -> dict[int, str]:
+    """Each schema's id -> the stage it was created in (the log's ``/agent/schemas`` message:
+    babble stages count babbles, not agent steps, so step counts cannot place it)."""
+    return {int(m["schema_id"]): str(m["stage"]) for m in run.messages("/agent/schemas")
+            if m.get("schema_id") is not None}
 
 
 def outcomes(run: checks.Run) -> dict[str, Any]:
     stages = run.summary["stages"]
+    where = created_in(run)
     row: dict[str, Any] = {"seed": run.summary["seed"]}
     for kind, find in KINDS.items():
         found = sorted(find(run.memory), key=lambda s: s.created_step)
-        row[kind] = stage_of(stages, found[0].created_step) if found else None
+        row[kind] = where.get(found[0].id, "?") if found else None
     row["stack"] = any(s.action_name == "release" and any(o.type == "stacked" for o in s.predicted())
                        for s in run.memory.schemas)
     row["ends"] = {r["stage"]: r["end_reason"] for r in stages}
