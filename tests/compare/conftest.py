@@ -78,30 +78,55 @@ def ray_head(auth: str = "token", prefix: str = "pr") -> Iterator[Cluster]:
                               capture_output=True, text=True, timeout=120)
         assert made.returncode == 0, made.stderr
         assert (home / ".ray" / "auth_token").read_text().strip(), "no token written"
-    port = _free_port()
-    ports = [a for flag in _PORT_FLAGS for a in (flag, str(_free_port()))]
     env = _env(home, disabled=auth == "disabled")
     # Without this Ray replaces 127.0.0.1 by the machine's network address (ray 2.x).
     env["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
-    log = Path(temp) / "ray-start.log"
-    with log.open("w") as fh:
-        proc = subprocess.Popen(
-            [str(RAY), "start", "--head", "--node-ip-address", "127.0.0.1", "--port", str(port),
-             "--num-cpus", "2", "--include-dashboard=false", "--disable-usage-stats",
-             "--temp-dir", temp, "--block", *ports],
-            stdout=fh, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    temps = [temp]
+    proc: subprocess.Popen | None = None
     try:
-        deadline = time.monotonic() + 180
-        while "Ray runtime started" not in log.read_text():
-            if proc.poll() is not None or time.monotonic() > deadline:
-                pytest.fail(f"ray start did not come up (exit {proc.poll()}):\n{log.read_text()}")
-            time.sleep(0.5)
+        for attempt in range(1, HEAD_STARTS + 1):
+            # a new raylet has 30 s to register with its GCS; on a loaded machine it can miss
+            # that ("timed out during startup"): start again, as the runner's local start does
+            # (pschema.run.launchers.LOCAL_RAY_STARTS)
+            run_dir = temps[-1]
+            port = _free_port()
+            ports = [a for flag in _PORT_FLAGS for a in (flag, str(_free_port()))]
+            log = Path(run_dir) / "ray-start.log"
+            with log.open("w") as fh:
+                proc = subprocess.Popen(
+                    [str(RAY), "start", "--head", "--node-ip-address", "127.0.0.1", "--port",
+                     str(port), "--num-cpus", "2", "--include-dashboard=false",
+                     "--disable-usage-stats", "--temp-dir", run_dir, "--block", *ports],
+                    stdout=fh, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+            deadline = time.monotonic() + 180
+            while "Ray runtime started" not in log.read_text():
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    break
+                time.sleep(0.5)
+            else:
+                break
+            text = log.read_text()
+            _stop(proc)
+            proc = None
+            if "timed out during startup" not in text or attempt == HEAD_STARTS:
+                pytest.fail(f"ray start did not come up (attempt {attempt}):\n{text}")
+            temps.append(tempfile.mkdtemp(prefix=prefix, dir="/tmp"))
         yield Cluster(f"127.0.0.1:{port}", home, log, auth == "disabled")
     finally:
-        proc.terminate()  # ray start --block stops the processes it started
-        with contextlib.suppress(subprocess.TimeoutExpired):
-            proc.wait(timeout=90)
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)  # anything of its group still alive
-        proc.wait(timeout=30)
-        shutil.rmtree(temp, ignore_errors=True)
+        if proc is not None:
+            _stop(proc)
+        for t in temps:
+            shutil.rmtree(t, ignore_errors=True)
+
+
+#: how many times :func:`ray_head` starts a head whose raylet timed out registering
+HEAD_STARTS = 3
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    proc.terminate()  # ray start --block stops the processes it started
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        proc.wait(timeout=90)
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(proc.pid, signal.SIGKILL)  # anything of its group still alive
+    proc.wait(timeout=30)
