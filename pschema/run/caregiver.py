@@ -378,6 +378,12 @@ class Caregiver:
         detail.update({"answer": ans.word, "score": ans.score})
         return Act(i, trig, "ask", detail, answer=ans, question=q)
 
+    def _has_room(self, obj: str, loc: Location) -> bool:
+        """A person choosing a place at random puts the object down where there is room: not on
+        another block, not under the hand or inside the robot (Exp. 12: the held block may hover
+        there), nor against the robot's hand (it would feel a touch it did not make, §5.4.1)."""
+        return self.body.place_problem(obj, loc) is None and not self.body.felt_at(obj, loc)
+
     def _choose(self, at: Any, region: str, obj: str) -> Location | None:
         """Resolve a placement target: random_place, random_unused, random, a location name
         or weighted."""
@@ -391,11 +397,7 @@ class Caregiver:
         }
         free = [loc for loc in locs if loc.name not in occupied]
         if at in (RANDOM_UNUSED, RANDOM_USED, "random"):
-            # a person puts the object down where there is room: not on another block, not
-            # under the hand or inside the robot (Exp. 12: the held block may hover there)
-            # nor against the robot's hand (the robot would feel a touch it did not make)
-            free = [loc for loc in free if self.body.place_problem(obj, loc) is None
-                    and not self.body.felt_at(obj, loc)]
+            free = [loc for loc in free if self._has_room(obj, loc)]
         if isinstance(at, Weighted):
             names = sorted(at.weighted)
             by_name = {loc.name: loc for loc in self.body.locations("any")}
@@ -449,8 +451,7 @@ def _random_place(self: Caregiver, region: str, obj: str) -> Location | None:
         if loc is None or (region != "any" and (region == "reachable") != loc.reachable):
             continue
         key = f"label:{_label(loc)}"
-        if key in self.used or self.body.place_problem(obj, loc) is not None \
-                or self.body.felt_at(obj, loc):
+        if key in self.used or not self._has_room(obj, loc):
             continue
         self.used.add(key)
         return loc  # type: ignore[no-any-return]
